@@ -171,10 +171,19 @@ std::size_t Network::synapse_bytes() const {
     bytes += c.target.size() * sizeof(std::uint32_t) + c.weight.size() * sizeof(float) + c.delay.size();
     bytes += c.row_begin.size() * sizeof(std::uint32_t) + c.row_projection.size() * sizeof(ProjectionId) +
              c.row_pre.size() * sizeof(NeuronId) + c.row_first_synapse.size() * sizeof(std::uint32_t);
-    bytes += c.route_begin.size() * sizeof(std::uint32_t) + c.route_core.size() * sizeof(CoreId) +
-             c.route_row.size() * sizeof(std::uint32_t) + c.route_first_synapse.size() * sizeof(std::uint32_t);
+    bytes += c.fan_out.size() * sizeof(Core::FanOut) + c.routes.size() * sizeof(Core::Route);
   }
   return bytes;
+}
+
+RowMessage Network::row_message(CoreId core, std::uint32_t row) const {
+  if (core >= cores_.size() || row >= cores_[core].rows()) {
+    throw ConfigError("core " + std::to_string(core), "row", "no row " + std::to_string(row));
+  }
+  const Core& k = cores_[core];
+  const Projection& p = projections_.at(k.row_projection[row]);
+  return {row, k.row_begin[row], k.row_begin[row + 1], static_cast<std::uint16_t>(p.spec.receptor),
+          static_cast<std::uint16_t>(p.rule != nullptr ? 1 : 0)};
 }
 
 std::uint64_t Network::synapse_count() const {
@@ -237,6 +246,9 @@ ProjectionId NetworkBuilder::connect(ProjectionSpec spec) {
     throw ConfigError(where, "receptor",
                       std::to_string(spec.receptor) + " is out of range: model '" + std::string(post.model()) +
                           "' of group '" + post.name() + "' has " + std::to_string(post.receptors()) + " receptor(s)");
+  }
+  if (spec.receptor > std::numeric_limits<std::uint16_t>::max()) {
+    throw ConfigError(where, "receptor", std::to_string(spec.receptor) + " is out of range [0, 65535]");
   }
   if (!std::isfinite(spec.weight.low) || !std::isfinite(spec.weight.high) || spec.weight.low > spec.weight.high) {
     throw ConfigError(where, "weight", "needs finite bounds with low <= high");
@@ -464,13 +476,14 @@ Network NetworkBuilder::build() && {
     k.target.reserve(synapses_per_core[c]);
     k.weight.reserve(synapses_per_core[c]);
     k.delay.reserve(synapses_per_core[c]);
-    k.route_begin.assign(k.local_count + 1, 0);
+    k.fan_out.assign(k.local_count, Core::FanOut{});
+    std::uint32_t next_route = 0;
     for (std::uint32_t i = 0; i < k.local_count; ++i) {
-      k.route_begin[i + 1] = k.route_begin[i] + routes_per_neuron[k.first_global + i];
+      k.fan_out[i].begin = next_route;
+      next_route += routes_per_neuron[k.first_global + i];
+      k.fan_out[i].end = next_route;
     }
-    k.route_core.assign(k.route_begin.back(), 0);
-    k.route_row.assign(k.route_begin.back(), 0);
-    k.route_first_synapse.assign(k.route_begin.back(), 0);
+    k.routes.assign(next_route, Core::Route{});
     k.routes_to_core.assign(core_count, 0);
   }
 
@@ -497,10 +510,9 @@ Network NetworkBuilder::build() && {
                          const NeuronId pre_global = pre_first + i;
                          Core& source = net.cores_[net.core_of(pre_global)];
                          const std::uint32_t local = pre_global - source.first_global;
-                         const std::uint32_t slot = source.route_begin[local] + route_cursor[pre_global]++;
-                         source.route_core[slot] = c;
-                         source.route_row[slot] = row;
-                         source.route_first_synapse[slot] = static_cast<std::uint32_t>(k.target.size());
+                         Core::Route& route = source.routes[source.fan_out[local].begin + route_cursor[pre_global]++];
+                         route.core = c;
+                         route.message.row = row;  // the rest once every row is complete
                          ++source.routes_to_core[c];
                          last_pre = i;
                          last_core = c;
@@ -518,6 +530,23 @@ Network NetworkBuilder::build() && {
     auto it = rules_.find(p);
     net.projections_.push_back(
         Projection{projections_[p], synapses_per_projection[p], it == rules_.end() ? nullptr : it->second});
+  }
+  std::vector<std::uint32_t> reached(core_count, ~0U);  // per destination core: the last neuron routed to it
+  for (Core& source : net.cores_) {
+    for (std::uint32_t i = 0; i < source.local_count; ++i) {
+      Core::FanOut& fan = source.fan_out[i];
+      for (std::uint32_t k = fan.begin; k < fan.end; ++k) {
+        Core::Route& route = source.routes[k];
+        route.message = net.row_message(route.core, route.message.row);
+        const NeuronId neuron = source.first_global + i;
+        if (route.core == source.id || reached[route.core] == neuron) continue;
+        reached[route.core] = neuron;
+        const Core& dest = net.cores_[route.core];
+        ++fan.routed_messages;
+        fan.hops_east_west += dest.x > source.x ? dest.x - source.x : source.x - dest.x;
+        fan.hops_north_south += dest.y > source.y ? dest.y - source.y : source.y - dest.y;
+      }
+    }
   }
   net.modulator_names_ = modulators_;
   for (auto& init : initialisers_) init(config_.seed);

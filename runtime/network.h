@@ -10,8 +10,10 @@
 //   * neurons are placed on cores in contiguous id ranges (Loihi-like capacity limits per core);
 //   * synapses live in the core that owns their target, as compressed rows, one row per
 //     (presynaptic neuron, projection, core): target (u32, core-local), weight (f32), delay (u8);
-//   * each neuron has a fan-out list of (destination core, row) routes: a spike becomes one message
-//     per route, and a message to another core is counted as routed, with Manhattan hops on a 2D mesh.
+//   * each neuron has a fan-out list of (destination core, row message) routes: a spike becomes one
+//     message per route, and a message to another core is counted as routed, with Manhattan hops on a
+//     2D mesh. The message carries the row's synapse range and receptor, as a Loihi axon carries its
+//     synapse pointer, so the destination reads no row table to deliver it.
 #pragma once
 
 #include <cstdint>
@@ -100,6 +102,16 @@ struct Projection {
   std::shared_ptr<const LearningRuleBase> rule;  // null for static projections
 };
 
+// What a spike sends along one route: the row it feeds on the destination core, with everything
+// deliver() needs of that row, so delivering reads no row table of the destination.
+struct RowMessage {
+  std::uint32_t row = 0;
+  std::uint32_t begin = 0;      // the row's synapses on the destination core: [begin, end)
+  std::uint32_t end = 0;
+  std::uint16_t receptor = 0;   // the projection's receptor
+  std::uint16_t plastic = 0;    // 1 if the projection has a learning rule (its rows are learned)
+};
+
 // One core's partition: its neurons, their incoming synapses and accumulators, its outgoing routes.
 struct Core {
   struct Segment {
@@ -126,11 +138,23 @@ struct Core {
   std::vector<float> weight;
   std::vector<std::uint8_t> delay;
 
-  // Outgoing routes, per local neuron: [route_begin[i], route_begin[i+1]).
-  std::vector<std::uint32_t> route_begin;
-  std::vector<CoreId> route_core;
-  std::vector<std::uint32_t> route_row;
-  std::vector<std::uint32_t> route_first_synapse;  // the row's first synapse on route_core (its row_begin)
+  // Outgoing routes. A spike of local neuron i sends routes[fan_out[i].begin, fan_out[i].end): each
+  // is a row message for a destination core, as row_message(core, row) gives it. What the spike
+  // costs the mesh (one routed message per other destination core, and their hops) is fixed by the
+  // routes, so it is counted once here rather than per spike.
+  struct Route {
+    RowMessage message;
+    CoreId core = 0;
+  };
+  struct FanOut {
+    std::uint32_t begin = 0;
+    std::uint32_t end = 0;
+    std::uint32_t routed_messages = 0;
+    std::uint32_t hops_east_west = 0;
+    std::uint32_t hops_north_south = 0;
+  };
+  std::vector<FanOut> fan_out;  // per local neuron
+  std::vector<Route> routes;
   std::vector<std::uint32_t> routes_to_core;  // per destination core: routes from this core (outbox bound)
 
   std::size_t rows() const { return row_projection.size(); }
@@ -167,6 +191,9 @@ class Network {
     }
     return *typed;
   }
+
+  // The message that delivers row `row` of core `core`. Throws ConfigError if there is no such row.
+  RowMessage row_message(CoreId core, std::uint32_t row) const;
 
   // Weight of the synapse with projection-local id `synapse` (slow lookup, for tests and tools).
   float weight(ProjectionId projection, std::uint32_t synapse) const;

@@ -109,9 +109,10 @@ class GroupBase {
   virtual std::size_t receptors() const = 0;
 
   // Updates neurons [begin, end) of this group. `input` points at neuron `begin`'s accumulator, with
-  // `input_stride` floats per neuron (the core's receptor count). Local spike indices, offset by
-  // `local_offset`, are appended to `spiked`; the ledger counts active and inactive updates.
-  virtual void update_range(std::uint32_t begin, std::uint32_t end, const float* input, std::size_t input_stride,
+  // `input_stride` floats per neuron (the core's receptor count); the update consumes it, leaving it
+  // zeroed for the slot's next use. Local spike indices, offset by `local_offset`, are appended to
+  // `spiked`; the ledger counts active and inactive updates.
+  virtual void update_range(std::uint32_t begin, std::uint32_t end, float* input, std::size_t input_stride,
                             Tick tick, std::uint64_t seed, std::uint32_t local_offset,
                             std::vector<std::uint32_t>& spiked, Counts& counts) = 0;
   virtual void visit_state(FieldVisitor& visitor) = 0;
@@ -137,7 +138,7 @@ class NeuronGroup final : public GroupBase {
 
   void initialise(std::uint64_t seed) { state_.resize(size(), params_, StateInit{seed, first_id()}); }
 
-  void update_range(std::uint32_t begin, std::uint32_t end, const float* input, std::size_t input_stride, Tick tick,
+  void update_range(std::uint32_t begin, std::uint32_t end, float* input, std::size_t input_stride, Tick tick,
                     std::uint64_t seed, std::uint32_t local_offset, std::vector<std::uint32_t>& spiked,
                     Counts& counts) override {
     const UpdateContext context{tick, seed, first_id()};
@@ -146,8 +147,10 @@ class NeuronGroup final : public GroupBase {
       std::uint8_t flags[kUpdateBatch] = {};
       for (std::uint32_t first = begin; first < end; first += kUpdateBatch) {
         const std::uint32_t n = std::min(end - first, kUpdateBatch);
-        const BatchUpdateResult result = M::update_batch(
-            params_, state_, first, first + n, input + (first - begin) * input_stride, input_stride, context, flags);
+        float* const chunk = input + (first - begin) * input_stride;
+        const BatchUpdateResult result =
+            M::update_batch(params_, state_, first, first + n, chunk, input_stride, context, flags);
+        clear_input(chunk, n * input_stride);
         active += result.active;
         const std::uint32_t local = local_offset + (first - begin);
         // Spikes are sparse: skip eight flags at a time (flags past n are stale or zero, never read as
@@ -168,6 +171,7 @@ class NeuronGroup final : public GroupBase {
     } else {
       for (std::uint32_t i = begin; i < end; ++i, input += input_stride) {
         const UpdateResult result = M::update(params_, state_, i, input, context);
+        clear_input(input, input_stride);
         active += result.active ? 1 : 0;
         if (result.spiked) spiked.push_back(local_offset + (i - begin));
       }
@@ -179,6 +183,10 @@ class NeuronGroup final : public GroupBase {
   void visit_state(FieldVisitor& visitor) override { state_.for_each_field(visitor); }
 
  private:
+  // Zeroes input the update has consumed. The chunk was just read, so this writes to L1, where a
+  // second pass over the whole slot would not.
+  static void clear_input(float* input, std::size_t n) { std::memset(input, 0, sizeof(float) * n); }
+
   typename M::Params params_;
   typename M::State state_;
 };

@@ -19,7 +19,7 @@
 
 namespace ganglion::runtime {
 class Registry;
-inline constexpr std::uint32_t kPluginApiVersion = 1;
+inline constexpr std::uint32_t kPluginApiVersion = 2;  // 2: GroupBase::update_range consumes its input
 inline constexpr const char* kPluginEntrySymbol = "ganglion_plugin_v1";
 }  // namespace ganglion::runtime
 

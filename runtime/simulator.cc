@@ -44,7 +44,6 @@ Simulator::Simulator(Network& network, SimulatorOptions options)
     for (std::size_t r = 0; r < core.rows(); ++r) plastic_rows += plastic_[core.row_projection[r]] ? 1 : 0;
     state.arrived_rows.reserve(plastic_rows);
     state.learn_rows.reserve(plastic_rows);
-    state.message_stamp.assign(cores_, ~0ULL);
     // Delays are structure (fixed once the network is built, and part of the checkpoint's structure
     // hash); if all of a core's are equal, deliver() uses one slot per tick for it.
     if (!core.delay.empty() &&
@@ -173,46 +172,38 @@ void Simulator::deliver(CoreId c) {
   const std::uint32_t* const targets = core.target.data();
   const float* const weights = core.weight.data();
   const std::uint8_t* const delays = core.delay.data();
-  const auto& projections = network_.projections();
   std::uint64_t synaptic_operations = 0;
-  const std::uint32_t* const row_begin = core.row_begin.data();
   // The few rows of a tick are scattered over the core's synapse arrays, and each outbox holds only a
-  // couple: first prefetch every arriving row's synapses (update() already prefetched the row
-  // bounds), so their misses overlap, then add. Prefetches change no value.
+  // couple: first prefetch every arriving row's synapses (update() already prefetched their first
+  // lines), so their misses overlap, then add. Each message carries its row's range and receptor, so
+  // no row table is read here. Prefetches change no value.
   for (CoreId from = 0; from < cores_; ++from) {
-    for (const std::uint32_t r : outbox(parity, from, c)) {
-      const std::uint32_t begin = row_begin[r];
-      const std::uint32_t end = row_begin[r + 1];
-      if (end == begin) continue;
-      const std::uint32_t last = end - 1;
-      __builtin_prefetch(targets + begin);
-      __builtin_prefetch(targets + last);
-      __builtin_prefetch(weights + begin);
-      __builtin_prefetch(weights + last);
-      if (state.uniform_delay == 0) __builtin_prefetch(delays + begin);
+    for (const RowMessage& m : outbox(parity, from, c)) {
+      if (m.end == m.begin) continue;
+      __builtin_prefetch(targets + m.end - 1);
+      __builtin_prefetch(weights + m.end - 1);
+      if (state.uniform_delay == 0) __builtin_prefetch(delays + m.begin);
     }
   }
   for (CoreId from = 0; from < cores_; ++from) {
     auto& box = outbox(parity, from, c);
-    for (const std::uint32_t r : box) {
-      const std::uint32_t begin = row_begin[r];
-      const std::uint32_t end = row_begin[r + 1];
-      float* const acc_receptor = acc + projections[core.row_projection[r]].spec.receptor;
+    for (const RowMessage& m : box) {
+      float* const acc_receptor = acc + m.receptor;
       if (state.uniform_delay != 0) {
         // Every synapse of this core has the same delay: one slot for the whole row, no delay loads.
         std::size_t slot = base + state.uniform_delay;
         if (slot >= slots) slot -= slots;
         float* const acc_slot = acc_receptor + slot * stride;
-        for (std::uint32_t k = begin; k < end; ++k) acc_slot[targets[k] * receptors] += weights[k];
+        for (std::uint32_t k = m.begin; k < m.end; ++k) acc_slot[targets[k] * receptors] += weights[k];
       } else {
-        for (std::uint32_t k = begin; k < end; ++k) {
+        for (std::uint32_t k = m.begin; k < m.end; ++k) {
           std::size_t slot = base + delays[k];
           if (slot >= slots) slot -= slots;
           acc_receptor[slot * stride + targets[k] * receptors] += weights[k];
         }
       }
-      synaptic_operations += end - begin;
-      if (plastic_[core.row_projection[r]]) state.arrived_rows.push_back(r);
+      synaptic_operations += m.end - m.begin;
+      if (m.plastic != 0) state.arrived_rows.push_back(m.row);
     }
     box.clear();
   }
@@ -233,34 +224,42 @@ void Simulator::update(CoreId c) {
                                 core.receptors, tick_, network_.config().seed, segment.local_offset, state.spiked,
                                 state.counts);
   }
-  std::fill(acc, acc + core.local_count * core.receptors, 0.0f);
   state.counts.spikes += state.spiked.size();
-  const unsigned parity = static_cast<unsigned>(tick_ & 1);
-  std::uint64_t serial = static_cast<std::uint64_t>(tick_) * (core.local_count + 1);
+  // The spiking neurons' routing entries are cold (a neuron spikes every few thousand ticks): start
+  // fetching them now, and route() once the thread has updated all its cores.
   for (std::uint32_t local : state.spiked) {
     state.spiked_flag[local] = 1;
-    ++serial;
-    for (std::uint32_t k = core.route_begin[local]; k < core.route_begin[local + 1]; ++k) {
-      const CoreId to = core.route_core[k];
-      const std::uint32_t row = core.route_row[k];
-      outbox(parity, c, to).push_back(row);
-      // deliver() at t+1 reads this row: start fetching its projection and first synapses now, so
-      // they arrive while the other cores update (prefetches change no value). The route carries the
-      // row's first synapse, so no load has to wait for the destination's row bounds.
-      const Core& dest_core = network_.cores()[to];
-      const std::uint32_t first = core.route_first_synapse[k];
-      __builtin_prefetch(dest_core.row_begin.data() + row);
-      __builtin_prefetch(dest_core.row_projection.data() + row);
-      __builtin_prefetch(dest_core.target.data() + first);
-      __builtin_prefetch(dest_core.weight.data() + first);
-      // One routed message per (spike, destination core), however many rows it feeds there.
-      if (to != c && state.message_stamp[to] != serial) {
-        state.message_stamp[to] = serial;
-        const Core& dest = network_.cores()[to];
-        ++state.counts.routed_messages;
-        state.counts.hops_east_west += dest.x > core.x ? dest.x - core.x : core.x - dest.x;
-        state.counts.hops_north_south += dest.y > core.y ? dest.y - core.y : core.y - dest.y;
-      }
+    __builtin_prefetch(core.fan_out.data() + local);
+  }
+}
+
+void Simulator::prefetch_routes(CoreId c) const {
+  const Core& core = network_.cores()[c];
+  for (std::uint32_t local : core_state_[c].spiked) {
+    const Core::FanOut& fan = core.fan_out[local];
+    if (fan.end == fan.begin) continue;
+    __builtin_prefetch(core.routes.data() + fan.begin);
+    __builtin_prefetch(core.routes.data() + fan.end - 1);
+  }
+}
+
+void Simulator::route(CoreId c) {
+  const Core& core = network_.cores()[c];
+  CoreState& state = core_state_[c];
+  const unsigned parity = static_cast<unsigned>(tick_ & 1);
+  for (std::uint32_t local : state.spiked) {
+    const Core::FanOut& fan = core.fan_out[local];
+    state.counts.routed_messages += fan.routed_messages;
+    state.counts.hops_east_west += fan.hops_east_west;
+    state.counts.hops_north_south += fan.hops_north_south;
+    for (std::uint32_t k = fan.begin; k < fan.end; ++k) {
+      const Core::Route& route = core.routes[k];
+      outbox(parity, c, route.core).push_back(route.message);
+      // deliver() at t+1 reads this row: start fetching its first synapses now, so they arrive while
+      // the other cores update (prefetches change no value).
+      const Core& dest = network_.cores()[route.core];
+      __builtin_prefetch(dest.target.data() + route.message.begin);
+      __builtin_prefetch(dest.weight.data() + route.message.begin);
     }
   }
 }
@@ -270,10 +269,13 @@ void Simulator::section(unsigned thread) {
   if (learn_pending_) {
     for (CoreId c = thread; c < cores_; c += threads) learn(c);
   }
-  for (CoreId c = thread; c < cores_; c += threads) {
-    deliver(c);
-    update(c);
-  }
+  for (CoreId c = thread; c < cores_; c += threads) deliver(c);
+  for (CoreId c = thread; c < cores_; c += threads) update(c);
+  // Routing comes after all of this thread's updates, in two passes, so the cache misses on the
+  // spiking neurons' routes overlap instead of following one another. A core's outboxes get the same
+  // messages in the same order as if it routed right after its update.
+  for (CoreId c = thread; c < cores_; c += threads) prefetch_routes(c);
+  for (CoreId c = thread; c < cores_; c += threads) route(c);
 }
 
 void Simulator::io_phase() noexcept {
@@ -443,7 +445,13 @@ void Simulator::save_checkpoint(const std::filesystem::path& path, std::span<con
     if (state_stride_ > 0) out.vector(state.synapse_state);
     out.counts(state.counts);
     const unsigned parity = static_cast<unsigned>((tick_ - 1) & 1);
-    for (CoreId to = 0; to < cores_; ++to) out.vector(outbox(parity, c, to));
+    // In-flight messages are saved as their rows; load_checkpoint() rebuilds the rest from the network.
+    for (CoreId to = 0; to < cores_; ++to) {
+      std::vector<std::uint32_t> rows;
+      rows.reserve(outbox(parity, c, to).size());
+      for (const RowMessage& m : outbox(parity, c, to)) rows.push_back(m.row);
+      out.vector(rows);
+    }
   }
   out.i64(ingress_.entry_tick());
   out.vector(ingress_.sequence_numbers());
@@ -465,6 +473,7 @@ std::vector<std::byte> Simulator::load_checkpoint(const std::filesystem::path& p
     StateReader reader(in, group.name());
     group.visit_state(reader);
   }
+  std::vector<std::uint32_t> rows;
   for (CoreId c = 0; c < cores_; ++c) {
     Core& core = network_.cores()[c];
     CoreState& state = core_state_[c];
@@ -483,8 +492,15 @@ std::vector<std::byte> Simulator::load_checkpoint(const std::filesystem::path& p
     state.counts = in.counts();
     const unsigned parity = static_cast<unsigned>((tick - 1) & 1);
     for (CoreId to = 0; to < cores_; ++to) {
+      const std::string where = "core " + std::to_string(c) + " outbox to core " + std::to_string(to);
+      in.vector_bounded(rows, core.routes_to_core[to], where);
       outbox(parity ^ 1u, c, to).clear();
-      in.vector_bounded(outbox(parity, c, to), core.routes_to_core[to], "core " + std::to_string(c) + " outbox");
+      auto& box = outbox(parity, c, to);
+      box.clear();
+      for (std::uint32_t row : rows) {
+        if (row >= network_.cores()[to].rows()) in.fail(where + ": no row " + std::to_string(row));
+        box.push_back(network_.row_message(to, row));
+      }
     }
   }
   ingress_.set_entry_tick(in.i64());

@@ -136,7 +136,6 @@ class Simulator {
     std::vector<std::uint8_t> spiked_flag;      // per local neuron, this tick
     std::vector<std::uint32_t> arrived_rows;    // rows delivered this tick (plastic projections only)
     std::vector<LearnRow> learn_rows;           // scratch for the learn phase
-    std::vector<std::uint64_t> message_stamp;   // per destination core, to count one message per core
     std::vector<double> synapse_state;          // [synapse][state_stride_] for rules with kSynapseState
     std::vector<std::uint8_t> row_arrived;      // per row: carried a spike this learn step (every-row rules)
     std::vector<std::vector<std::uint32_t>> projection_rows;  // per projection: its rows here (every-row rules)
@@ -152,12 +151,14 @@ class Simulator {
   void learn(CoreId core);
   void deliver(CoreId core);
   void update(CoreId core);
+  void prefetch_routes(CoreId core) const;
+  void route(CoreId core);
   void io_phase() noexcept;
   void worker_loop(unsigned thread);
-  std::vector<std::uint32_t>& outbox(unsigned parity, CoreId from, CoreId to) {
+  std::vector<RowMessage>& outbox(unsigned parity, CoreId from, CoreId to) {
     return outboxes_[(parity * cores_ + from) * cores_ + to];
   }
-  const std::vector<std::uint32_t>& outbox(unsigned parity, CoreId from, CoreId to) const {
+  const std::vector<RowMessage>& outbox(unsigned parity, CoreId from, CoreId to) const {
     return outboxes_[(parity * cores_ + from) * cores_ + to];
   }
 
@@ -165,7 +166,7 @@ class Simulator {
   std::size_t cores_;
   std::size_t slots_;
   std::vector<CoreState> core_state_;
-  std::vector<std::vector<std::uint32_t>> outboxes_;  // [parity][from][to] -> rows
+  std::vector<std::vector<RowMessage>> outboxes_;     // [parity][from][to] -> row messages
   std::vector<bool> plastic_;                         // per projection
   std::vector<bool> every_row_;                       // per projection: its rule may ask for every row
   std::uint32_t state_stride_ = 0;                    // doubles of rule state per synapse (max over rules)

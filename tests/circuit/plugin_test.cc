@@ -81,8 +81,9 @@ TEST(Plugin, RejectsPluginBuiltForAnotherApiVersion) {
   } catch (const ConfigError& e) {
     EXPECT_EQ(e.where(), "plug-in '" + path + "'");
     EXPECT_EQ(e.field(), "api_version");
-    EXPECT_NE(std::string(e.what()).find("built for plug-in API version 999; this ganglion expects version 1"),
-              std::string::npos)
+    const std::string expected = "built for plug-in API version 999; this ganglion expects version " +
+                                 std::to_string(runtime::kPluginApiVersion);
+    EXPECT_NE(std::string(e.what()).find(expected), std::string::npos)
         << e.what();
   }
   EXPECT_EQ(registry.find_model("izhikevich"), nullptr) << "a rejected plug-in registers nothing";

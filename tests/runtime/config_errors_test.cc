@@ -104,6 +104,27 @@ TEST(ConfigErrors, ReceptorOutOfRangeNamesModel) {
       "projection 'a->a': field 'receptor': 1 is out of range: model 'paper_lif' of group 'a' has 1 receptor(s)");
 }
 
+// A model with more receptors than a row message can name (it carries the receptor in 16 bits).
+struct ManyReceptors {
+  static constexpr const char* kName = "many_receptors";
+  static constexpr std::size_t kReceptors = 70000;
+  struct Params {};
+  using State = kernels::NoState;
+  static void validate(const Params&, std::string_view) {}
+  static runtime::UpdateResult update(const Params&, State&, std::uint32_t, const float*,
+                                      const runtime::UpdateContext&) {
+    return {false, false};
+  }
+};
+
+TEST(ConfigErrors, ReceptorBeyondWhatARowMessageCarriesIsRejected) {
+  NetworkBuilder b;
+  b.add_group<ManyReceptors>("m", 1, {});
+  EXPECT_EQ(
+      config_error([&] { b.connect("m->m", "m", "m", Connectivity::all_to_all(), WeightInit::constant(1), 1, 65536); }),
+      "projection 'm->m': field 'receptor': 65536 is out of range [0, 65535]");
+}
+
 TEST(ConfigErrors, HugeGroupIsRejectedBeforeAllocating) {
   NetworkBuilder b;
   EXPECT_EQ(config_error([&] { b.add_group<kernels::PaperLif>("huge", 1'000'000'000'000ULL, {}); }),

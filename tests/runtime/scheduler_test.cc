@@ -167,6 +167,65 @@ TEST(Ledger, ExactCountsOnHandComputedThreeNeuronNetwork) {
   EXPECT_EQ(c.learning_updates, 0u);
 }
 
+// A on core 0 feeds two projections on core 1 (one E-W hop away) and one on core 2 (one N-S hop,
+// mesh width 2). A spike of A is one routed message per destination core, however many rows it
+// feeds there: A fires at t = 1, 3, 5, so 2 messages, 1 E-W hop and 1 N-S hop a spike.
+TEST(Ledger, ASpikeIsOneRoutedMessagePerDestinationCore) {
+  NetworkConfig config;
+  config.limits = {2, 0, 0};
+  config.mesh_width = 2;
+  NetworkBuilder b(config);
+  b.add_group<kernels::PeriodicSource>("input", 1, {1, 0});
+  b.add_group<kernels::PaperLif>("a", 1, {1.1, 1.0, 0.0, 1});
+  b.add_group<kernels::PaperLif>("b", 2, {1.1, 1.0, 0.0, 1});
+  b.add_group<kernels::PaperLif>("c", 1, {1.1, 1.0, 0.0, 1});
+  b.connect("in->a", "input", "a", Connectivity::all_to_all(), WeightInit::constant(2.0f));
+  b.connect("a->b", "a", "b", Connectivity::all_to_all(), WeightInit::constant(2.0f));
+  b.connect("a->b again", "a", "b", Connectivity::all_to_all(), WeightInit::constant(2.0f));
+  b.connect("a->c", "a", "c", Connectivity::all_to_all(), WeightInit::constant(2.0f));
+  auto net = std::move(b).build();
+  ASSERT_EQ(net.cores().size(), 3u);
+  Simulator sim(net);
+  sim.run(6);
+  const runtime::Counts c = sim.counts();
+  EXPECT_EQ(c.routed_messages, 3u * 2u);
+  EXPECT_EQ(c.hops_east_west, 3u);
+  EXPECT_EQ(c.hops_north_south, 3u);
+  // input's spikes at t=0..4 (one synapse each), and A's at t=1 and 3 (2 + 2 + 1 synapses each).
+  EXPECT_EQ(c.synaptic_operations, 5u + 2u * 5u);
+}
+
+// A row message carries what deliver() needs of its row on the destination core.
+TEST(Network, RowMessageCarriesTheRowsSynapsesReceptorAndPlasticity) {
+  NetworkConfig config;
+  config.limits = {2, 0, 0};
+  NetworkBuilder b(config);
+  b.add_group<kernels::PaperLif>("a", 2, {});
+  b.add_group<kernels::PaperLif>("b", 2, {});
+  b.connect("a->b", "a", "b", Connectivity::all_to_all(), WeightInit::constant(1.0f));
+  const auto plastic = b.connect("b->b", "b", "b", Connectivity::one_to_one(), WeightInit::constant(1.0f));
+  b.set_learning_rule<testing::TestRewardRule>(plastic, {0.05});
+  auto net = std::move(b).build();
+  ASSERT_EQ(net.cores().size(), 2u);
+  // Core 1 holds b: rows 0 and 1 are a[0]->b and a[1]->b (2 synapses each), rows 2 and 3 b[i]->b[i].
+  const runtime::RowMessage first = net.row_message(1, 1);
+  EXPECT_EQ(first.row, 1u);
+  EXPECT_EQ(first.begin, 2u);
+  EXPECT_EQ(first.end, 4u);
+  EXPECT_EQ(first.receptor, 0u);
+  EXPECT_EQ(first.plastic, 0u);
+  const runtime::RowMessage learned = net.row_message(1, 3);
+  EXPECT_EQ(learned.begin, 5u);
+  EXPECT_EQ(learned.end, 6u);
+  EXPECT_EQ(learned.plastic, 1u);
+  try {
+    net.row_message(1, 4);
+    FAIL() << "expected ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_STREQ(e.what(), "core 1: field 'row': no row 4");
+  }
+}
+
 TEST(Ingress, EventsFromFourThreadsAreAllInjectedInCanonicalOrder) {
   NetworkBuilder b;
   b.add_group<kernels::RelaySource>("sink", 1, {});
