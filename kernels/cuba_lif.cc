@@ -1,12 +1,14 @@
 #include "kernels/cuba_lif.h"
 
+#include <algorithm>
 #include <cstring>
 
 namespace ganglion::kernels {
 namespace {
 
 // CubaLif::update over n <= kUpdateBatch neurons, as simple loops the compiler vectorises well:
-// update branch-free (reading the interleaved (ge, gi) input pairs directly), then narrow the spike
+// update branch-free (reading the interleaved (ge, gi) input pairs directly, and zeroing them as
+// they are consumed), then narrow the spike
 // flags (a uint8 store in the main loop would stop it vectorising). Every neuron sees
 // the same float operations in the same order as update().
 // On x86-64 it is also built for AVX2 and AVX-512 (x86-64-v4), picked at load time; with FMA
@@ -17,7 +19,7 @@ __attribute__((target_clones("arch=x86-64-v4", "avx2", "default")))
 #endif
 std::uint32_t update_cuba_contiguous(const CubaLif::Derived& d, std::uint32_t n, float* __restrict v,
                                      float* __restrict ge, float* __restrict gi, std::int32_t* __restrict refractory,
-                                     const float* __restrict input, std::uint8_t* __restrict spiked) {
+                                     float* __restrict input, std::uint8_t* __restrict spiked) {
   std::int32_t spike_mask[runtime::kUpdateBatch];
   const float pm = d.pm, pe = d.pe, pi = d.pi, ae = d.ae, ai = d.ai, el = d.el, vt = d.vt, vr = d.vr;
   const std::int32_t steps = d.refractory_steps;
@@ -25,6 +27,8 @@ std::uint32_t update_cuba_contiguous(const CubaLif::Derived& d, std::uint32_t n,
   for (std::uint32_t i = 0; i < n; ++i) {
     const float e = ge[i] + input[2 * i];
     const float g = gi[i] + input[2 * i + 1];
+    input[2 * i] = 0.0f;  // consumed (kConsumesInput): zeroed while its line is in L1
+    input[2 * i + 1] = 0.0f;
     std::int32_t r = refractory[i];
     r -= static_cast<std::int32_t>(r > 0);
     const float held = v[i];
@@ -65,7 +69,7 @@ runtime::UpdateResult CubaLif::update(const Params&, State& s, std::uint32_t i, 
 }
 
 runtime::BatchUpdateResult CubaLif::update_batch(const Params& p, State& s, std::uint32_t begin, std::uint32_t end,
-                                                 const float* input, std::size_t input_stride,
+                                                 float* input, std::size_t input_stride,
                                                  const runtime::UpdateContext& c, std::uint8_t* spiked) {
   // Every update integrates: a CUBA neuron is never at rest (El > Vt), so all count as active.
   runtime::BatchUpdateResult result{end - begin, 0};
@@ -76,6 +80,7 @@ runtime::BatchUpdateResult CubaLif::update_batch(const Params& p, State& s, std:
   } else {
     for (std::uint32_t i = begin; i < end; ++i, input += input_stride) {
       const bool spike = update(p, s, i, input, c).spiked;
+      std::fill(input, input + input_stride, 0.0f);
       spiked[i - begin] = spike ? 1 : 0;
       result.spikes += spike ? 1 : 0;
     }

@@ -93,8 +93,10 @@ struct CubaLif {
   // update_batch() round identically on every target (x86-64 with or without FMA, aarch64).
   static runtime::UpdateResult update(const Params& p, State& s, std::uint32_t i, const float* input,
                                       const runtime::UpdateContext& c);
+  // Consumes its input: zeroes each value as it reads it, in the same pass (runtime/neuron_model.h).
+  static constexpr bool kConsumesInput = true;
   static runtime::BatchUpdateResult update_batch(const Params& p, State& s, std::uint32_t begin, std::uint32_t end,
-                                                  const float* input, std::size_t input_stride,
+                                                  float* input, std::size_t input_stride,
                                                   const runtime::UpdateContext& c, std::uint8_t* spiked);
 };
 

@@ -17,7 +17,10 @@
 //                     points at neuron `begin`'s accumulator, `input_stride` floats per neuron), sets
 //                     spiked[i − begin] to 1 or 0, and returns the numbers of active updates and of
 //                     spikes. Its results must be bit-identical to M::update's. The group calls it on
-//                     chunks of at most kUpdateBatch neurons.
+//                     chunks of at most kUpdateBatch neurons, and zeroes each chunk's input after the
+//                     call (the slot's next use starts from zero), unless the model declares
+//   M::kConsumesInput = true: then update_batch takes `float* input` and leaves every input value
+//                     it was given zeroed itself, so the zeroing costs no second pass over the chunk.
 // The synaptic handler is the runtime's: a delivered spike only adds its weight into the target's
 // accumulator slot for its arrival tick (DESIGN.md §2). A group's update loop is a template over M,
 // so the per-neuron call is direct and inlinable; the only virtual call is one per group slice per tick.
@@ -79,7 +82,10 @@ concept NeuronModel =
       { M::update(params, state, i, input, context) } -> std::same_as<UpdateResult>;
     };
 
-inline constexpr std::uint32_t kUpdateBatch = 256;
+// Chunk size of batch updates: large enough that the per-call set-up is amortised (a Loihi-sized
+// core is one chunk), small enough that a chunk's state and input stay in L1 from the update to the
+// zeroing of the input.
+inline constexpr std::uint32_t kUpdateBatch = 1024;
 
 struct BatchUpdateResult {
   std::uint64_t active = 0;  // updates that count as active
@@ -89,10 +95,20 @@ struct BatchUpdateResult {
 template <class M>
 concept BatchNeuronModel =
     NeuronModel<M> && requires(const typename M::Params& params, typename M::State& state, std::uint32_t i,
-                               const float* input, std::size_t stride, const UpdateContext& context,
+                               float* input, std::size_t stride, const UpdateContext& context,
                                std::uint8_t* spiked) {
       { M::update_batch(params, state, i, i, input, stride, context, spiked) } -> std::same_as<BatchUpdateResult>;
     };
+
+// Whether a batch model zeroes the input it consumed (M::kConsumesInput).
+template <class M>
+constexpr bool consumes_input() {
+  if constexpr (requires { M::kConsumesInput; }) {
+    return M::kConsumesInput;
+  } else {
+    return false;
+  }
+}
 
 // A group as the scheduler sees it: a type-erased slice runner.
 class GroupBase {
@@ -150,7 +166,7 @@ class NeuronGroup final : public GroupBase {
         float* const chunk = input + (first - begin) * input_stride;
         const BatchUpdateResult result =
             M::update_batch(params_, state_, first, first + n, chunk, input_stride, context, flags);
-        clear_input(chunk, n * input_stride);
+        if constexpr (!consumes_input<M>()) clear_input(chunk, n * input_stride);
         active += result.active;
         const std::uint32_t local = local_offset + (first - begin);
         // Spikes are sparse: skip eight flags at a time (flags past n are stale or zero, never read as

@@ -260,8 +260,8 @@ TEST(CubaLif, RefractoryMatchesBrian2TimingWithModerateDrive) {
   EXPECT_GT(v[first_spike + kSteps], params.vr_mv);
 }
 
-TEST(CubaLif, BatchUpdateIsBitIdenticalToPerNeuronUpdate) {
-  constexpr std::uint32_t kNeurons = 1000;  // several chunks and a ragged end
+TEST(CubaLif, BatchUpdateIsBitIdenticalToPerNeuronUpdateAndConsumesItsInput) {
+  constexpr std::uint32_t kNeurons = 2 * runtime::kUpdateBatch + 452;  // several chunks and a ragged end
   const CubaLif::Params params;
   CubaLif::State batch, single;
   batch.resize(kNeurons, params, {7, 0});
@@ -276,10 +276,12 @@ TEST(CubaLif, BatchUpdateIsBitIdenticalToPerNeuronUpdate) {
       // Mostly zero, sometimes a few excitatory or inhibitory kicks.
       input[k] = u < 0.9 ? 0.0f : static_cast<float>((k % 2 == 0 ? 1.62 : -9.0) * std::floor((u - 0.9) * 40.0));
     }
+    std::vector<float> consumed = input;
     for (std::uint32_t first = 0; first < kNeurons; first += runtime::kUpdateBatch) {
       const std::uint32_t last = std::min(kNeurons, first + runtime::kUpdateBatch);
-      const runtime::BatchUpdateResult result =
-          CubaLif::update_batch(params, batch, first, last, input.data() + 2 * first, 2, context, flags.data() + first);
+      const runtime::BatchUpdateResult result = CubaLif::update_batch(params, batch, first, last,
+                                                                      consumed.data() + 2 * first, 2, context,
+                                                                      flags.data() + first);
       EXPECT_EQ(result.active, last - first);
       // A batch without spikes need not write its flags (BatchUpdateResult): they must then read as none.
       if (result.spikes == 0) std::fill(flags.begin() + first, flags.begin() + last, std::uint8_t{0});
@@ -287,6 +289,7 @@ TEST(CubaLif, BatchUpdateIsBitIdenticalToPerNeuronUpdate) {
       for (std::uint32_t i = first; i < last; ++i) flagged += flags[i];
       EXPECT_EQ(result.spikes, flagged);
     }
+    ASSERT_EQ(consumed, std::vector<float>(input.size(), 0.0f)) << "tick " << tick;
     for (std::uint32_t i = 0; i < kNeurons; ++i) {
       const bool spiked = CubaLif::update(params, single, i, input.data() + 2 * i, context).spiked;
       ASSERT_EQ(flags[i] != 0, spiked) << "tick " << tick << " neuron " << i;
