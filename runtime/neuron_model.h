@@ -27,6 +27,7 @@
 #pragma once
 
 #include <algorithm>
+#include <bit>
 #include <concepts>
 #include <cstdint>
 #include <cstring>
@@ -160,7 +161,9 @@ class NeuronGroup final : public GroupBase {
     const UpdateContext context{tick, seed, first_id()};
     std::uint64_t active = 0;
     if constexpr (BatchNeuronModel<M>) {
-      std::uint8_t flags[kUpdateBatch] = {};
+      // The batch writes flags [0, n) when it reports spikes; the eight after n are zeroed before the
+      // scan reads them. Nothing else is read, so the array needs no initialising.
+      std::uint8_t flags[kUpdateBatch + 8];
       for (std::uint32_t first = begin; first < end; first += kUpdateBatch) {
         const std::uint32_t n = std::min(end - first, kUpdateBatch);
         float* const chunk = input + (first - begin) * input_stride;
@@ -168,19 +171,20 @@ class NeuronGroup final : public GroupBase {
             M::update_batch(params_, state_, first, first + n, chunk, input_stride, context, flags);
         if constexpr (!consumes_input<M>()) clear_input(chunk, n * input_stride);
         active += result.active;
+        if (result.spikes == 0) continue;
+        // Spikes are sparse: read the flags eight at a time, find the set ones by bit scan, and stop
+        // once all of them are found.
+        std::memset(flags + n, 0, 8);
         const std::uint32_t local = local_offset + (first - begin);
-        // Spikes are sparse: skip eight flags at a time (flags past n are stale or zero, never read as
-        // spikes), and stop once all of them are found.
         std::uint32_t left = result.spikes;
         for (std::uint32_t k = 0; left > 0 && k < n; k += 8) {
           std::uint64_t eight = 0;
           std::memcpy(&eight, flags + k, sizeof eight);
-          if (eight == 0) continue;
-          for (std::uint32_t j = k; j < std::min(k + 8, n); ++j) {
-            if (flags[j] != 0) {
-              spiked.push_back(local + j);
-              --left;
-            }
+          while (eight != 0 && left > 0) {
+            const auto byte = static_cast<std::uint32_t>(std::countr_zero(eight)) / 8;
+            spiked.push_back(local + k + byte);
+            eight &= ~(std::uint64_t{0xff} << (8 * byte));
+            --left;
           }
         }
       }
