@@ -171,7 +171,7 @@ std::size_t Network::synapse_bytes() const {
     bytes += c.target.size() * sizeof(std::uint32_t) + c.weight.size() * sizeof(float) + c.delay.size();
     bytes += c.row_begin.size() * sizeof(std::uint32_t) + c.row_projection.size() * sizeof(ProjectionId) +
              c.row_pre.size() * sizeof(NeuronId) + c.row_first_synapse.size() * sizeof(std::uint32_t);
-    bytes += c.fan_out.size() * sizeof(Core::FanOut) + c.routes.size() * sizeof(Core::Route);
+    bytes += c.fan_out.size() * sizeof(Core::FanOut) + c.routes.size() * sizeof(RowMessage);
   }
   return bytes;
 }
@@ -182,8 +182,8 @@ RowMessage Network::row_message(CoreId core, std::uint32_t row) const {
   }
   const Core& k = cores_[core];
   const Projection& p = projections_.at(k.row_projection[row]);
-  return {row, k.row_begin[row], k.row_begin[row + 1], static_cast<std::uint16_t>(p.spec.receptor),
-          static_cast<std::uint16_t>(p.rule != nullptr ? 1 : 0)};
+  return {row, k.row_begin[row], k.row_begin[row + 1], static_cast<std::uint16_t>(core),
+          static_cast<std::uint8_t>(p.spec.receptor), static_cast<std::uint8_t>(p.rule != nullptr ? 1 : 0)};
 }
 
 std::uint64_t Network::synapse_count() const {
@@ -247,8 +247,9 @@ ProjectionId NetworkBuilder::connect(ProjectionSpec spec) {
                       std::to_string(spec.receptor) + " is out of range: model '" + std::string(post.model()) +
                           "' of group '" + post.name() + "' has " + std::to_string(post.receptors()) + " receptor(s)");
   }
-  if (spec.receptor > std::numeric_limits<std::uint16_t>::max()) {
-    throw ConfigError(where, "receptor", std::to_string(spec.receptor) + " is out of range [0, 65535]");
+  if (spec.receptor > kMaxReceptor) {
+    throw ConfigError(where, "receptor",
+                      std::to_string(spec.receptor) + " is out of range [0, " + std::to_string(kMaxReceptor) + "]");
   }
   if (!std::isfinite(spec.weight.low) || !std::isfinite(spec.weight.high) || spec.weight.low > spec.weight.high) {
     throw ConfigError(where, "weight", "needs finite bounds with low <= high");
@@ -397,6 +398,10 @@ Network NetworkBuilder::build() && {
     }
   }
   const CoreId core_count = slices.empty() ? 0 : slices.back().core + 1;
+  if (core_count > kMaxCores) {
+    throw ConfigError("network", "cores",
+                      std::to_string(core_count) + " cores exceed the limit of " + std::to_string(kMaxCores));
+  }
   net.cores_.resize(core_count);
   for (CoreId c = 0; c < core_count; ++c) {
     net.cores_[c].id = c;
@@ -476,14 +481,11 @@ Network NetworkBuilder::build() && {
     k.target.reserve(synapses_per_core[c]);
     k.weight.reserve(synapses_per_core[c]);
     k.delay.reserve(synapses_per_core[c]);
-    k.fan_out.assign(k.local_count, Core::FanOut{});
-    std::uint32_t next_route = 0;
+    k.fan_out.assign(k.local_count + 1, Core::FanOut{});
     for (std::uint32_t i = 0; i < k.local_count; ++i) {
-      k.fan_out[i].begin = next_route;
-      next_route += routes_per_neuron[k.first_global + i];
-      k.fan_out[i].end = next_route;
+      k.fan_out[i + 1].begin = k.fan_out[i].begin + routes_per_neuron[k.first_global + i];
     }
-    k.routes.assign(next_route, Core::Route{});
+    k.routes.assign(k.fan_out.back().begin, RowMessage{});
     k.routes_to_core.assign(core_count, 0);
   }
 
@@ -510,9 +512,9 @@ Network NetworkBuilder::build() && {
                          const NeuronId pre_global = pre_first + i;
                          Core& source = net.cores_[net.core_of(pre_global)];
                          const std::uint32_t local = pre_global - source.first_global;
-                         Core::Route& route = source.routes[source.fan_out[local].begin + route_cursor[pre_global]++];
-                         route.core = c;
-                         route.message.row = row;  // the rest once every row is complete
+                         RowMessage& route = source.routes[source.fan_out[local].begin + route_cursor[pre_global]++];
+                         route.core = static_cast<std::uint16_t>(c);
+                         route.row = row;  // the rest once every row is complete
                          ++source.routes_to_core[c];
                          last_pre = i;
                          last_core = c;
@@ -535,9 +537,9 @@ Network NetworkBuilder::build() && {
   for (Core& source : net.cores_) {
     for (std::uint32_t i = 0; i < source.local_count; ++i) {
       Core::FanOut& fan = source.fan_out[i];
-      for (std::uint32_t k = fan.begin; k < fan.end; ++k) {
-        Core::Route& route = source.routes[k];
-        route.message = net.row_message(route.core, route.message.row);
+      for (std::uint32_t k = fan.begin; k < source.fan_out[i + 1].begin; ++k) {
+        RowMessage& route = source.routes[k];
+        route = net.row_message(route.core, route.row);
         const NeuronId neuron = source.first_global + i;
         if (route.core == source.id || reached[route.core] == neuron) continue;
         reached[route.core] = neuron;

@@ -103,14 +103,19 @@ struct Projection {
 };
 
 // What a spike sends along one route: the row it feeds on the destination core, with everything
-// deliver() needs of that row, so delivering reads no row table of the destination.
+// deliver() needs of that row, so delivering reads no row table of the destination. 16 bytes, which
+// is why a network has at most 65536 cores and a projection's receptor is below 256.
 struct RowMessage {
   std::uint32_t row = 0;
-  std::uint32_t begin = 0;      // the row's synapses on the destination core: [begin, end)
+  std::uint32_t begin = 0;    // the row's synapses on the destination core: [begin, end)
   std::uint32_t end = 0;
-  std::uint16_t receptor = 0;   // the projection's receptor
-  std::uint16_t plastic = 0;    // 1 if the projection has a learning rule (its rows are learned)
+  std::uint16_t core = 0;     // the destination core
+  std::uint8_t receptor = 0;  // the projection's receptor
+  std::uint8_t plastic = 0;   // 1 if the projection has a learning rule (its rows are learned)
 };
+static_assert(sizeof(RowMessage) == 16);
+inline constexpr std::size_t kMaxCores = 65536;
+inline constexpr std::uint32_t kMaxReceptor = 255;
 
 // One core's partition: its neurons, their incoming synapses and accumulators, its outgoing routes.
 struct Core {
@@ -138,23 +143,18 @@ struct Core {
   std::vector<float> weight;
   std::vector<std::uint8_t> delay;
 
-  // Outgoing routes. A spike of local neuron i sends routes[fan_out[i].begin, fan_out[i].end): each
-  // is a row message for a destination core, as row_message(core, row) gives it. What the spike
-  // costs the mesh (one routed message per other destination core, and their hops) is fixed by the
-  // routes, so it is counted once here rather than per spike.
-  struct Route {
-    RowMessage message;
-    CoreId core = 0;
-  };
+  // Outgoing routes. A spike of local neuron i sends the row messages
+  // routes[fan_out[i].begin, fan_out[i + 1].begin), as row_message(core, row) gives them. What the
+  // spike costs the mesh (one routed message per other destination core, and their hops) is fixed by
+  // the routes, so it is counted once here rather than per spike.
   struct FanOut {
     std::uint32_t begin = 0;
-    std::uint32_t end = 0;
     std::uint32_t routed_messages = 0;
     std::uint32_t hops_east_west = 0;
     std::uint32_t hops_north_south = 0;
   };
-  std::vector<FanOut> fan_out;  // per local neuron
-  std::vector<Route> routes;
+  std::vector<FanOut> fan_out;  // per local neuron, and one past the last (its begin ends the routes)
+  std::vector<RowMessage> routes;
   std::vector<std::uint32_t> routes_to_core;  // per destination core: routes from this core (outbox bound)
 
   std::size_t rows() const { return row_projection.size(); }

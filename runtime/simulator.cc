@@ -236,10 +236,11 @@ void Simulator::update(CoreId c) {
 void Simulator::prefetch_routes(CoreId c) const {
   const Core& core = network_.cores()[c];
   for (std::uint32_t local : core_state_[c].spiked) {
-    const Core::FanOut& fan = core.fan_out[local];
-    if (fan.end == fan.begin) continue;
-    __builtin_prefetch(core.routes.data() + fan.begin);
-    __builtin_prefetch(core.routes.data() + fan.end - 1);
+    const std::uint32_t begin = core.fan_out[local].begin;
+    const std::uint32_t end = core.fan_out[local + 1].begin;
+    if (end == begin) continue;
+    __builtin_prefetch(core.routes.data() + begin);
+    __builtin_prefetch(core.routes.data() + end - 1);
   }
 }
 
@@ -252,14 +253,15 @@ void Simulator::route(CoreId c) {
     state.counts.routed_messages += fan.routed_messages;
     state.counts.hops_east_west += fan.hops_east_west;
     state.counts.hops_north_south += fan.hops_north_south;
-    for (std::uint32_t k = fan.begin; k < fan.end; ++k) {
-      const Core::Route& route = core.routes[k];
-      outbox(parity, c, route.core).push_back(route.message);
+    const std::uint32_t end = core.fan_out[local + 1].begin;
+    for (std::uint32_t k = fan.begin; k < end; ++k) {
+      const RowMessage& route = core.routes[k];
+      outbox(parity, c, route.core).push_back(route);
       // deliver() at t+1 reads this row: start fetching its first synapses now, so they arrive while
       // the other cores update (prefetches change no value).
       const Core& dest = network_.cores()[route.core];
-      __builtin_prefetch(dest.target.data() + route.message.begin);
-      __builtin_prefetch(dest.weight.data() + route.message.begin);
+      __builtin_prefetch(dest.target.data() + route.begin);
+      __builtin_prefetch(dest.weight.data() + route.begin);
     }
   }
 }

@@ -104,10 +104,10 @@ TEST(ConfigErrors, ReceptorOutOfRangeNamesModel) {
       "projection 'a->a': field 'receptor': 1 is out of range: model 'paper_lif' of group 'a' has 1 receptor(s)");
 }
 
-// A model with more receptors than a row message can name (it carries the receptor in 16 bits).
+// A model with more receptors than a row message can name (it carries the receptor in 8 bits).
 struct ManyReceptors {
   static constexpr const char* kName = "many_receptors";
-  static constexpr std::size_t kReceptors = 70000;
+  static constexpr std::size_t kReceptors = 300;
   struct Params {};
   using State = kernels::NoState;
   static void validate(const Params&, std::string_view) {}
@@ -121,8 +121,17 @@ TEST(ConfigErrors, ReceptorBeyondWhatARowMessageCarriesIsRejected) {
   NetworkBuilder b;
   b.add_group<ManyReceptors>("m", 1, {});
   EXPECT_EQ(
-      config_error([&] { b.connect("m->m", "m", "m", Connectivity::all_to_all(), WeightInit::constant(1), 1, 65536); }),
-      "projection 'm->m': field 'receptor': 65536 is out of range [0, 65535]");
+      config_error([&] { b.connect("m->m", "m", "m", Connectivity::all_to_all(), WeightInit::constant(1), 1, 256); }),
+      "projection 'm->m': field 'receptor': 256 is out of range [0, 255]");
+}
+
+TEST(ConfigErrors, MoreCoresThanARowMessageCanAddressAreRejected) {
+  NetworkConfig config;
+  config.limits = {1, 0, 0};
+  NetworkBuilder b(config);
+  b.add_group<kernels::PaperLif>("a", 65537, {});
+  EXPECT_EQ(config_error([&] { std::move(b).build(); }),
+            "network: field 'cores': 65537 cores exceed the limit of 65536");
 }
 
 TEST(ConfigErrors, HugeGroupIsRejectedBeforeAllocating) {

@@ -212,6 +212,7 @@ TEST(Network, RowMessageCarriesTheRowsSynapsesReceptorAndPlasticity) {
   EXPECT_EQ(first.row, 1u);
   EXPECT_EQ(first.begin, 2u);
   EXPECT_EQ(first.end, 4u);
+  EXPECT_EQ(first.core, 1u);
   EXPECT_EQ(first.receptor, 0u);
   EXPECT_EQ(first.plastic, 0u);
   const runtime::RowMessage learned = net.row_message(1, 3);
