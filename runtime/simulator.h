@@ -4,8 +4,9 @@
 //   deliver  each core takes the spike messages its peers emitted at t−1 and adds each synapse's
 //            weight into the target's accumulator slot for tick t−1+delay (one synaptic operation
 //            per synapse). Handlers only deposit; nothing integrates here.
-//   update   each core runs its groups' update handlers over slot t, emits spikes(t), clears the
-//            slot, and writes one message per (spike, route) into per-destination outboxes.
+//   update   each core runs its groups' update handlers over slot t, which emit spikes(t) and leave
+//            the slot zeroed; once a thread has updated all its cores, it writes one message per
+//            (spike, route) into per-destination outboxes (routing).
 //   io       on one thread: output hooks see spikes(t); the tick source paces; the ingress drains
 //            the events that entered during t, in (tick, source, sequence) order; input hooks see
 //            them and may set modulators (reward) and inject input for t+1. This is where Lava's
@@ -13,7 +14,7 @@
 //            tick t reaches the learning of tick t.
 //   learn    each core applies its projections' rules to the rows that carried spikes(t−1), with
 //            post spikes(t) and the modulators of tick t.
-// Cores run deliver+update in parallel on a fixed worker pool; learn(t) runs at the start of the
+// Cores run deliver+update+routing in parallel on a fixed worker pool; learn(t) runs at the start of the
 // next parallel section, before deliver(t+1), so a tick costs exactly one barrier, whose completion
 // step is the io phase. Cores are bound to threads statically and only ever write their own state,
 // and every read of a peer's outbox happens after a barrier, so results are bit-identical at any
