@@ -189,12 +189,13 @@ class NeuronGroup final : public GroupBase {
         }
       }
     } else {
+      float* const range = input;
       for (std::uint32_t i = begin; i < end; ++i, input += input_stride) {
         const UpdateResult result = M::update(params_, state_, i, input, context);
-        clear_input(input, input_stride);
         active += result.active ? 1 : 0;
         if (result.spiked) spiked.push_back(local_offset + (i - begin));
       }
+      clear_input(range, (end - begin) * input_stride);
     }
     counts.neuron_updates_active += active;
     counts.neuron_updates_inactive += (end - begin) - active;

@@ -174,7 +174,7 @@ void Simulator::deliver(CoreId c) {
   const std::uint8_t* const delays = core.delay.data();
   std::uint64_t synaptic_operations = 0;
   // The few rows of a tick are scattered over the core's synapse arrays, and each outbox holds only a
-  // couple: first prefetch every arriving row's synapses (update() already prefetched their first
+  // couple: first prefetch every arriving row's synapses (routing already prefetched their first
   // lines), so their misses overlap, then add. Each message carries its row's range and receptor, so
   // no row table is read here. Prefetches change no value.
   for (CoreId from = 0; from < cores_; ++from) {
