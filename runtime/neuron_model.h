@@ -204,8 +204,8 @@ class NeuronGroup final : public GroupBase {
   void visit_state(FieldVisitor& visitor) override { state_.for_each_field(visitor); }
 
  private:
-  // Zeroes input the update has consumed. The chunk was just read, so this writes to L1, where a
-  // second pass over the whole slot would not.
+  // Zeroes input the update has consumed, right after the update read it: a batch chunk is still in
+  // L1 then, where a second pass over the whole slot would not be.
   static void clear_input(float* input, std::size_t n) { std::memset(input, 0, sizeof(float) * n); }
 
   typename M::Params params_;
