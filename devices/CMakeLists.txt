@@ -4,7 +4,9 @@
 find_package(yaml-cpp REQUIRED)
 
 add_library(ganglion_devices
+  attitude_estimator.cc
   balance_detector.cc
+  body.cc
   event_port.cc
   faults.cc
   i2c_bus.cc
@@ -23,7 +25,7 @@ target_include_directories(ganglion_devices PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/ganglion>)
 target_link_libraries(ganglion_devices
-  PUBLIC ganglion::runtime Boost::headers Threads::Threads
+  PUBLIC ganglion::runtime Boost::headers Eigen3::Eigen Threads::Threads
   PRIVATE yaml-cpp ganglion_warnings)
 set_target_properties(ganglion_devices PROPERTIES OUTPUT_NAME ganglion-devices EXPORT_NAME devices)
 
@@ -62,18 +64,17 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/camera/CMakeLists.txt)
 endif()
 
 # ---- ganglion::devices_robot — the `robot` body (robot_body.h) ---------------------------------------------
-# The drivers above behind the body interface (devices/sim/body.h), with the camera's movement decision. It is
-# the same code the Pi runs and the MuJoCo body reuses (devices/sim/mujoco links this target). It needs the
-# camera (OpenCV): without it the build leaves the robot body out and says so.
-if(TARGET ganglion::devices_camera AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/sim/CMakeLists.txt)
+# The drivers above behind the body interface (body.h), with the camera's movement decision. It is the same
+# code the Pi runs and the MuJoCo body reuses (devices/sim/mujoco links this target); it knows nothing of
+# simulation. It needs the camera (OpenCV): without it the build leaves the robot body out and says so.
+if(TARGET ganglion::devices_camera)
   add_library(ganglion_devices_robot robot_body.cc)
   add_library(ganglion::devices_robot ALIAS ganglion_devices_robot)
   target_include_directories(ganglion_devices_robot PUBLIC
     $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/ganglion>)
-  # devices_sim is defined in sim/ below; CMake resolves the name when it generates.
   target_link_libraries(ganglion_devices_robot
-    PUBLIC ganglion::devices ganglion::devices_camera ganglion::devices_sim ganglion::runtime
+    PUBLIC ganglion::devices ganglion::devices_camera ganglion::runtime
     PRIVATE ganglion_warnings)
   set_target_properties(ganglion_devices_robot PROPERTIES
     OUTPUT_NAME ganglion-devices-robot EXPORT_NAME devices_robot)

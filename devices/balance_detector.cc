@@ -3,13 +3,14 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <string>
 
 #include "runtime/types.h"
 
 namespace ganglion::devices {
 namespace {
 
-constexpr double kMinimumGravity = 1.0;  // m/s^2: below this the mean gives no gravity direction
+constexpr double kMinimumGravity = 1.0;  // m/s²: below this the mean gives no gravity direction
 
 double norm(const std::array<double, 3>& v) { return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
 
@@ -17,28 +18,40 @@ double norm(const std::array<double, 3>& v) { return std::sqrt(v[0] * v[0] + v[1
 
 void BalanceParameters::validate() const {
   if (!(threshold_deg > 0) || threshold_deg >= 180) {
-    throw ConfigError("balance detector", "threshold_deg", "must be in (0, 180) degrees");
+    throw ConfigError("balance detector", "threshold_deg", "must be in (0, 180) degrees, got " + std::to_string(threshold_deg));
   }
-  if (window_samples == 0) throw ConfigError("balance detector", "window_samples", "must be at least 1");
+  if (window_samples == 0 || window_samples > 100000) {
+    throw ConfigError("balance detector", "window_samples", "must be in 1..100000");
+  }
   if (!(norm(reference_up) > 1e-9) || !std::isfinite(norm(reference_up))) {
     throw ConfigError("balance detector", "reference_up", "must be a nonzero finite vector");
   }
+  if (!(sample_period_s > 0.0 && sample_period_s < 1.0)) {
+    throw ConfigError("balance detector", "sample_period_s", "must be in (0, 1) s");
+  }
+  attitude.validate();
 }
 
-BalanceDetector::BalanceDetector(BalanceParameters parameters) : parameters_(parameters) {
-  parameters_.validate();
+BalanceDetector::BalanceDetector(BalanceParameters parameters)
+    : parameters_(parameters), estimator_((parameters.validate(), parameters.attitude)) {
   ring_.resize(parameters_.window_samples);
 }
 
-void BalanceDetector::add_sample(const std::array<double, 3>& accel_m_s2) {
+void BalanceDetector::add_sample(const std::array<double, 3>& gyro_rad_s, const std::array<double, 3>& accel_m_s2) {
+  estimator_.update(gyro_rad_s, accel_m_s2, parameters_.sample_period_s);
   ring_[next_] = accel_m_s2;
   next_ = (next_ + 1) % ring_.size();
   count_ = std::min(count_ + 1, ring_.size());
+  if (moving_) {
+    const double tilt = tilt_deg();
+    if (std::isfinite(tilt)) peak_deg_ = std::isfinite(peak_deg_) ? std::max(peak_deg_, tilt) : tilt;
+    peak_rate_ = std::max(peak_rate_, estimator_.rate_rad_s());
+  }
 }
 
 void BalanceDetector::add_event(const runtime::Event& event) {
   if (event.kind != runtime::EventKind::kSensorSample) return;
-  add_sample({event.value[3], event.value[4], event.value[5]});
+  add_sample({event.value[0], event.value[1], event.value[2]}, {event.value[3], event.value[4], event.value[5]});
 }
 
 std::array<double, 3> BalanceDetector::window_mean() const {
@@ -53,9 +66,16 @@ std::array<double, 3> BalanceDetector::window_mean() const {
 bool BalanceDetector::set_reference_from_window() {
   if (count_ == 0) return false;
   const std::array<double, 3> mean = window_mean();
-  if (!(norm(mean) >= kMinimumGravity)) return false;
+  if (!(norm(mean) >= kMinimumGravity) || !estimator_.reset(mean)) return false;
   parameters_.reference_up = mean;
   return true;
+}
+
+void BalanceDetector::set_threshold_deg(double threshold_deg) {
+  BalanceParameters p = parameters_;
+  p.threshold_deg = threshold_deg;
+  p.validate();
+  parameters_ = p;
 }
 
 double BalanceDetector::angle_deg(const std::array<double, 3>& a, const std::array<double, 3>& b,
@@ -68,20 +88,28 @@ double BalanceDetector::angle_deg(const std::array<double, 3>& a, const std::arr
 }
 
 double BalanceDetector::tilt_deg() const {
-  if (count_ == 0) return std::nan("");
-  const std::array<double, 3> mean = window_mean();
-  if (!(norm(mean) >= kMinimumGravity)) return std::nan("");
-  return angle_deg(mean, parameters_.reference_up);
+  if (!estimator_.initialised()) return std::nan("");
+  return estimator_.tilt_deg(parameters_.reference_up);
 }
 
-void BalanceDetector::begin_movement() { initial_deg_ = tilt_deg(); }
+void BalanceDetector::begin_movement() {
+  initial_deg_ = tilt_deg();
+  peak_deg_ = initial_deg_;
+  peak_rate_ = estimator_.rate_rad_s();
+  moving_ = true;
+}
 
 BalanceVerdict BalanceDetector::end_movement() {
+  moving_ = false;
   BalanceVerdict verdict;
   verdict.initial_deg = initial_deg_;
   verdict.final_deg = tilt_deg();
+  verdict.peak_deg = std::isfinite(peak_deg_) && std::isfinite(verdict.final_deg) ? std::max(peak_deg_, verdict.final_deg)
+                                                                                  : verdict.final_deg;
+  verdict.peak_rate_rad_s = peak_rate_;
   verdict.valid = std::isfinite(verdict.initial_deg) && std::isfinite(verdict.final_deg);
-  verdict.balance_lost = verdict.valid && verdict.final_deg - verdict.initial_deg > parameters_.threshold_deg;
+  const double g = parameters_.use_peak ? verdict.peak_deg : verdict.final_deg;
+  verdict.balance_lost = verdict.valid && g - verdict.initial_deg > parameters_.threshold_deg;
   return verdict;
 }
 

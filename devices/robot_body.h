@@ -15,18 +15,39 @@
 //              ImuSampler::activate (configure, gyro bias at rest), start sampling, grab one frame (its size
 //              sizes the movement decision). Returns the first failure.
 //   Devices post into the body's own ingress (sources "imu", then "servos"); the body drains it on the
-//   executor. Each IMU sample feeds the BalanceDetector; while a movement runs, the largest tilt is kept.
+//   executor. Each IMU sample feeds the BalanceDetector (attitude estimate, peak tilt while a movement runs).
 //   command(legs, tick)  grabs the frame before, begin_movement(), StepSequencer::start_step(legs). When the
-//              sequencer's kMovementDone arrives (after its settle time): G_final = end_movement()'s tilt, or
-//              the largest tilt during the movement when peak_tilt is set (default: a body that tips and is
-//              set back on its feet by the lowering legs still lost its balance); the frame after is grabbed
-//              and MovementDecision decides. The report (body.h) is posted to the loop's ingress:
-//                gyro_initial, gyro_final  G_initial and G_final in degrees × report_per_degree (default
-//                              0.05, so the reward's G_thresh 0.5 is the detector's 10°: the reward's verdict
-//                              and BalanceDetector's are the same)
-//                visual_motion 1 (one stride) when the decision says forward, else 0: the paper's binary signal
+//              sequencer's kMovementDone arrives (after its settle time): the balance verdict is taken (G =
+//              the largest estimated tilt during the movement, balance_detector.h), the frame after is
+//              grabbed and MovementDecision decides. The report (body.h) is posted to the loop's ingress:
+//                gyro_initial, gyro_final  G_initial and G in degrees × report_per_degree (default 0.05, so
+//                              the reward's G_thresh 0.5 is 10°; calibrate() measures the threshold that
+//                              fits this body and says what G_thresh it means in report units)
+//                visual_motion progress in strides: the ground's shift (MovementDecision's progress_px)
+//                              divided by stride_px, the shift of one scripted tripod step that calibrate()
+//                              measured. Before a calibration (stride_px 0) it is the paper's binary signal:
+//                              1 when the decision says forward, else 0.
 //                accel         magnitude of the last accelerometer sample, m/s²
 //                yaw           the scan-line odometry's rotation between the two frames, rad
+//   calibrate(parameters, out)  self-calibration, the same code on the Pi and in MuJoCo, after bring_up() and
+//              before the loop activates the body. It fails (a failed status; on the Pi the app's safe stop
+//              follows) when the IMU posts no samples, or reads outside 1 g ± rest_gravity_tolerance at rest
+//              (kSensorSaturated), or a driver faults. It measures, posting no report and counting no movement:
+//                rest      the tilt and tipping rate over rest_seconds standing still (the gyro bias was
+//                          measured by bring_up(), and is reported);
+//                tripod    tripod_steps scripted steps of alternating tripods: each one's tilt excursion (G −
+//                          G_initial), tipping rate and ground shift. The first starts from the centred stance
+//                          and is not a gait step: it is recorded, not used;
+//                lift      a 4-leg lift (legs 1, 2, 4, 5: a front and a rear leg on opposite sides stay down,
+//                          so the support is a line through the body): its excursion; then a tripod step
+//                          {1, 3, 5} to stand again.
+//              The threshold goes between the tripod's largest excursion and the lift's:
+//                threshold_deg = tripod_max + split · (lift − tripod_max)   (split 0.5 by default)
+//              It must clear the rest noise (noise_margin × the rest excursion), and the tripod steps must shift
+//              the ground: otherwise the calibration fails, naming the numbers, because this body cannot tell a
+//              balanced step from a lost one, or sees no progress. On success the detector's threshold and
+//              stride_px are set, and the result is returned for the run folder. set_calibration() applies a
+//              recorded result without moving (a resume on the robot).
 //   Faults    a kFault from a driver stops the movement; fault() gives its message, and the first fault is
 //             passed to on_fault() (the app's safe stop, apps/hexapod/safe_stop.h). With a pump, command()
 //             then throws ConfigError with it (the loop stops); without one no report is posted.
@@ -42,11 +63,14 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <thread>
+#include <vector>
 
 #include <boost/asio/post.hpp>
 #include <opencv2/core.hpp>
 
 #include "devices/balance_detector.h"
+#include "devices/body.h"
 #include "devices/camera/frame_source.h"
 #include "devices/camera/movement_decision.h"
 #include "devices/delay.h"
@@ -56,7 +80,6 @@
 #include "devices/pca9685.h"
 #include "devices/servo_array.h"
 #include "devices/servo_calibration.h"
-#include "devices/sim/body.h"
 #include "devices/step_sequencer.h"
 
 namespace ganglion::devices {
@@ -71,7 +94,7 @@ struct RobotBodyParameters {
   camera::MovementDecision::Parameters decision{};
   std::chrono::nanoseconds settle_before_calibration = std::chrono::milliseconds(500);
   double report_per_degree = 0.05;  // report units per degree of tilt (see the contract)
-  bool peak_tilt = true;            // G_final = largest tilt during the movement
+  double stride_px = 0.0;           // ground shift of one full stride; 0: binary visual_motion (see the contract)
 
   void validate() const;  // throws ConfigError("robot body", field, ...)
 };
@@ -79,8 +102,35 @@ struct RobotBodyParameters {
 // Runs the executor until done() holds (a simulation's physics loop); empty on the robot.
 using BodyPump = std::function<void(const std::function<bool()>& done)>;
 
+struct CalibrationParameters {
+  double rest_seconds = 1.0;            // standing still
+  int tripod_steps = 4;                 // scripted tripod steps, alternating {1,3,5} and {2,4,6}; ≥ 2
+  double split = 0.5;                   // where the threshold goes between the tripod's and the lift's excursion
+  double rest_gravity_tolerance = 0.3;  // at rest |accel| must be within 1 g ± this fraction
+  double noise_margin = 3.0;            // the threshold must exceed this many times the rest excursion
+  std::chrono::seconds timeout{30};     // per scripted movement, on the robot's clock
+
+  void validate() const;  // throws ConfigError("calibration", field, ...)
+};
+
+// What calibrate() measured and chose (the run folder's calibration.json).
+struct BodyCalibration {
+  std::array<double, 3> gyro_bias_rad_s{};
+  double rest_accel_m_s2 = 0.0;        // |accel| at rest
+  double rest_excursion_deg = 0.0;     // largest tilt change standing still for rest_seconds
+  double rest_rate_rad_s = 0.0;        // largest tipping rate standing still
+  std::vector<double> tripod_excursion_deg;
+  std::vector<double> tripod_rate_rad_s;
+  std::vector<int> tripod_progress_px;
+  double lift_excursion_deg = 0.0;
+  double lift_rate_rad_s = 0.0;
+  double threshold_deg = 0.0;          // the balance detector's G_thresh
+  double gyro_threshold_report = 0.0;  // the same in report units (threshold_deg × report_per_degree)
+  double stride_px = 0.0;              // mean ground shift of the tripod steps after the first
+};
+
 template <class Timer>
-class RobotBody : public sim::Body {
+class RobotBody : public Body {
  public:
   using executor_type = typename Timer::executor_type;
 
@@ -128,6 +178,24 @@ class RobotBody : public sim::Body {
     if (!fault_.empty()) throw ConfigError("robot body", "devices", fault_);
   }
 
+  // Self-calibration (see the contract). Call from the thread that owns the body, after bring_up(), before
+  // activate(); on the robot the executor runs on its own thread meanwhile.
+  DeviceStatus calibrate(const CalibrationParameters& p, BodyCalibration& out) {
+    p.validate();
+    calibrating_ = true;
+    const DeviceStatus status = run_calibration(p, out);
+    calibrating_ = false;
+    if (status.ok()) set_calibration(out);
+    return status;
+  }
+
+  // Applies a recorded calibration: the detector's threshold and the stride (ConfigError when out of range).
+  void set_calibration(const BodyCalibration& calibration) {
+    balance_.set_threshold_deg(calibration.threshold_deg);
+    parameters_.stride_px = calibration.stride_px;
+    on_calibrated();
+  }
+
   void deactivate() override {
     boost::asio::post(executor_, [this] {
       sequencer_.cancel();
@@ -140,7 +208,7 @@ class RobotBody : public sim::Body {
     if (pump_) pump_([this] { return stopped_.load(); });
   }
 
-  sim::BodyPose pose() const override { return {0.0, 0.0, heading_}; }
+  BodyPose pose() const override { return {0.0, 0.0, heading_}; }
   std::vector<std::byte> save_state() const override { return {}; }
   void restore_state(std::span<const std::byte>) override {}
 
@@ -150,7 +218,6 @@ class RobotBody : public sim::Body {
   BalanceDetector& balance() { return balance_; }
   const BalanceVerdict& last_verdict() const { return verdict_; }
   const camera::MovementVerdict& last_decision() const { return decision_verdict_; }
-  double last_peak_tilt_deg() const { return peak_tilt_; }
   ServoArray& servos() { return servos_; }
   Mpu6050& imu() { return imu_; }
   ImuSampler<Timer>& sampler() { return sampler_; }
@@ -160,13 +227,16 @@ class RobotBody : public sim::Body {
 
  protected:
   // Called on the executor after each movement's report is built, before it is posted (recording hooks).
-  virtual void on_movement_finished(const sim::MovementReport&) {}
+  virtual void on_movement_finished(const MovementReport&) {}
   // Called once, with the first fault (on the executor, or in bring_up()'s thread): the app's safe stop.
   virtual void on_fault(const DeviceStatus&) {}
+  // Called when a calibration is applied (a simulation re-anchors its ground-truth statistics there).
+  virtual void on_calibrated() {}
 
  private:
   static RobotBodyParameters validated(RobotBodyParameters p) {
     p.validate();
+    p.balance.sample_period_s = std::chrono::duration<double>(p.sampler.period).count();
     return p;
   }
 
@@ -185,7 +255,6 @@ class RobotBody : public sim::Body {
     }
     if (!reference_set_) reference_set_ = balance_.set_reference_from_window();
     balance_.begin_movement();
-    peak_tilt_ = balance_.tilt_deg();
     legs_ = legs;
     moving_ = true;
     if (!sequencer_.start_step(LegSet(legs))) fail(DeviceStatus::failure(FaultCode::kNone, "step sequencer busy"));
@@ -197,10 +266,7 @@ class RobotBody : public sim::Body {
       if (e.kind == runtime::EventKind::kSensorSample) {
         balance_.add_event(e);
         last_accel_ = std::sqrt(e.value[3] * e.value[3] + e.value[4] * e.value[4] + e.value[5] * e.value[5]);
-        if (moving_) {
-          const double tilt = balance_.tilt_deg();
-          if (std::isfinite(tilt)) peak_tilt_ = std::isfinite(peak_tilt_) ? std::max(peak_tilt_, tilt) : tilt;
-        }
+        samples_seen_.fetch_add(1);
       } else if (e.kind == runtime::EventKind::kFault) {
         const auto& port = e.source == imu_port_.source() ? imu_port_ : servo_port_;
         const auto log = port.fault_log();
@@ -222,19 +288,135 @@ class RobotBody : public sim::Body {
     }
     decision_verdict_ = decision_->decide(before_, after);
     heading_ += decision_verdict_.odometry.rotation_rad;
-    const double final_deg = parameters_.peak_tilt && std::isfinite(peak_tilt_) ? std::max(peak_tilt_, verdict_.final_deg)
-                                                                                 : verdict_.final_deg;
-    sim::MovementReport report;
-    report.sequence = sequence_++;
+    const double g = balance_.parameters().use_peak ? verdict_.peak_deg : verdict_.final_deg;
+    MovementReport report;
     report.legs = legs_;
     report.gyro_initial = finite_or_zero(verdict_.initial_deg) * parameters_.report_per_degree;
-    report.gyro_final = finite_or_zero(final_deg) * parameters_.report_per_degree;
-    report.visual_motion = decision_verdict_.forward ? 1.0 : 0.0;
+    report.gyro_final = finite_or_zero(g) * parameters_.report_per_degree;
+    report.visual_motion = parameters_.stride_px != 0.0 ? decision_verdict_.progress_px / parameters_.stride_px
+                                                        : (decision_verdict_.forward ? 1.0 : 0.0);
     report.accel = last_accel_;
     report.yaw = decision_verdict_.odometry.rotation_rad;
-    on_movement_finished(report);
-    post_report(report);
+    if (!calibrating_) {
+      report.sequence = sequence_++;
+      on_movement_finished(report);
+      post_report(report);
+    }
     movement_done_ = true;
+  }
+
+  // Waits for done() or a fault: through the pump in a simulation; on the robot, where the executor runs on
+  // its own thread, by polling every millisecond. False on timeout.
+  bool wait_for(const std::function<bool()>& done, std::chrono::nanoseconds timeout) {
+    if (pump_) {
+      pump_([&] { return done() || !fault_.empty(); });
+      return true;
+    }
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    while (!done() && fault_.empty()) {
+      if (std::chrono::steady_clock::now() >= deadline) return false;
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    return true;
+  }
+
+  DeviceStatus status_now() const {
+    return fault_.empty() ? DeviceStatus::success() : DeviceStatus::failure(FaultCode::kNone, fault_);
+  }
+
+  // One scripted movement of the calibration; it reports nothing, its verdict and decision are kept.
+  DeviceStatus scripted_movement(std::uint8_t legs, std::chrono::nanoseconds timeout) {
+    movement_done_ = false;
+    boost::asio::post(executor_, [this, legs] { start_movement(legs); });
+    if (!wait_for([this] { return movement_done_.load(); }, timeout)) {
+      return fail(DeviceStatus::failure(FaultCode::kNone, "calibration: a scripted movement did not finish in time"));
+    }
+    return status_now();
+  }
+
+  // Standing still for `duration`, watched as a movement of no legs: its tilt and rate are the noise.
+  DeviceStatus observe_rest(std::chrono::nanoseconds duration, BalanceVerdict& verdict) {
+    std::atomic<bool> begun{false};
+    boost::asio::post(executor_, [this, &begun] {
+      if (!reference_set_) reference_set_ = balance_.set_reference_from_window();
+      balance_.begin_movement();
+      begun = true;
+    });
+    if (!wait_for([&] { return begun.load(); }, std::chrono::seconds(5))) {
+      return fail(DeviceStatus::failure(FaultCode::kNone, "calibration: the device executor does not run"));
+    }
+    delay_(duration);
+    std::atomic<bool> ended{false};
+    boost::asio::post(executor_, [this, &verdict, &ended] {
+      verdict = balance_.end_movement();
+      ended = true;
+    });
+    if (!wait_for([&] { return ended.load(); }, std::chrono::seconds(5))) {
+      return fail(DeviceStatus::failure(FaultCode::kNone, "calibration: the device executor does not run"));
+    }
+    return status_now();
+  }
+
+  static double excursion(const BalanceVerdict& v) {
+    return std::isfinite(v.peak_deg - v.initial_deg) ? std::max(0.0, v.peak_deg - v.initial_deg) : 0.0;
+  }
+
+  DeviceStatus run_calibration(const CalibrationParameters& p, BodyCalibration& out) {
+    out = BodyCalibration{};
+    out.gyro_bias_rad_s = imu_.gyro_bias();
+    const std::uint64_t samples_before = samples_seen_.load();
+    BalanceVerdict rest;
+    DeviceStatus status = observe_rest(std::chrono::nanoseconds(static_cast<std::int64_t>(p.rest_seconds * 1e9)), rest);
+    if (!status.ok()) return status;
+    if (samples_seen_.load() == samples_before || !rest.valid) {
+      return fail(DeviceStatus::failure(FaultCode::kNone, "calibration: the IMU gave no usable sample in " +
+                                                              std::to_string(p.rest_seconds) + " s at rest"));
+    }
+    out.rest_accel_m_s2 = last_accel_;
+    const double gravity = balance_.parameters().attitude.gravity;
+    if (!(std::abs(out.rest_accel_m_s2 - gravity) <= p.rest_gravity_tolerance * gravity)) {
+      return fail(DeviceStatus::failure(
+          FaultCode::kSensorSaturated, "calibration: the accelerometer reads " + std::to_string(out.rest_accel_m_s2) +
+                                           " m/s² at rest, not 1 g ± " + std::to_string(p.rest_gravity_tolerance * 100.0) +
+                                           " % (saturated, or not fixed to the robot)"));
+    }
+    out.rest_excursion_deg = excursion(rest);
+    out.rest_rate_rad_s = rest.peak_rate_rad_s;
+    double tripod_max = 0.0;
+    double progress_sum = 0.0;
+    for (int i = 0; i < p.tripod_steps; ++i) {
+      status = scripted_movement(i % 2 == 0 ? 0b010101 : 0b101010, p.timeout);
+      if (!status.ok()) return status;
+      out.tripod_excursion_deg.push_back(excursion(verdict_));
+      out.tripod_rate_rad_s.push_back(verdict_.peak_rate_rad_s);
+      out.tripod_progress_px.push_back(decision_verdict_.progress_px);
+      if (i == 0) continue;  // from the centred stance: not a gait step
+      tripod_max = std::max(tripod_max, excursion(verdict_));
+      progress_sum += decision_verdict_.progress_px;
+    }
+    status = scripted_movement(0b011011, p.timeout);
+    if (!status.ok()) return status;
+    out.lift_excursion_deg = excursion(verdict_);
+    out.lift_rate_rad_s = verdict_.peak_rate_rad_s;
+    status = scripted_movement(0b010101, p.timeout);
+    if (!status.ok()) return status;
+    out.threshold_deg = tripod_max + p.split * (out.lift_excursion_deg - tripod_max);
+    out.gyro_threshold_report = out.threshold_deg * parameters_.report_per_degree;
+    out.stride_px = progress_sum / (p.tripod_steps - 1);
+    if (!(out.lift_excursion_deg > tripod_max) || !(out.threshold_deg > p.noise_margin * out.rest_excursion_deg) ||
+        !(out.threshold_deg < 180.0)) {
+      return DeviceStatus::failure(FaultCode::kNone,
+                                   "calibration: this body cannot tell a balanced step from a lost one: tripod steps tilt "
+                                   "by up to " + std::to_string(tripod_max) + " deg, a 4-leg lift by " +
+                                       std::to_string(out.lift_excursion_deg) + " deg, standing still by " +
+                                       std::to_string(out.rest_excursion_deg) + " deg");
+    }
+    if (out.stride_px == 0.0) {
+      return DeviceStatus::failure(FaultCode::kCameraLost, "calibration: the camera saw no ground shift in " +
+                                                               std::to_string(p.tripod_steps - 1) +
+                                                               " tripod steps (covered, or not looking at the floor?)");
+    }
+    return DeviceStatus::success();
   }
 
   static double finite_or_zero(double v) { return std::isfinite(v) ? v : 0.0; }
@@ -261,11 +443,12 @@ class RobotBody : public sim::Body {
   std::atomic<bool> drain_scheduled_{false};
   std::atomic<bool> movement_done_{false};
   std::atomic<bool> stopped_{false};
+  std::atomic<bool> calibrating_{false};
+  std::atomic<std::uint64_t> samples_seen_{0};
   bool reference_set_ = false;
   bool moving_ = false;
   std::uint8_t legs_ = 0;
   std::int64_t sequence_ = 0;
-  double peak_tilt_ = 0.0;
   double last_accel_ = 0.0;
   double heading_ = 0.0;
   BalanceVerdict verdict_{};

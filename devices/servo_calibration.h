@@ -6,7 +6,7 @@
 //   (4096 per 20 ms frame at 50 Hz: 300 ≈ 1.46 ms, about 2.33 counts per degree), with
 //     centre = 300 + trim, direction +1 or −1, 100 ≤ min < max ≤ 520, min ≤ centre ≤ max.
 //   slew_counts_per_update bounds how far one servo's pulse moves in one update (0: no limit).
-//   default_raspclaws_calibration(): trim 0, limits 100..520, slew 10; direction +1 on the left side and
+//   default_raspclaws_calibration(): trim 0, limits 100..520, slew 6; direction +1 on the left side and
 //   the camera, −1 on the right (the right servos are mounted mirrored). Check it on your robot
 //   (docs/hardware.md, "Calibration").
 //   load_servo_calibration(path) reads the YAML file documented in docs/hardware.md; every field is
@@ -39,7 +39,7 @@ struct ServoCalibration {
 
 struct ServoArrayCalibration {
   std::array<ServoCalibration, raspclaws::kServoCount> servos{};  // by channel
-  int slew_counts_per_update = 10;
+  int slew_counts_per_update = 6;  // 6 counts (2.6°) per 20 ms: a swing slow enough to carry the body level (docs/mujoco.md)
   std::string source = "built-in calibration";  // the file it came from, for messages
 
   // Throws ConfigError(source, field, ...) for the first rule broken.

@@ -47,7 +47,7 @@ LegSet leg_set(std::initializer_list<int> legs);
 
 struct StepTiming {
   std::chrono::nanoseconds update_period = std::chrono::milliseconds(20);  // one slew step per 50 Hz frame
-  std::chrono::nanoseconds settle_time = std::chrono::milliseconds(100);   // after a phase's last write
+  std::chrono::nanoseconds settle_time = std::chrono::milliseconds(40);    // after a phase's last write
 };
 
 struct StepParameters {

@@ -25,6 +25,9 @@ void validate(const HexapodRewardParams& p, std::string_view where) {
   finite(p.unfired_tripod, "unfired_tripod");
   finite(p.unfired_empty, "unfired_empty");
   finite(p.unfired_three_legs, "unfired_three_legs");
+  if (!(p.progress_target >= 0.0 && p.progress_target <= 2.0)) {
+    throw ConfigError(w, "progress_target", "must be in [0, 2] strides (0 turns it off), got " + std::to_string(p.progress_target));
+  }
   if (!std::isfinite(p.ramp_ticks) || p.ramp_ticks <= 0.0) {
     throw ConfigError(w, "ramp_ticks", "T1 must be finite and > 0, got " + std::to_string(p.ramp_ticks));
   }
@@ -34,7 +37,9 @@ HexapodRewardTerms hexapod_reward(const HexapodRewardParams& p, std::uint8_t leg
                                   double gyro_final, double visual_motion, Tick tick) {
   HexapodRewardTerms r;
   r.legs = std::popcount(static_cast<unsigned>(legs_moved & 0x3F));
-  r.balance_lost = gyro_final - gyro_initial > p.gyro_threshold;
+  r.tipped = gyro_final - gyro_initial > p.gyro_threshold;
+  r.short_step = !r.tipped && p.progress_target > 0.0 && r.legs >= 1 && r.legs <= 3 && !(visual_motion >= p.progress_target);
+  r.balance_lost = r.tipped || r.short_step;
   if (r.balance_lost) {
     r.gyro = r.legs > 3 ? p.lost_many_legs : r.legs < 3 ? p.lost_few_legs : p.lost_three_legs;
     r.unfired = r.legs > 3 ? p.unfired_many_legs : r.legs < 3 ? p.unfired_few_legs : p.unfired_three_legs;

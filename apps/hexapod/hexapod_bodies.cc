@@ -1,5 +1,9 @@
 #include "apps/hexapod/hexapod_bodies.h"
 
+#include <cstdio>
+#include <fstream>
+
+#include "devices/sim/sim_bodies.h"
 #include "runtime/types.h"
 
 #ifndef GANGLION_HAVE_MUJOCO
@@ -18,6 +22,7 @@ namespace ganglion::apps::hexapod {
 namespace {
 
 namespace sim = devices::sim;
+using devices::Body;
 
 bool is_mujoco_name(std::string_view name) { return name == "mujoco" || name == "mujoco-fast"; }
 
@@ -33,15 +38,15 @@ std::string joined(const std::vector<std::string>& names) {
 }
 
 #if GANGLION_HAVE_MUJOCO
-const sim::mujoco::MujocoBody& as_mujoco(const sim::Body& body, const char* what) {
+const sim::mujoco::MujocoBody& as_mujoco(const Body& body, const char* what) {
   const auto* m = dynamic_cast<const sim::mujoco::MujocoBody*>(&body);
   if (m == nullptr) {
     throw ConfigError("body '" + std::string(body.name()) + "'", what, "needs a MuJoCo body (mujoco, mujoco-fast)");
   }
   return *m;
 }
-sim::mujoco::MujocoBody& as_mujoco(sim::Body& body, const char* what) {
-  return const_cast<sim::mujoco::MujocoBody&>(as_mujoco(static_cast<const sim::Body&>(body), what));
+sim::mujoco::MujocoBody& as_mujoco(Body& body, const char* what) {
+  return const_cast<sim::mujoco::MujocoBody&>(as_mujoco(static_cast<const Body&>(body), what));
 }
 #endif
 
@@ -72,7 +77,7 @@ void check_body_name(std::string_view name) {
   throw ConfigError("body", "name", "unknown body '" + std::string(name) + "' (known: " + joined(body_names()) + ")");
 }
 
-std::unique_ptr<sim::Body> make_body(std::string_view name, std::uint64_t seed) {
+std::unique_ptr<Body> make_body(std::string_view name, std::uint64_t seed) {
   check_body_name(name);
 #if GANGLION_HAVE_MUJOCO
   if (auto body = sim::mujoco::make_mujoco_body(name, seed)) return body;
@@ -82,14 +87,68 @@ std::unique_ptr<sim::Body> make_body(std::string_view name, std::uint64_t seed) 
   return sim::make_sim_body(name, seed);
 }
 
-std::optional<nlohmann::json> physics_summary(const sim::Body& body, double since_seconds) {
+#if GANGLION_HAVE_MUJOCO
+namespace {
+nlohmann::json calibration_json(const devices::BodyCalibration& c, const devices::CalibrationParameters& p) {
+  return {{"format_version", 1},
+          {"method",
+           "rest, then tripod steps (the first from the centred stance is not used), then a 4-leg lift {1,2,4,5}; "
+           "threshold = tripod_max + split * (lift - tripod_max)"},
+          {"rest_seconds", p.rest_seconds},
+          {"tripod_steps", p.tripod_steps},
+          {"split", p.split},
+          {"gyro_bias_rad_s", c.gyro_bias_rad_s},
+          {"rest_accel_m_s2", c.rest_accel_m_s2},
+          {"rest_excursion_deg", c.rest_excursion_deg},
+          {"rest_rate_rad_s", c.rest_rate_rad_s},
+          {"tripod_excursion_deg", c.tripod_excursion_deg},
+          {"tripod_rate_rad_s", c.tripod_rate_rad_s},
+          {"tripod_progress_px", c.tripod_progress_px},
+          {"lift_excursion_deg", c.lift_excursion_deg},
+          {"lift_rate_rad_s", c.lift_rate_rad_s},
+          {"threshold_deg", c.threshold_deg},
+          {"gyro_threshold", c.gyro_threshold_report},
+          {"stride_px", c.stride_px}};
+}
+}  // namespace
+#endif
+
+double default_progress_target(std::string_view body) { return body == "paper" ? 0.0 : kProgressTarget; }
+
+PreparedBody prepare_body(std::string_view name, std::uint64_t seed, bool calibrate) {
+  PreparedBody prepared;
+  prepared.body = make_body(name, seed);
+#if GANGLION_HAVE_MUJOCO
+  if (calibrate) {
+    if (auto* m = dynamic_cast<sim::mujoco::MujocoBody*>(prepared.body.get())) {
+      const devices::CalibrationParameters parameters;
+      devices::BodyCalibration calibration;
+      const devices::DeviceStatus status = m->calibrate(parameters, calibration);
+      if (!status.ok()) throw ConfigError("body '" + std::string(name) + "'", "calibration", status.message);
+      prepared.calibration = calibration_json(calibration, parameters);
+      prepared.gyro_threshold = calibration.gyro_threshold_report;
+    }
+  }
+#else
+  (void)calibrate;
+#endif
+  return prepared;
+}
+
+std::optional<nlohmann::json> physics_summary(const Body& body, double since_seconds) {
 #if GANGLION_HAVE_MUJOCO
   const auto* m = dynamic_cast<const sim::mujoco::MujocoBody*>(&body);
   if (m == nullptr) return std::nullopt;
   const auto s = sim::mujoco::physics_summary(m->stats(), since_seconds);
-  return nlohmann::json{{"forward_m", s.forward_m},       {"mean_speed_mps", s.mean_speed_mps},
-                        {"max_tilt_deg", s.max_tilt_deg}, {"falls", s.falls},
-                        {"simulated_seconds", s.simulated_seconds}, {"movements", s.movements}};
+  const auto stats = m->stats();
+  return nlohmann::json{{"forward_m", s.forward_m},
+                        {"mean_speed_mps", s.mean_speed_mps},
+                        {"max_tilt_deg", s.max_tilt_deg},
+                        {"falls", s.falls},
+                        {"simulated_seconds", s.simulated_seconds},
+                        {"movements", s.movements},
+                        {"attitude_error_rms_deg", stats.attitude_error_rms_deg},
+                        {"attitude_error_peak_deg", stats.attitude_error_peak_deg}};
 #else
   (void)body;
   (void)since_seconds;
@@ -97,7 +156,7 @@ std::optional<nlohmann::json> physics_summary(const sim::Body& body, double sinc
 #endif
 }
 
-double body_seconds(const sim::Body& body) {
+double body_seconds(const Body& body) {
 #if GANGLION_HAVE_MUJOCO
   if (const auto* m = dynamic_cast<const sim::mujoco::MujocoBody*>(&body)) return m->world().time();
 #else
@@ -106,7 +165,7 @@ double body_seconds(const sim::Body& body) {
   return 0.0;
 }
 
-void start_recording(sim::Body& body, const std::string& video, const std::string& frames_dir) {
+void start_recording(Body& body, const std::string& video, const std::string& frames_dir) {
 #if GANGLION_HAVE_MUJOCO
   sim::mujoco::RecordOptions options;
   options.video_path = video;
@@ -119,9 +178,42 @@ void start_recording(sim::Body& body, const std::string& video, const std::strin
 #endif
 }
 
-std::vector<std::string> gait_names() { return {"tripod", "wave", "ripple"}; }
+std::vector<std::string> gait_names() {
+#if GANGLION_HAVE_MUJOCO
+  return sim::mujoco::reference_gait_names();
+#else
+  return {"tripod", "wave", "ripple", "four"};
+#endif
+}
 
-std::int64_t walk_gait(sim::Body& body, const std::string& gait, double seconds, runtime::Ingress& ingress) {
+void set_tracing(Body& body) {
+#if GANGLION_HAVE_MUJOCO
+  as_mujoco(body, "trace").set_tracing(true);
+#else
+  no_mujoco(body.name());
+#endif
+}
+
+void write_trace_csv(const Body& body, const std::filesystem::path& path) {
+#if GANGLION_HAVE_MUJOCO
+  std::ofstream out(path);
+  out << "movement,legs,true_excursion_deg,true_peak_deg,estimated_excursion_deg,peak_rate_rad_s,progress_px,"
+         "visual_motion,forward_m\n";
+  char line[256];
+  for (const auto& t : as_mujoco(body, "trace").trace()) {
+    std::snprintf(line, sizeof line, "%lld,%u,%.4f,%.4f,%.4f,%.4f,%d,%.4f,%.6f\n", static_cast<long long>(t.movement),
+                  static_cast<unsigned>(t.legs), t.true_excursion_deg, t.true_peak_deg, t.estimated_excursion_deg,
+                  t.peak_rate_rad_s, t.progress_px, t.visual_motion, t.forward_m);
+    out << line;
+  }
+  if (!out) throw ConfigError(path.string(), "write", "cannot write the movement trace");
+#else
+  (void)path;
+  no_mujoco(body.name());
+#endif
+}
+
+std::int64_t walk_gait(Body& body, const std::string& gait, double seconds, runtime::Ingress& ingress) {
 #if GANGLION_HAVE_MUJOCO
   return sim::mujoco::walk_reference_gait(as_mujoco(body, "gait"), gait, seconds, ingress);
 #else

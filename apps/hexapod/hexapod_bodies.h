@@ -6,6 +6,7 @@
 //                  MuJoCo, then the simulated bodies ("paper", "quasistatic"). The robot body joins here.
 //                  ConfigError("body", "name", ...) for any other name, listing body_names(); a MuJoCo name
 //                  in a build without MuJoCo says so.
+//   prepare_body(name, seed, calibrate)  make_body(), then the self-calibration of a physics body (below).
 //   check_body_name(name)  the same verdict without building the body (a MuJoCo body costs about a second):
 //                  what flag parsing, validate() and the sweep use.
 //   Physics (MuJoCo bodies only; every function throws ConfigError naming the body otherwise):
@@ -24,6 +25,7 @@
 #pragma once
 
 #include <cstdint>
+#include <filesystem>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -31,22 +33,42 @@
 #include <string_view>
 #include <vector>
 
-#include "devices/sim/body.h"
+#include "devices/body.h"
 #include "runtime/ingress.h"
 
 namespace ganglion::apps::hexapod {
 
-std::unique_ptr<devices::sim::Body> make_body(std::string_view name, std::uint64_t seed);
+std::unique_ptr<devices::Body> make_body(std::string_view name, std::uint64_t seed);
+
+// A body ready for a run: made by make_body(), then, for a physics body with `calibrate` set, self-calibrated
+// (devices/robot_body.h, RobotBody::calibrate). `calibration` is what it measured and chose, as
+// calibration.json holds it (null for a body without calibration). A calibration that fails is a
+// ConfigError("body '<name>'", "calibration", <the reason>).
+struct PreparedBody {
+  std::unique_ptr<devices::Body> body;
+  nlohmann::json calibration;  // null when not calibrated
+  double gyro_threshold = 0.0;  // the calibrated threshold in report units (when calibrated)
+};
+PreparedBody prepare_body(std::string_view name, std::uint64_t seed, bool calibrate);
+
+// The reward's progress_target for a body (kernels/hexapod_reward.h): 0 (off) on "paper", whose rule table is
+// the paper's own; kProgressTarget on the bodies that behave like a robot, whose visual_motion is progress in
+// strides (quasistatic: its geometry; MuJoCo and the robot: the calibrated stride).
+inline constexpr double kProgressTarget = 0.8;
+double default_progress_target(std::string_view body);
 void check_body_name(std::string_view name);
 std::vector<std::string> body_names();
 bool have_mujoco();
 bool is_physics_body_name(std::string_view name);
 bool resume_replays_body(std::string_view name);
 
-std::optional<nlohmann::json> physics_summary(const devices::sim::Body& body, double since_seconds);
-double body_seconds(const devices::sim::Body& body);
-void start_recording(devices::sim::Body& body, const std::string& video, const std::string& frames_dir);
-std::int64_t walk_gait(devices::sim::Body& body, const std::string& gait, double seconds, runtime::Ingress& ingress);
+std::optional<nlohmann::json> physics_summary(const devices::Body& body, double since_seconds);
+double body_seconds(const devices::Body& body);
+void start_recording(devices::Body& body, const std::string& video, const std::string& frames_dir);
+std::int64_t walk_gait(devices::Body& body, const std::string& gait, double seconds, runtime::Ingress& ingress);
 std::vector<std::string> gait_names();
+// MuJoCo bodies: keep a trace of every movement (true and sensed tilt, progress), and write it as CSV.
+void set_tracing(devices::Body& body);
+void write_trace_csv(const devices::Body& body, const std::filesystem::path& path);
 
 }  // namespace ganglion::apps::hexapod

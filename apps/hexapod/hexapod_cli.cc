@@ -61,6 +61,7 @@ const std::map<std::string, FlagSpec>& flag_table() {
       {"--window", {true, {"learn", "walk", "sweep"}}},
       {"--ramp-ticks", {true, {"learn", "walk", "sweep"}}},
       {"--gyro-threshold", {true, {"learn", "walk", "sweep"}}},
+      {"--progress-target", {true, {"learn", "walk", "sweep"}}},
       {"--lost-three-legs", {true, {"learn", "sweep"}}},
       {"--unfired-three-legs", {true, {"learn", "sweep"}}},
       {"--unfired-tripod", {true, {"learn", "sweep"}}},
@@ -80,6 +81,7 @@ const std::map<std::string, FlagSpec>& flag_table() {
       {"--fake-bus", {false, {"learn", "walk"}}},    // robot body: SIMULATION on the in-process bus
       {"--raster", {false, {"learn", "walk", "replay"}}},
       {"--quiet", {false, {"learn", "walk", "replay", "sweep"}}},
+      {"--no-calibrate", {false, {"learn", "walk", "sweep"}}},
       {"--circuit", {true, {"learn", "walk", "sweep"}}},
       {"--plugin", {true, {"learn", "walk", "sweep"}}},
       {"--set", {true, {"learn", "walk", "sweep"}}},
@@ -180,8 +182,12 @@ void apply_flag(HexapodCommand& c, const std::string& flag, const std::string& v
       r.window_ticks = parse_integer(flag, value, 1);
     } else if (flag == "--ramp-ticks") {
       r.reward.ramp_ticks = parse_number(flag, value);
+    } else if (flag == "--progress-target") {
+      r.reward.progress_target = parse_number(flag, value);
+      r.progress_target_given = true;
     } else if (flag == "--gyro-threshold") {
       r.reward.gyro_threshold = parse_number(flag, value);
+      r.gyro_threshold_given = true;
     } else if (flag == "--lost-three-legs") {
       r.reward.lost_three_legs = parse_number(flag, value);
     } else if (flag == "--unfired-three-legs") {
@@ -203,7 +209,7 @@ void apply_flag(HexapodCommand& c, const std::string& flag, const std::string& v
     } else if (flag == "--gait") {
       const auto names = gait_names();
       if (std::find(names.begin(), names.end(), value) == names.end()) {
-        throw UsageError("flag --gait: unknown gait '" + value + "' (known: tripod, wave, ripple)");
+        throw UsageError("flag --gait: unknown gait '" + value + "' (known: tripod, wave, ripple, four)");
       }
       c.gait = value;
     } else if (flag == "--seconds") {
@@ -244,7 +250,7 @@ commands:
   learn   [--body paper|quasistatic|mujoco|mujoco-fast] [--rule literal|paper|improved] [--seed N]
           [--ticks T] [--lr X] [--out DIR] [--checkpoint-every N] [--raster] [--quiet] [--resume DIR]
   walk    --weights FILE [--body B] [--seed N] [--ticks T] [--out DIR] [--raster] [--quiet]
-  walk    --gait tripod|wave|ripple --body mujoco|mujoco-fast [--seconds S (10)] [--seed N] [--out DIR]
+  walk    --gait tripod|wave|ripple|four --body mujoco|mujoco-fast [--seconds S (10)] [--seed N] [--out DIR]
   learn, walk with --body mujoco: [--record FILE.mp4] [--frames DIR]  (chase camera, 30 fps simulated)
   replay  DIR [--raster] [--quiet] [--no-plots]
   sweep   --body B[,B] --seeds N --lr LIST --rule R[,R] --ticks T --out DIR [--threads N] [--first-seed N]
@@ -310,6 +316,8 @@ HexapodCommand parse_hexapod_args(const std::vector<std::string>& args) {
       c.quiet = true;
     } else if (a == "--no-plots") {
       c.no_plots = true;
+    } else if (a == "--no-calibrate") {
+      c.run.calibrate = false;
     } else if (a == "--fake-bus") {
       c.fake_bus = true;
     }
@@ -334,7 +342,7 @@ HexapodCommand parse_hexapod_args(const std::vector<std::string>& args) {
     c.run.circuit.set_learning_rate = sweep_has_lr;
   }
   if (c.subcommand == "walk" && c.weights.empty() && c.gait.empty()) {
-    throw UsageError("walk needs --weights FILE or --gait tripod|wave|ripple");
+    throw UsageError("walk needs --weights FILE or --gait tripod|wave|ripple|four");
   }
   if (!c.gait.empty() && !c.weights.empty()) throw UsageError("flag --gait: give --gait or --weights, not both");
   if (has_seconds && c.gait.empty()) throw UsageError("flag --seconds applies to walk --gait only (use --ticks)");
@@ -413,9 +421,13 @@ json config_json(const HexapodRunConfig& r) {
                   {"ramp_ticks", w.ramp_ticks}, {"gyro_threshold", w.gyro_threshold},
                   {"visual_threshold", w.visual_threshold}, {"unfired_few_legs", w.unfired_few_legs},
                   {"unfired_many_legs", w.unfired_many_legs}, {"unfired_tripod", w.unfired_tripod},
-                  {"unfired_empty", w.unfired_empty}, {"unfired_three_legs", w.unfired_three_legs}}},
+                  {"unfired_empty", w.unfired_empty}, {"unfired_three_legs", w.unfired_three_legs},
+                  {"progress_target", w.progress_target}}},
       {"window_ticks", r.window_ticks},
       {"circuit", circuit_json(r.circuit)},
+      {"calibrate", r.calibrate},
+      {"gyro_threshold_given", r.gyro_threshold_given},
+      {"progress_target_given", r.progress_target_given},
   };
 }
 
@@ -457,7 +469,12 @@ HexapodRunConfig config_from_json(const json& j, const std::string& file) {
     p.unfired_tripod = w.at("unfired_tripod");
     p.unfired_empty = w.at("unfired_empty");
     p.unfired_three_legs = w.at("unfired_three_legs");
+    // Folders from before the progress target keep the reward they ran with.
+    p.progress_target = w.value("progress_target", 0.0);
+    r.progress_target_given = j.value("progress_target_given", !w.contains("progress_target"));
     r.window_ticks = j.at("window_ticks");
+    r.calibrate = j.value("calibrate", true);
+    r.gyro_threshold_given = j.value("gyro_threshold_given", false);
     if (j.contains("circuit")) r.circuit = circuit_from_json(j.at("circuit"));
     validate(r);
     return r;
@@ -497,7 +514,7 @@ std::string raster_row(const TickRecord& r) {
   row += head;
   for (int k = 0; k < 6; ++k) row += (r.legs >> k) & 1 ? "\u2588\u2588" : "\u00b7\u00b7";
   char tail[96];
-  std::snprintf(tail, sizeof tail, "  %s%s R %+6.2f  \u03a3 %9.1f", r.reward.balance_lost ? "fall" : "    ",
+  std::snprintf(tail, sizeof tail, "  %s%s R %+6.2f  \u03a3 %9.1f", r.reward.short_step ? "shrt" : r.reward.balance_lost ? "fall" : "    ",
                 r.reward.forward ? " fwd" : "    ", r.reward.total, r.cumulative_reward);
   row += tail;
   return row;
@@ -597,7 +614,7 @@ void print_physics(std::ostream& out, const json& p) {
 
 // Commands the leg sets of ticks [0, ticks) of a run folder's ticks.csv to a fresh body, on an ingress of
 // its own: the body then is where the unbroken run's body was at that tick.
-void replay_movements(devices::sim::Body& body, const fs::path& ticks_csv, Tick ticks) {
+void replay_movements(devices::Body& body, const fs::path& ticks_csv, Tick ticks) {
   std::ifstream in(ticks_csv);
   if (!in) throw ConfigError(ticks_csv.string() + ": cannot open; cannot replay the body to resume");
   runtime::Ingress ingress(64);
@@ -644,13 +661,18 @@ int run_loop_command(const HexapodCommand& cmd, std::ostream& out, std::ostream&
 #if GANGLION_HAVE_ROBOT
   std::unique_ptr<RobotSession> robot;
   if (config.body == "robot") robot = open_robot_session(cmd.robot_config, cmd.fake_bus, cmd.fake_fault, out);
-  std::unique_ptr<devices::sim::Body> body = robot ? robot->take_body() : make_body(config.body, config.seed);
+  PreparedBody prepared = robot ? PreparedBody{robot->take_body(), nullptr, 0.0}
+                                 : prepare_body(config.body, config.seed, config.calibrate);
 #else
-  std::unique_ptr<devices::sim::Body> body = make_body(config.body, config.seed);
+  PreparedBody prepared = prepare_body(config.body, config.seed, config.calibrate);
 #endif
+  if (!prepared.calibration.is_null() && !config.gyro_threshold_given) {
+    config.reward.gyro_threshold = prepared.gyro_threshold;
+  }
+  std::unique_ptr<devices::Body> body = std::move(prepared.body);
   // ---- end robot body
   const double body_start_seconds = body_seconds(*body);
-  devices::sim::Body& body_ref = *body;
+  devices::Body& body_ref = *body;
   if (replay_ticks > 0) replay_movements(body_ref, dir / "ticks.csv", replay_ticks);
   if (!cmd.record.empty() || !cmd.frames.empty()) start_recording(body_ref, cmd.record, cmd.frames);
   HexapodLoop loop(config, std::move(body));
@@ -665,9 +687,10 @@ int run_loop_command(const HexapodCommand& cmd, std::ostream& out, std::ostream&
     std::memcpy(&offsets, extra.data(), sizeof offsets);
   } else {
     if (!cmd.weights.empty()) loop.set_weight_matrix(read_weights_csv(cmd.weights));
-    json config_file = config_json(config);
+    json config_file = config_json(loop.config());
     if (const circuit::Circuit* c = loop.circuit()) config_file["circuit"]["resolved"] = c->resolved_json();
     write_json(dir / "config.json", config_file);
+    if (!prepared.calibration.is_null()) write_json(dir / "calibration.json", prepared.calibration);
     runtime::write_file_atomically(dir / "weights" / "initial.csv", weights_csv(loop.weight_matrix()));
   }
   CsvFile ticks_csv(dir / "ticks.csv", offsets.ticks, resume,
@@ -778,12 +801,14 @@ int gait_command(const HexapodCommand& cmd, std::ostream& out) {
   fs::create_directories(dir);
   write_json(dir / "config.json", json{{"format_version", 1}, {"body", r.body}, {"gait", cmd.gait},
                                        {"seconds", cmd.seconds}, {"seed", r.seed}});
-  std::unique_ptr<devices::sim::Body> body = make_body(r.body, r.seed);
+  std::unique_ptr<devices::Body> body = make_body(r.body, r.seed);
   const double start = body_seconds(*body);
   if (!cmd.record.empty() || !cmd.frames.empty()) start_recording(*body, cmd.record, cmd.frames);
   runtime::Ingress ingress(64);
   body->activate(ingress);
+  set_tracing(*body);
   walk_gait(*body, cmd.gait, cmd.seconds, ingress);
+  write_trace_csv(*body, dir / "movements.csv");
   json summary{{"body", r.body}, {"gait", cmd.gait}, {"seed", r.seed}};
   summary.update(physics_summary(*body, start).value());
   body->deactivate();

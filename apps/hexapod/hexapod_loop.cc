@@ -53,8 +53,9 @@ std::string rule_label(const HexapodCircuitSpec& circuit, kernels::HexapodRuleKi
 
 std::string rule_label(const HexapodRunConfig& c) { return rule_label(c.circuit, c.rule); }
 
-HexapodLoop::HexapodLoop(HexapodRunConfig config, std::unique_ptr<devices::sim::Body> body)
+HexapodLoop::HexapodLoop(HexapodRunConfig config, std::unique_ptr<devices::Body> body)
     : config_(std::move(config)), convergence_(config_.window_ticks) {
+  if (!config_.progress_target_given) config_.reward.progress_target = default_progress_target(config_.body);
   validate(config_);
   if (config_.circuit.file.empty()) {
     build_builtin();
@@ -65,7 +66,14 @@ HexapodLoop::HexapodLoop(HexapodRunConfig config, std::unique_ptr<devices::sim::
   simulator_ = std::make_unique<runtime::Simulator>(*network_, runtime::SimulatorOptions{1, 64});
   // The session's input hook runs before the loop's, so the loop's modulator values are the ones learning sees.
   if (circuit_) session_ = std::make_unique<circuit::CircuitSession>(*circuit_, *simulator_);
-  body_ = body ? std::move(body) : make_body(config_.body, config_.seed);
+  if (body) {
+    body_ = std::move(body);
+  } else {
+    PreparedBody prepared = prepare_body(config_.body, config_.seed, config_.calibrate);
+    body_ = std::move(prepared.body);
+    calibration_ = std::move(prepared.calibration);
+    if (!calibration_.is_null() && !config_.gyro_threshold_given) config_.reward.gyro_threshold = prepared.gyro_threshold;
+  }
   source_ = std::make_unique<runtime::TriggeredTickSource>(simulator_->ingress(), simulator_->io_context(),
                                                            runtime::EventKind::kMovementDone);
   body_->activate(simulator_->ingress());
@@ -222,7 +230,7 @@ void HexapodLoop::on_input(runtime::IoPhase& phase) {
   if (report_event == nullptr) {
     throw ConfigError("hexapod loop: tick " + std::to_string(t) + ": the body posted no movement report");
   }
-  const devices::sim::MovementReport report = devices::sim::decode_report(*report_event);
+  const devices::MovementReport report = devices::decode_report(*report_event);
   if (report.legs != state_.commanded) {
     throw ConfigError("hexapod loop: tick " + std::to_string(t) + ": the body reported legs " +
                       std::to_string(report.legs) + ", commanded " + std::to_string(state_.commanded));

@@ -2,7 +2,7 @@
 //
 // Contract
 //   HexapodLoop builds the CPG (kernels/hexapod_cpg.h) with the chosen rule, a Simulator with one thread,
-//   and binds a body (devices/sim/body.h). One tick t:
+//   and binds a body (devices/body.h). One tick t:
 //     update     the CPG neurons integrate input(t−1), gyro(t−1) and CPG(t−1) spikes and fire: the leg set;
 //     io/output  the leg set is commanded to the body;
 //     io/pace    a TriggeredTickSource waits for the body's kMovementDone event;
@@ -36,7 +36,9 @@
 #include <utility>
 #include <vector>
 
-#include "devices/sim/body.h"
+#include <nlohmann/json.hpp>
+
+#include "devices/body.h"
 #include "kernels/circuit/circuit.h"
 #include "kernels/hexapod_convergence.h"
 #include "kernels/hexapod_cpg.h"
@@ -69,6 +71,9 @@ struct HexapodRunConfig {
   std::int64_t window_ticks = 10;                              // K of the tripod window
   bool start_tripod = true;                                    // walk: start the gait on {1,3,5} (see above)
   HexapodCircuitSpec circuit{};                                // --circuit FILE (cpg, rule and rule_params unused)
+  bool calibrate = true;             // physics bodies: self-calibrate before the run (hexapod_bodies.h)
+  bool gyro_threshold_given = false; // --gyro-threshold: keep reward.gyro_threshold over the calibrated one
+  bool progress_target_given = false;  // --progress-target: keep reward.progress_target over the body's default
 };
 
 // The rule a run reports: the built-in rule's name, or "circuit" for a circuit whose `rule` was not set.
@@ -104,7 +109,7 @@ struct RunOutcome {
 class HexapodLoop {
  public:
   // `body` defaults to make_body(config.body, config.seed) (hexapod_bodies.h).
-  explicit HexapodLoop(HexapodRunConfig config, std::unique_ptr<devices::sim::Body> body = nullptr);
+  explicit HexapodLoop(HexapodRunConfig config, std::unique_ptr<devices::Body> body = nullptr);
   ~HexapodLoop();
   HexapodLoop(const HexapodLoop&) = delete;
   HexapodLoop& operator=(const HexapodLoop&) = delete;
@@ -116,7 +121,9 @@ class HexapodLoop {
   // --circuit: the loaded circuit and its session (recorders: session()->write_outputs(dir)); null otherwise.
   const circuit::Circuit* circuit() const { return circuit_.get(); }
   const circuit::CircuitSession* session() const { return session_.get(); }
-  const devices::sim::Body& body() const { return *body_; }
+  const devices::Body& body() const { return *body_; }
+  // What the body's self-calibration measured (calibration.json), null when it was not calibrated.
+  const nlohmann::json& calibration() const { return calibration_; }
   Tick tick() const { return simulator_->tick(); }
 
   // Called at the end of each tick's io phase.
@@ -161,7 +168,8 @@ class HexapodLoop {
   HexapodRunConfig config_;
   std::unique_ptr<runtime::Network> network_;
   std::unique_ptr<runtime::Simulator> simulator_;
-  std::unique_ptr<devices::sim::Body> body_;
+  std::unique_ptr<devices::Body> body_;
+  nlohmann::json calibration_;
   std::unique_ptr<runtime::TriggeredTickSource> source_;
   kernels::HexapodCpg cpg_{};
   kernels::HexapodNeuronIds ids_{};

@@ -242,7 +242,7 @@ void RobotSession::start(boost::asio::io_context& loop_io) {
   out_ << "robot: running" << (fake_ ? " (SIMULATION)" : "") << "; SIGINT/SIGTERM stop it safely\n" << std::flush;
 }
 
-std::unique_ptr<devices::sim::Body> RobotSession::take_body() { return std::move(owned_body_); }
+std::unique_ptr<devices::Body> RobotSession::take_body() { return std::move(owned_body_); }
 
 std::unique_ptr<RobotSession> open_robot_session(const std::string& config_path, bool fake_bus,
                                                  const std::string& fake_fault, std::ostream& out) {

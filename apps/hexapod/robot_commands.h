@@ -98,7 +98,7 @@ class RobotSession {
 
   void bring_up();
   void start(boost::asio::io_context& loop_io);
-  std::unique_ptr<devices::sim::Body> take_body();
+  std::unique_ptr<devices::Body> take_body();
   SupervisedRobotBody& body() { return *body_; }
   const RobotConfig& config() const { return config_; }
   FakeRobotHardware* fake() { return fake_.get(); }

@@ -151,7 +151,7 @@ void SupervisedRobotBody::arm_watchdog(std::int64_t movement, std::uint8_t legs)
   });
 }
 
-void SupervisedRobotBody::on_movement_finished(const devices::sim::MovementReport&) {
+void SupervisedRobotBody::on_movement_finished(const devices::MovementReport&) {
   finished_.fetch_add(1);
   boost::asio::post(supervisor_context, [this] { watchdog_.cancel(); });
 }

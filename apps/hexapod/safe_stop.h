@@ -134,7 +134,7 @@ class SupervisedRobotBody final : private detail::RobotExecutors, public devices
   std::function<void(std::uint8_t legs, Tick tick)> on_command;
 
  protected:
-  void on_movement_finished(const devices::sim::MovementReport& report) override;
+  void on_movement_finished(const devices::MovementReport& report) override;
   void on_fault(const devices::DeviceStatus& status) override;
 
  private:

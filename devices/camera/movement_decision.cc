@@ -14,10 +14,20 @@ namespace {
 
 constexpr const char* kWhere = "movement decision";
 
+// The progress odometry's parameters with its default window (the lower half) filled in.
+ScanlineOdometry::Parameters progress_parameters(ScanlineOdometry::Parameters p, cv::Size image_size) {
+  if (p.window.area() == 0) p.window = cv::Rect(0, image_size.height / 2, image_size.width, image_size.height - image_size.height / 2);
+  p.max_shift_px = std::max(1, std::min(p.max_shift_px, (p.window.height - 1) / 2));
+  return p;
+}
+
 }  // namespace
 
 MovementDecision::MovementDecision(const Parameters& parameters, cv::Size image_size)
-    : parameters_(parameters), image_size_(image_size), odometry_(parameters.odometry, image_size) {
+    : parameters_(parameters),
+      image_size_(image_size),
+      odometry_(parameters.odometry, image_size),
+      progress_(progress_parameters(parameters.progress, image_size), image_size) {
   if (!std::isfinite(parameters_.threshold) || parameters_.threshold < 0 || parameters_.threshold >= 1) {
     throw ConfigError(kWhere, "threshold", "must be in [0, 1): a fraction of full-scale grey");
   }
@@ -31,6 +41,7 @@ MovementDecision::MovementDecision(const Parameters& parameters, cv::Size image_
 MovementVerdict MovementDecision::decide(const cv::Mat& before, const cv::Mat& after) {
   MovementVerdict verdict;
   verdict.odometry = odometry_.compare(before, after);  // also checks both frames' size and format
+  verdict.progress_px = progress_.compare(before, after).shift_px;
   to_grayscale(before, before_gray_, kWhere);
   to_grayscale(after, after_gray_, kWhere);
   verdict.score = score(parameters_.compensate_rotation ? verdict.odometry.shift_px : 0);

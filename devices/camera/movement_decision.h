@@ -12,8 +12,12 @@
 //             shift and the difference is taken where the two overlap, so turning on the spot is not counted
 //             as progress (the paper does not do this; it is off by default).
 //   Decides   forward = score > threshold.
-//   Returns   MovementVerdict {forward, score, odometry}; odometry is the ScanlineOdometry step from the
-//             frame before to the frame after (shift, rotation, translation, residual).
+//   Progress  a second scan-line odometry on the rows of the image's lower half (the ground ahead, which
+//             slides along the rows as the body moves forward) gives progress_px: how far the ground moved, in
+//             rows, signed. It is a magnitude the binary decision throws away; RobotBody turns it into strides
+//             with the stride the self-calibration measured (robot_body.h).
+//   Returns   MovementVerdict {forward, score, odometry, progress_px}; odometry is the ScanlineOdometry step
+//             from the frame before to the frame after (shift, rotation, translation, residual).
 //   Default   threshold 0.02 of full scale (5 grey levels). Sensor noise of σ = 3 grey levels scores about
 //             0.003 after 4× downsampling; a step of a few centimetres in front of an office scene scores
 //             several times 0.02. docs/camera.md says how to calibrate it on the robot.
@@ -29,6 +33,7 @@ struct MovementVerdict {
   bool forward = false;
   double score = 0.0;  // mean absolute grey difference, fraction of full scale
   OdometryStep odometry;
+  int progress_px = 0;  // the ground's shift along the rows (progress odometry), pixels
 };
 
 class MovementDecision {
@@ -38,6 +43,8 @@ class MovementDecision {
     int downsample = 4;                // area-averaging factor before differencing, ≥ 1
     bool compensate_rotation = false;  // undo the odometry's shift before differencing
     ScanlineOdometry::Parameters odometry;
+    // Rows of the ground; an empty window means the lower half of the image, max_shift_px is capped to fit.
+    ScanlineOdometry::Parameters progress{ProfileAxis::kRows, cv::Rect{}, 24, 41.4 * CV_PI / 180.0, 1.0, 1.0};
   };
 
   // Validates the parameters against the image size: ConfigError("movement decision", field, ...), or
@@ -56,6 +63,7 @@ class MovementDecision {
   cv::Size image_size_;
   // Derived: the odometry, with its own parameters, state and buffers
   ScanlineOdometry odometry_;
+  ScanlineOdometry progress_;
   // Buffers
   cv::Mat before_gray_, after_gray_;    // CV_8UC1, image size
   cv::Mat before_small_, after_small_;  // CV_8UC1, downsampled overlap

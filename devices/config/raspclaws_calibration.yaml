@@ -6,7 +6,7 @@
 # Pulses are PCA9685 counts at 50 Hz: 4096 per 20 ms frame, about 2.33 counts per degree.
 # These are the built-in defaults; edit them for your robot with `ganglion-hexapod servo`.
 
-slew_counts_per_update: 10   # largest change of one servo per update (20 ms); 0 = no limit
+slew_counts_per_update: 6    # largest change of one servo per update (20 ms); 0 = no limit
 
 servos:
   left_I_swing:    {trim: 0, direction:  1, min: 100, max: 520}

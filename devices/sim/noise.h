@@ -1,20 +1,15 @@
-// ganglion/devices/sim/noise.h — sensor noise and state bytes for the simulated bodies (internal).
+// ganglion/devices/sim/noise.h — sensor noise for the simulated bodies (internal).
 //
 // gaussian_noise(seed, channel, sequence, sigma): N(0, sigma²) by Box–Muller from two counter-based uniforms
 // keyed by (seed, stream kUserStreamBase + 0x5B0D00 + channel, 2·sequence and 2·sequence + 1); exactly 0 when
-// sigma is 0. BodyStateBytes packs plain values for save_state()/restore_state().
+// sigma is 0.
 #pragma once
 
 #include <cmath>
-#include <cstddef>
-#include <cstring>
+#include <cstdint>
 #include <numbers>
-#include <span>
-#include <string>
-#include <vector>
 
 #include "runtime/random.h"
-#include "runtime/types.h"
 
 namespace ganglion::devices::sim {
 
@@ -26,34 +21,5 @@ inline double gaussian_noise(std::uint64_t seed, std::uint64_t channel, std::int
   const double u2 = runtime::random_uniform(seed, stream, counter + 1);
   return sigma * std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
 }
-
-struct BodyStateBytes {
-  std::vector<std::byte> bytes;
-  template <class T>
-  void put(const T& v) {
-    const auto* p = reinterpret_cast<const std::byte*>(&v);
-    bytes.insert(bytes.end(), p, p + sizeof(T));
-  }
-  std::vector<std::byte> take() &&;
-};
-
-struct BodyStateReader {
-  std::span<const std::byte> bytes;
-  std::string body;
-  std::size_t at = 0;
-  template <class T>
-  T get() {
-    if (at + sizeof(T) > bytes.size()) {
-      throw ConfigError("body '" + body + "'", "state", "checkpoint section is too short");
-    }
-    T v;
-    std::memcpy(&v, bytes.data() + at, sizeof(T));
-    at += sizeof(T);
-    return v;
-  }
-  void finish() const {
-    if (at != bytes.size()) throw ConfigError("body '" + body + "'", "state", "checkpoint section has extra bytes");
-  }
-};
 
 }  // namespace ganglion::devices::sim

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <string>
 
+#include "devices/body_state.h"
 #include "devices/sim/noise.h"
 
 namespace ganglion::devices::sim {

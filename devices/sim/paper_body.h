@@ -9,7 +9,7 @@
 //   Noise is N(0, σ) per channel, σ = 0 by default so the body is the exact rule table of Fig. 6 and Fig. 7.
 #pragma once
 
-#include "devices/sim/body.h"
+#include "devices/body.h"
 
 namespace ganglion::devices::sim {
 

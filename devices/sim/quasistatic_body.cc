@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "devices/body_state.h"
 #include "devices/sim/noise.h"
 
 namespace ganglion::devices::sim {

@@ -16,7 +16,7 @@
 
 #include <array>
 
-#include "devices/sim/body.h"
+#include "devices/body.h"
 
 namespace ganglion::devices::sim {
 

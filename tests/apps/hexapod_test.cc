@@ -18,6 +18,7 @@
 #include "app_test_support.h"
 #include "devices/sim/paper_body.h"
 #include "devices/sim/quasistatic_body.h"
+#include "devices/sim/sim_bodies.h"
 
 namespace ganglion::apps::hexapod {
 namespace {
@@ -194,17 +195,17 @@ TEST(QuasistaticBody, NoiseIsTheSameForTheSameSeedAndSequence) {
 }
 
 TEST(Body, ReportRoundTripsThroughTheEvent) {
-  devices::sim::MovementReport r{12, 0b101010, 0.1, 0.9, 1.0, 9.8, -0.05};
+  devices::MovementReport r{12, 0b101010, 0.1, 0.9, 1.0, 9.8, -0.05};
   runtime::Event e;
   e.kind = runtime::EventKind::kMovementDone;
   e.code = 12;
-  e.value = devices::sim::encode_report(r);
-  const auto back = devices::sim::decode_report(e);
+  e.value = devices::encode_report(r);
+  const auto back = devices::decode_report(e);
   EXPECT_EQ(back.legs, r.legs);
   EXPECT_EQ(back.gyro_final, r.gyro_final);
   EXPECT_EQ(back.sequence, 12);
   e.value[5] = 64;
-  EXPECT_THROW(devices::sim::decode_report(e), ConfigError);
+  EXPECT_THROW(devices::decode_report(e), ConfigError);
 }
 
 TEST(Body, RejectsUnknownBodyNamingTheKnownOnes) {

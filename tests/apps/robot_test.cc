@@ -54,11 +54,11 @@ fs::path write_config(const fs::path& dir, const std::string& text) {
 }
 
 // The body the tests load checkpoints into: robot checkpoints carry no body state.
-class NullBody final : public devices::sim::Body {
+class NullBody final : public devices::Body {
  public:
   std::string_view name() const override { return "robot"; }
   void command(std::uint8_t, Tick) override {}
-  devices::sim::BodyPose pose() const override { return {}; }
+  devices::BodyPose pose() const override { return {}; }
   std::vector<std::byte> save_state() const override { return {}; }
   void restore_state(std::span<const std::byte> bytes) override { ASSERT_TRUE(bytes.empty()); }
 };

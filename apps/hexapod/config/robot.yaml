@@ -33,7 +33,7 @@ step:
   lift_counts: 90              # lift of a swinging leg, counts (Adeept's gait)
   swing_counts: 35             # swing forward (swing legs) and back (stance legs), counts
   update_period_ms: 20         # one slew step per 50 Hz frame
-  settle_time_ms: 100          # after each phase's last write, for the servos to arrive
+  settle_time_ms: 40           # after each phase's last write, for the servos to arrive
   movement_timeout_ms: 5000    # a step not finished by then is a fault (exit 5)
 
 imu:

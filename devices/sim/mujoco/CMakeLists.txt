@@ -29,7 +29,8 @@ add_library(ganglion_devices_mujoco
   mujoco_world.cc
   offscreen_renderer.cc
   raspclaws_plant.cc
-  reference_gaits.cc)
+  reference_gaits.cc
+  sim_clock.cc)
 add_library(ganglion::devices_mujoco ALIAS ganglion_devices_mujoco)
 target_include_directories(ganglion_devices_mujoco PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_link_libraries(ganglion_devices_mujoco

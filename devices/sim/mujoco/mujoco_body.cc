@@ -6,6 +6,7 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include "devices/body_state.h"
 #include "devices/sim/noise.h"
 
 #ifndef GANGLION_MUJOCO_MODEL
@@ -33,20 +34,52 @@ PoseFrameSource::PoseFrameSource(const MujocoWorld& world, int width, int height
       pixels_per_radian_(width / (53.5 * std::numbers::pi / 180.0)) {}
 
 bool PoseFrameSource::grab(cv::Mat& out) {
-  // The texture is a sum of incommensurate sines in ground coordinates (u across, v along the heading), so
-  // a shift of a pixel in either direction changes the image everywhere.
+  // The texture is a sum of sines in ground coordinates (u across, v along the heading): three oblique ones of
+  // incommensurate frequencies, so a shift of a pixel in either direction changes the image everywhere, and one
+  // along each axis, so that the row and column means (what the scan-line odometries compare) carry a pattern
+  // too, as the grain of a real floor does (two incommensurate ones each, so that the profiles do not repeat
+  // within the odometry's search range). Each oblique term is expanded as sin(a + b) = sin a cos b +
+  // cos a sin b over per-column and per-row tables: no trigonometry per pixel.
+  struct Wave {
+    double ku, kv, phase, amplitude;
+  };
+  static constexpr std::array<Wave, 7> kWaves{{{0.41, 0.13, 0.0, 36.0},
+                                               {-0.07, 0.23, 1.0, 26.0},
+                                               {0.305, 0.37, 2.0, 20.0},
+                                               {0.0, 0.29, 0.5, 12.0},
+                                               {0.0, 0.083, 2.1, 16.0},
+                                               {0.17, 0.0, 1.3, 10.0},
+                                               {0.061, 0.0, 0.4, 12.0}}};
   const auto p = world_.torso_position();
   const double yaw = world_.torso_yaw();
   const double along = (p[0] * std::cos(yaw) + p[1] * std::sin(yaw)) * pixels_per_metre_;
   const double across = yaw * pixels_per_radian_;
+  const auto w = static_cast<std::size_t>(width_);
+  const auto h = static_cast<std::size_t>(height_);
+  column_sin_.resize(kWaves.size() * w);
+  column_cos_.resize(kWaves.size() * w);
+  row_sin_.resize(kWaves.size() * h);
+  row_cos_.resize(kWaves.size() * h);
+  for (std::size_t k = 0; k < kWaves.size(); ++k) {
+    for (std::size_t col = 0; col < w; ++col) {
+      const double a = kWaves[k].ku * (static_cast<double>(col) + across);
+      column_sin_[k * w + col] = kWaves[k].amplitude * std::sin(a);
+      column_cos_[k * w + col] = kWaves[k].amplitude * std::cos(a);
+    }
+    for (std::size_t row = 0; row < h; ++row) {
+      const double b = kWaves[k].kv * (static_cast<double>(row) + along) + kWaves[k].phase;
+      row_sin_[k * h + row] = std::sin(b);
+      row_cos_[k * h + row] = std::cos(b);
+    }
+  }
   out.create(height_, width_, CV_8UC1);
-  for (int row = 0; row < height_; ++row) {
-    const double v = row + along;
-    auto* dst = out.ptr<unsigned char>(row);
-    for (int col = 0; col < width_; ++col) {
-      const double u = col + across;
-      const double value = 128.0 + 45.0 * std::sin(0.41 * u + 0.13 * v) + 35.0 * std::sin(0.23 * v - 0.07 * u + 1.0) +
-                           25.0 * std::sin(0.61 * u * 0.5 + 0.37 * v + 2.0);
+  for (std::size_t row = 0; row < h; ++row) {
+    auto* dst = out.ptr<unsigned char>(static_cast<int>(row));
+    for (std::size_t col = 0; col < w; ++col) {
+      double value = 128.0;
+      for (std::size_t k = 0; k < kWaves.size(); ++k) {
+        value += column_sin_[k * w + col] * row_cos_[k * h + row] + column_cos_[k * w + col] * row_sin_[k * h + row];
+      }
       dst[col] = static_cast<unsigned char>(std::clamp(value, 0.0, 255.0));
     }
   }
@@ -71,7 +104,8 @@ MujocoHardware::MujocoHardware(const MujocoBodyParameters& parameters)
       hw_plant((hw_bus.attach(hw_config.pwm_address, hw_pwm), hw_bus.attach(hw_config.robot.imu.address, hw_imu), hw_world),
                hw_bus, hw_pwm, hw_imu, hw_config.servo,
                ImuNoiseParameters{hw_config.imu_noise.gyro_sigma_rad_s, hw_config.imu_noise.accel_sigma_m_s2,
-                                  hw_config.seed}) {
+                                  hw_config.seed}),
+      hw_timers(boost::asio::use_service<SimTimerService>(hw_io)) {
   if (hw_config.render) {
     hw_renderer = std::make_unique<OffscreenRenderer>(hw_world);
     hw_frames = std::make_unique<RenderedFrameSource>(*hw_renderer, "front", hw_config.camera_width,
@@ -114,6 +148,14 @@ void MujocoBody::after_step() {
   const double tilt = hw_world.tilt_deg();
   max_tilt_ = std::max(max_tilt_, tilt);
   movement_max_tilt_ = std::max(movement_max_tilt_, tilt);
+  if (balance().estimator().initialised()) {
+    const double error = BalanceDetector::angle_deg(balance().estimator().up(), hw_world.up_in_torso());
+    if (std::isfinite(error)) {
+      attitude_error_sum_sq_ += error * error;
+      attitude_error_peak_ = std::max(attitude_error_peak_, error);
+      ++attitude_error_samples_;
+    }
+  }
   if (recording_ && hw_renderer && hw_plant.time().now() >= next_frame_) {
     next_frame_ += std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 / recording_->fps));
     hw_renderer->render(recording_->camera, recording_->width, recording_->height, frame_);
@@ -130,9 +172,14 @@ void MujocoBody::after_step() {
 void MujocoBody::pump(const std::function<bool()>& done) {
   SimClock::Binding binding(hw_plant.time());
   const auto deadline = hw_plant.time().now() + hw_config.movement_timeout;
+  // Due timers first, then the handlers they posted, until neither has anything left for this instant.
   auto poll = [this] {
-    if (hw_io.stopped()) hw_io.restart();
-    hw_io.poll();
+    for (;;) {
+      std::size_t ran = hw_timers.run_due(SimClock::now());
+      if (hw_io.stopped()) hw_io.restart();
+      ran += hw_io.poll();
+      if (ran == 0) return;
+    }
   };
   poll();
   while (!done()) {
@@ -154,12 +201,36 @@ void MujocoBody::run_for(std::chrono::nanoseconds duration) {
 
 void MujocoBody::command(std::uint8_t legs, Tick tick) {
   SimClock::Binding binding(hw_plant.time());
-  movement_max_tilt_ = hw_world.tilt_deg();
+  movement_max_tilt_ = movement_start_tilt_ = hw_world.tilt_deg();
+  movement_start_forward_ = pose().x;
   RobotBody<SimTimer>::command(legs, tick);
 }
 
-void MujocoBody::on_movement_finished(const MovementReport&) {
+void MujocoBody::on_movement_finished(const MovementReport& report) {
   if (movement_max_tilt_ > hw_config.fall_tilt_deg) ++falls_;
+  if (!tracing_) return;
+  const BalanceVerdict& verdict = last_verdict();
+  MovementTrace t;
+  t.movement = report.sequence;
+  t.legs = report.legs;
+  t.true_excursion_deg = movement_max_tilt_ - movement_start_tilt_;
+  t.true_peak_deg = movement_max_tilt_;
+  t.estimated_excursion_deg = verdict.peak_deg - verdict.initial_deg;
+  t.peak_rate_rad_s = verdict.peak_rate_rad_s;
+  t.progress_px = last_decision().progress_px;
+  t.visual_motion = report.visual_motion;
+  t.forward_m = pose().x - movement_start_forward_;
+  trace_.push_back(t);
+}
+
+// The calibration's scripted moves are not part of the run: distance, tilt and falls count from here.
+void MujocoBody::on_calibrated() {
+  start_ = hw_world.torso_position();
+  start_heading_ = hw_world.torso_yaw();
+  max_tilt_ = hw_world.tilt_deg();
+  falls_ = 0;
+  attitude_error_sum_sq_ = attitude_error_peak_ = 0.0;
+  attitude_error_samples_ = 0;
 }
 
 void MujocoBody::deactivate() {
@@ -190,6 +261,9 @@ PhysicsStats MujocoBody::stats() const {
   s.physics_steps = steps_;
   s.frames_rendered = hw_renderer ? hw_renderer->frames_rendered() : 0;
   s.numerical_warnings = hw_world.numerical_warnings();
+  s.attitude_error_rms_deg =
+      attitude_error_samples_ > 0 ? std::sqrt(attitude_error_sum_sq_ / static_cast<double>(attitude_error_samples_)) : 0.0;
+  s.attitude_error_peak_deg = attitude_error_peak_;
   return s;
 }
 

@@ -80,6 +80,23 @@ struct PhysicsStats {
   std::uint64_t physics_steps = 0;
   std::uint64_t frames_rendered = 0;
   std::uint64_t numerical_warnings = 0;
+  // The attitude estimate against the truth: the angle between the estimated and the true up axis, over
+  // every physics step since the body was made (or calibrated), degrees.
+  double attitude_error_rms_deg = 0.0;
+  double attitude_error_peak_deg = 0.0;
+};
+
+// One movement as the physics saw it and the robot's sensors reported it (MujocoBody::trace()).
+struct MovementTrace {
+  std::int64_t movement = 0;
+  std::uint8_t legs = 0;
+  double true_excursion_deg = 0.0;       // largest true tilt during the movement − the true tilt at its start
+  double true_peak_deg = 0.0;            // largest true tilt during the movement
+  double estimated_excursion_deg = 0.0;  // the balance detector's G − G_initial
+  double peak_rate_rad_s = 0.0;          // the detector's largest tipping rate
+  int progress_px = 0;                   // the camera's ground shift
+  double visual_motion = 0.0;            // what the report said, strides
+  double forward_m = 0.0;                // true torso displacement along the starting heading in the movement
 };
 
 struct RecordOptions {
@@ -104,6 +121,8 @@ class PoseFrameSource final : public camera::FrameSource {
   int height_;
   double pixels_per_metre_;
   double pixels_per_radian_;
+  // Buffers: the texture's per-column and per-row sine tables (sized on the first grab).
+  std::vector<double> column_sin_, column_cos_, row_sin_, row_cos_;
 };
 
 namespace detail {
@@ -119,6 +138,7 @@ struct MujocoHardware {
   std::unique_ptr<OffscreenRenderer> hw_renderer;
   std::unique_ptr<camera::FrameSource> hw_frames;
   boost::asio::io_context hw_io;
+  SimTimerService& hw_timers;  // the io_context's simulated timers (sim_clock.h)
 };
 }  // namespace detail
 
@@ -135,6 +155,9 @@ class MujocoBody final : private detail::MujocoHardware, public RobotBody<SimTim
   void restore_state(std::span<const std::byte> bytes) override;
 
   PhysicsStats stats() const;
+  // With tracing on, every reported movement is appended to trace() (off by default: a long sweep keeps none).
+  void set_tracing(bool on) { tracing_ = on; }
+  const std::vector<MovementTrace>& trace() const { return trace_; }
   void record(const RecordOptions& options);
   void stop_recording();
 
@@ -156,11 +179,19 @@ class MujocoBody final : private detail::MujocoHardware, public RobotBody<SimTim
  private:
   void after_step();
   void on_movement_finished(const MovementReport& report) override;
+  void on_calibrated() override;
 
   std::array<double, 3> start_{};
   double start_heading_ = 0.0;
   double max_tilt_ = 0.0;
   double movement_max_tilt_ = 0.0;
+  double movement_start_tilt_ = 0.0;
+  double movement_start_forward_ = 0.0;
+  double attitude_error_sum_sq_ = 0.0;
+  double attitude_error_peak_ = 0.0;
+  std::uint64_t attitude_error_samples_ = 0;
+  bool tracing_ = false;
+  std::vector<MovementTrace> trace_;
   std::int64_t falls_ = 0;
   std::uint64_t steps_ = 0;
   // Recording.

@@ -117,6 +117,11 @@ double MujocoWorld::tilt_deg() const {
   return std::acos(std::clamp(up_z, -1.0, 1.0)) * 180.0 / std::numbers::pi;
 }
 
+std::array<double, 3> MujocoWorld::up_in_torso() const {
+  const double* r = data_->xmat + 9 * torso_body_;
+  return {r[6], r[7], r[8]};
+}
+
 int MujocoWorld::camera_id(const char* name) const { return mj_name2id(model_, mjOBJ_CAMERA, name); }
 
 }  // namespace ganglion::devices::sim::mujoco

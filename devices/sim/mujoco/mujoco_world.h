@@ -54,6 +54,8 @@ class MujocoWorld {
   std::array<double, 3> torso_position() const;
   double torso_yaw() const;
   double tilt_deg() const;
+  // The world's up axis in torso (and IMU) axes: the third row of the torso's rotation matrix.
+  std::array<double, 3> up_in_torso() const;
 
   const mjModel& model() const { return *model_; }
   mjModel& model() { return *model_; }

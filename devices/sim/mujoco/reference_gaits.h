@@ -6,6 +6,8 @@
 //     tripod  {1,3,5}, {2,4,6}                        (Adeept's gait: two alternating tripods)
 //     wave    {3}, {2}, {1}, {4}, {5}, {6}            (one leg at a time, rear to front, right then left)
 //     ripple  {3,5}, {2,6}, {1,4}                      (two legs at a time, one per side)
+//     four    {1,2,4,5}, {3,6}                         (a 4-leg lift on a line of support, then the other two:
+//                                                       what losing balance looks like, for the docs)
 //   Any other name throws ConfigError("gait", "name", ...) listing these.
 //   walk_reference_gait(body, gait, seconds, ingress)  commands the cycle repeatedly until the body's
 //     simulated time has advanced by `seconds`; the body must be activated on `ingress`, whose movement

@@ -1,4 +1,5 @@
-// ganglion/devices/sim/body.h — the hexapod body interface, shared by the simulated, MuJoCo and robot bodies.
+// ganglion/devices/body.h — the hexapod body interface: what the robot, the MuJoCo body and the simulated bodies
+// implement, and all the learning loop knows of a body.
 //
 // Contract
 //   A body is configured by its constructor, then activate(ingress) registers it as an ingress source.
@@ -27,7 +28,7 @@
 #include "runtime/ingress.h"
 #include "runtime/types.h"
 
-namespace ganglion::devices::sim {
+namespace ganglion::devices {
 
 // What one movement reported. Event value layout (index: field):
 //   0 gyro_initial  gyro magnitude before the movement, rad/s
@@ -77,8 +78,4 @@ class Body {
   runtime::SourceId source_ = 0;
 };
 
-// The bodies this library builds: "paper", "quasistatic". ConfigError for any other name, listing these.
-std::unique_ptr<Body> make_sim_body(std::string_view name, std::uint64_t seed);
-std::vector<std::string> sim_body_names();
-
-}  // namespace ganglion::devices::sim
+}  // namespace ganglion::devices

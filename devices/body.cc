@@ -1,13 +1,10 @@
-#include "devices/sim/body.h"
+#include "devices/body.h"
 
 #include <cmath>
-#include <cstring>
+#include <string>
 
-#include "devices/sim/noise.h"
-#include "devices/sim/paper_body.h"
-#include "devices/sim/quasistatic_body.h"
 
-namespace ganglion::devices::sim {
+namespace ganglion::devices {
 
 std::array<double, 6> encode_report(const MovementReport& r) {
   return {r.gyro_initial, r.gyro_final, r.visual_motion, r.accel, r.yaw, static_cast<double>(r.legs)};
@@ -46,22 +43,4 @@ void Body::post_report(const MovementReport& report) {
   ingress_->post(source_, runtime::EventKind::kMovementDone, report.sequence, encode_report(report));
 }
 
-std::vector<std::byte> BodyStateBytes::take() && { return std::move(bytes); }
-
-std::unique_ptr<Body> make_sim_body(std::string_view name, std::uint64_t seed) {
-  if (name == "paper") {
-    PaperBodyParams p;
-    p.seed = seed;
-    return std::make_unique<PaperBody>(p);
-  }
-  if (name == "quasistatic") {
-    QuasistaticBodyParams p;
-    p.seed = seed;
-    return std::make_unique<QuasistaticBody>(p);
-  }
-  throw ConfigError("body", "name", "unknown simulated body '" + std::string(name) + "' (known: paper, quasistatic)");
-}
-
-std::vector<std::string> sim_body_names() { return {"paper", "quasistatic"}; }
-
-}  // namespace ganglion::devices::sim
+}  // namespace ganglion::devices
