@@ -10,18 +10,27 @@
 // so du = 4095 empties u every tick and du = 0 decays it by 4095/4096. The wrap of u follows Lava exactly
 // (x > 2^23 → x − 2^24, x ≤ −2^23 → x + 2^24), generalised to a modular reduction for larger sums.
 //
-// Receives: one receptor, a_in. The synaptic 1-tick delay is the runtime's delay 1 (Lava's Dense sends at
-// t the accumulation of spikes from t−1). Weights are 8-bit integer mantissas in [−256, 255] (the circuit
-// loader checks this for projections onto loihi_lif); a connection's weight_exponent scales them by 2^e at
-// connect time. The summed input is floored to an integer, so a negative exponent gives Lava's
-// (Σw) >> −e whenever the float sum is exact (|Σw·2^e| < 2^24). Injected non-integer input is floored too.
+// Receives (Lava's PyDenseModelBitAcc, lava-nc/lava src/lava/proc/dense/models.py, per tick and neuron):
+//   a_in = Σ over projections p of shift(Σ_p w, e_p), shift(x, e) = x << e, or x >> −e (floor) for e < 0,
+// with each projection's w its weight mantissas after quantise_weights(). Receptor 0 takes every
+// projection with e ≥ 0 (weights pre-scaled by 2^e, which is linear and so exact) and injected input;
+// receptors 1 .. shifted_receptors each take one projection with e < 0 (its unscaled mantissas) and
+// are shifted separately, as Lava shifts each Dense's sum. add_shifted_receptor() adds one while
+// connecting (the circuit loader does this). Each receptor's float sum is floored to an integer; it is
+// Lava's integer sum exactly when the sum of |w·2^max(e, 0)| onto a neuron per receptor is at most
+// 2^24 (every partial sum is then an exact float, in any order), which the circuit loader checks.
+// The synaptic 1-tick delay is the runtime's delay 1 (Lava's Dense sends at t the accumulation of
+// spikes from t−1). a_in is not wrapped to Lava's nominal int16 port width.
 // Parameters (Lava's names and ranges): du, dv in [0, 4095]; vth in [0, 131071]; bias_mantissa in
-// [−4096, 4095]; bias_exponent in [−7, 7]; u0, v0 the initial state (24-bit).
+// [−4096, 4095]; bias_exponent in [−7, 7]; u0, v0 the initial state (24-bit); shifted_receptors in
+// [0, 15] with receptor_shift[r − 1] in [1, 8] for receptor r (set by add_shifted_receptor).
 // Active/inactive: a neuron with u = v = 0, no bias and no input is at rest.
 #pragma once
 
+#include <array>
 #include <cmath>
 #include <cstdint>
+#include <span>
 #include <string_view>
 #include <vector>
 
@@ -33,6 +42,8 @@ struct LoihiLif {
   static constexpr const char* kName = "loihi_lif";
   static constexpr std::size_t kReceptors = 1;
   static constexpr std::int64_t kHalfRange = 1 << 23;  // 2^23: 24-bit signed bound
+  static constexpr std::size_t kMaxShiftedReceptors = 15;
+  static constexpr double kExactInputBound = 16777216.0;  // 2^24: floats hold every integer up to it
 
   struct Params {
     std::int32_t du = 4095;
@@ -42,7 +53,12 @@ struct LoihiLif {
     std::int32_t bias_exponent = 0;
     std::int32_t u0 = 0;
     std::int32_t v0 = 0;
+    // Receptors 1 .. shifted_receptors: one projection each with a negative weight exponent;
+    // receptor_shift[r − 1] is −e of receptor r's projection.
+    std::uint32_t shifted_receptors = 0;
+    std::array<std::uint8_t, kMaxShiftedReceptors> receptor_shift{};
   };
+  static std::size_t receptors(const Params& p) { return 1 + p.shifted_receptors; }
 
   struct State {
     std::vector<std::int32_t> u;  // 24-bit current
@@ -59,6 +75,26 @@ struct LoihiLif {
   };
 
   static void validate(const Params& p, std::string_view where);
+
+  // Gives a projection with weight exponent `exponent` < 0 a receptor of its own; returns it. Throws
+  // ConfigError (field "weight_exponent") when the exponent is outside [−8, −1] or the group has
+  // kMaxShiftedReceptors already.
+  static std::uint32_t add_shifted_receptor(Params& p, int exponent, std::string_view where);
+
+  // Lava's sign modes of a weight matrix (src/lava/utils/weightutils.py): excitatory when no weight
+  // is negative, inhibitory when none is positive (and some is negative), mixed otherwise.
+  enum class SignMode { kExcitatory, kInhibitory, kMixed };
+  struct Quantised {
+    SignMode mode = SignMode::kExcitatory;
+    std::uint64_t clipped = 0;    // weights moved by the clip
+    std::uint64_t truncated = 0;  // weights moved by the truncation
+  };
+  // Quantises one projection's integer weight mantissas in place as PyDenseModelBitAcc does before
+  // its first step, with its default 8 weight bits: clip to [0, 255] (excitatory), [−255, 0]
+  // (inhibitory) or [−256, 255] (mixed), then, when mixed, clear the lowest bit (floor to even: the
+  // sign takes one of the 8 bits). So an inhibitory −256 becomes −255, and a mixed 101 becomes 100,
+  // −3 becomes −4.
+  static Quantised quantise_weights(std::span<double> mantissas);
 
   static constexpr std::int64_t bias(const Params& p) {
     return p.bias_exponent >= 0 ? static_cast<std::int64_t>(p.bias_mantissa) * (std::int64_t{1} << p.bias_exponent)
@@ -77,12 +113,20 @@ struct LoihiLif {
     return r - kHalfRange + 1;
   }
 
+  // A receptor's sum as an integer: floored, and bounded so that the shifts stay inside int64.
+  static std::int64_t integer_input(float value) {
+    constexpr double kInputBound = 1099511627776.0;  // 2^40
+    double in = std::floor(static_cast<double>(value));
+    in = in > kInputBound ? kInputBound : (in < -kInputBound ? -kInputBound : in);
+    return static_cast<std::int64_t>(in);
+  }
+
   static runtime::UpdateResult update(const Params& p, State& s, std::uint32_t i, const float* input,
                                       const runtime::UpdateContext&) {
-    constexpr double kInputBound = 1099511627776.0;  // 2^40: keeps the shifts inside int64
-    double in = std::floor(static_cast<double>(input[0]));
-    in = in > kInputBound ? kInputBound : (in < -kInputBound ? -kInputBound : in);
-    const auto a_in = static_cast<std::int64_t>(in);
+    constexpr std::int64_t kInputBound = std::int64_t{1} << 40;
+    std::int64_t a_in = integer_input(input[0]);
+    for (std::uint32_t r = 0; r < p.shifted_receptors; ++r) a_in += integer_input(input[1 + r]) >> p.receptor_shift[r];
+    a_in = a_in > kInputBound ? kInputBound : (a_in < -kInputBound ? -kInputBound : a_in);
     const std::int64_t b = bias(p);
     const bool active = s.u[i] != 0 || s.v[i] != 0 || a_in != 0 || b != 0;
     const std::int64_t u = wrap24(decay(s.u[i], 4096 - p.du - 1) + a_in * 64);

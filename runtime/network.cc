@@ -226,6 +226,11 @@ std::optional<GroupId> NetworkBuilder::find_group(std::string_view name) const {
   return std::nullopt;
 }
 
+GroupBase& NetworkBuilder::group(GroupId id) {
+  if (id >= groups_.size()) throw ConfigError("network", "group", "no group with id " + std::to_string(id));
+  return *groups_[id];
+}
+
 void NetworkBuilder::check_projection(ProjectionId projection) const {
   if (projection >= projections_.size()) {
     throw ConfigError("network", "projection", "no projection with id " + std::to_string(projection));

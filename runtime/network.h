@@ -259,6 +259,8 @@ class NetworkBuilder {
   void place(GroupId group, CoreId first_core);
 
   std::optional<GroupId> find_group(std::string_view name) const;
+  // A group added so far, for wiring that configures it while connecting. Throws ConfigError if absent.
+  GroupBase& group(GroupId id);
 
   // Validates and partitions. The builder is consumed.
   Network build() &&;

@@ -2,7 +2,9 @@
 //
 // A model is a type M with
 //   M::kName          model name (string literal), used in circuit files and error messages
-//   M::kReceptors     number of input channels (e.g. 2 for separate excitatory/inhibitory currents)
+//   M::kReceptors     number of input channels (e.g. 2 for separate excitatory/inhibitory currents);
+//                     a model whose count depends on its parameters also gives M::receptors(params),
+//                     which the group then reports instead (at least kReceptors, fixed once connected)
 //   M::Params         parameters, one per group, validated once by M::validate(params, where), which
 //                     throws ConfigError naming `where` and the field
 //   M::State          structure-of-arrays state; State::resize(n, params, init) sizes and initialises it,
@@ -148,8 +150,17 @@ class NeuronGroup final : public GroupBase {
       : GroupBase(std::move(name), size), params_(std::move(params)) {}
 
   std::string_view model() const override { return M::kName; }
-  std::size_t receptors() const override { return M::kReceptors; }
+  std::size_t receptors() const override {
+    if constexpr (requires { M::receptors(params_); }) {
+      return M::receptors(params_);
+    } else {
+      return M::kReceptors;
+    }
+  }
   const typename M::Params& params() const { return params_; }
+  // For wiring that adds receptors while connecting (before NetworkBuilder::build); the caller
+  // validates the result again with M::validate.
+  typename M::Params& params_for_wiring() { return params_; }
   typename M::State& state() { return state_; }
   const typename M::State& state() const { return state_; }
 

@@ -8,6 +8,7 @@
 #include <limits>
 #include <set>
 
+#include "kernels/loihi_lif.h"
 #include "runtime/random.h"
 
 namespace ganglion::circuit {
@@ -495,6 +496,8 @@ class Builder {
     spec.receptor = static_cast<std::uint32_t>(r.integer("receptor", 0, 0, static_cast<std::int64_t>(post.entry->receptors) - 1));
     const int exponent = static_cast<int>(r.integer("weight_exponent", 0, -8, 7));
     const double scale = std::ldexp(1.0, exponent);
+    // loihi_lif quantises each projection's mantissas as a whole, and scales them after (loihi_wiring).
+    auto* loihi = dynamic_cast<runtime::NeuronGroup<kernels::LoihiLif>*>(&builder_->group(post.id));
     const Node* weight_node = r.get("weight");
     double low = 0.0, high = 0.0;
     bool uniform = false;
@@ -515,8 +518,8 @@ class Builder {
       if (post.entry->check_weight) {
         if (auto problem = post.entry->check_weight(w)) fail(at, at_path, *problem);
       }
-      const double scaled = w * scale;
-      if (!std::isfinite(static_cast<float>(scaled))) fail(at, at_path, "the weight does not fit a float");
+      const double scaled = loihi != nullptr ? w : w * scale;
+      if (!std::isfinite(static_cast<float>(w * scale))) fail(at, at_path, "the weight does not fit a float");
       return static_cast<float>(scaled);
     };
     const Node& conn = r.require("connectivity", "all_to_all, one_to_one, or a map with fixed_probability, list or matrix");
@@ -585,10 +588,79 @@ class Builder {
                                          " synapses, over the limit of " + std::to_string(config_.max_synapses));
     }
     check_fan_out(pre, post, expected, conn.location, conn_path);
+    if (loihi != nullptr) {
+      const SourceLocation& weight_at = weight_node != nullptr ? weight_node->location : conn.location;
+      const Node* exponent_node = r.get("weight_exponent");
+      loihi_wiring(*loihi, spec, exponent, pre, post, weight_at, generated ? weight_path : conn_path,
+                   exponent_node != nullptr ? exponent_node->location : node.location, path + ".weight_exponent");
+    }
     const Node* rule = r.get("rule");
     r.reject_unknown();
     const ProjectionId id = rethrow(node.location, path, [&] { return builder_->connect(std::move(spec)); });
     if (rule != nullptr) learning_rule(*rule, path + ".rule", id);
+  }
+
+  // A connection onto loihi_lif, as Lava's PyDenseModelBitAcc takes it (kernels/loihi_lif.h): the
+  // projection's mantissas are quantised together, then scaled by 2^e when e >= 0 (receptor 0), or
+  // given a receptor of their own that the neuron shifts right by -e. Each receptor's sum onto a neuron
+  // must stay within 2^24 to be exact in float; counted here with every pre neuron of a generated
+  // connection (an upper bound for fixed_probability), including constant inputs on receptor 0.
+  void loihi_wiring(runtime::NeuronGroup<kernels::LoihiLif>& group, runtime::ProjectionSpec& spec, int exponent,
+                    const GroupInfo& pre, const GroupInfo& post, const SourceLocation& weight_at,
+                    const std::string& weight_path, const SourceLocation& exponent_at, const std::string& exponent_path) {
+    using Kind = runtime::Connectivity::Kind;
+    const bool listed = spec.connectivity.kind == Kind::kList;
+    std::vector<double> mantissas;
+    if (listed) {
+      for (const auto& synapse : spec.connectivity.list) mantissas.push_back(synapse.weight);
+    } else {
+      mantissas.push_back(spec.weight.low);
+    }
+    const kernels::LoihiLif::Quantised q = kernels::LoihiLif::quantise_weights(mantissas);
+    circuit_.loihi_weights_clipped += q.clipped;
+    circuit_.loihi_weights_truncated += q.truncated;
+    const double scale = exponent >= 0 ? std::ldexp(1.0, exponent) : 1.0;
+    if (exponent < 0) {
+      auto& params = group.params_for_wiring();
+      spec.receptor = rethrow(exponent_at, exponent_path, [&] {
+        return kernels::LoihiLif::add_shifted_receptor(params, exponent, "group '" + group.name() + "'");
+      });
+    }
+    if (listed) {
+      for (std::size_t k = 0; k < mantissas.size(); ++k) spec.connectivity.list[k].weight = static_cast<float>(mantissas[k] * scale);
+    } else {
+      spec.weight = runtime::WeightInit::constant(static_cast<float>(mantissas[0] * scale));
+    }
+    // Per post neuron: receptor 0's running sum of |input| (kept across connections), or this
+    // projection's own on a shifted receptor.
+    std::vector<double> own;
+    std::vector<double>* sums = &own;
+    if (exponent >= 0) {
+      auto [it, added] = loihi_input_.try_emplace(post.id, post.size, 0.0);
+      if (added) {
+        for (const ConstantInput& in : circuit_.constant_inputs) {
+          if (in.group != post.id) continue;
+          for (std::uint32_t n : in.neurons) it->second[n] += std::abs(static_cast<double>(in.value));
+        }
+      }
+      sums = &it->second;
+    } else {
+      own.assign(post.size, 0.0);
+    }
+    if (listed) {
+      for (const auto& synapse : spec.connectivity.list) (*sums)[synapse.post] += std::abs(static_cast<double>(synapse.weight));
+    } else {
+      const double magnitude = std::abs(static_cast<double>(spec.weight.low));
+      const double per_neuron = spec.connectivity.kind == Kind::kOneToOne ? magnitude : magnitude * static_cast<double>(pre.size);
+      for (double& sum : *sums) sum += per_neuron;
+    }
+    const auto worst = std::max_element(sums->begin(), sums->end());
+    if (worst != sums->end() && *worst > kernels::LoihiLif::kExactInputBound) {
+      fail(weight_at, weight_path,
+           "loihi_lif sums its input exactly only up to 2^24 per neuron, receptor and tick; with this connection, "
+           "neuron " + std::to_string(worst - sums->begin()) + " of '" + group.name() + "' could receive " +
+               std::to_string(static_cast<std::uint64_t>(*worst)) + " in one tick");
+    }
   }
 
   // Fan-out over core capacity, for a connection on its own: the routes out of one core are at least
@@ -782,6 +854,7 @@ class Builder {
   std::map<std::string, GroupInfo> group_info_;
   std::map<std::string, runtime::ModulatorId> modulator_ids_;
   std::map<GroupId, std::uint32_t> placements_;
+  std::map<GroupId, std::vector<double>> loihi_input_;  // loihi_wiring's receptor-0 sums per post neuron
   std::uint64_t neurons_ = 0;
   double synapses_ = 0.0;
 };

@@ -112,6 +112,10 @@ struct Circuit {
   std::vector<SensorBinding> sensors;
   std::vector<std::string> energy_profiles;  // names or paths; default {"loihi"}
   Document document;                          // the resolved description (for config.json)
+  // Weight mantissas of connections onto loihi_lif that Lava's quantisation changed (kernels/loihi_lif.h):
+  // clipped (an inhibitory-only −256 to −255), and truncated (the lowest bit of a mixed-sign projection).
+  std::uint64_t loihi_weights_clipped = 0;
+  std::uint64_t loihi_weights_truncated = 0;
 
   const ActuatorBinding* find_actuator(std::string_view binding) const;
   const SensorBinding* find_sensor(std::string_view binding) const;

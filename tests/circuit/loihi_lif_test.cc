@@ -1,7 +1,10 @@
-// Loihi CUBA LIF against a reference loop written here from Lava's PyLifModelBitAcc, exact integers.
+// Loihi CUBA LIF against reference loops written here from Lava's PyLifModelBitAcc (the neuron) and
+// PyDenseModelBitAcc with lava/utils/weightutils.py (the synapses), exact integers.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "kernels/builtin_registry.h"
@@ -141,6 +144,201 @@ connections:
     EXPECT_EQ(e.where(), "w.yaml:5:57");
     EXPECT_EQ(e.field(), "connections[0].weight");
     EXPECT_NE(std::string(e.what()).find("[-256, 255]"), std::string::npos) << e.what();
+  }
+}
+
+
+// One Lava Dense process (PyDenseModelBitAcc) for one tick in which every pre neuron spiked, written
+// from its semantics: the sign mode of the whole matrix, the 8-bit clip, the mixed-sign truncation of
+// the lowest bit, an integer sum per post neuron, then the shift by the weight exponent.
+// `weights` is pre × post, as a circuit file's matrix; the result is that Dense's a_out per post neuron.
+std::vector<std::int64_t> lava_dense_output(const std::vector<std::vector<std::int64_t>>& weights, int exponent) {
+  std::int64_t low = 0, high = 0;
+  for (const auto& row : weights) {
+    for (std::int64_t w : row) {
+      low = std::min(low, w);
+      high = std::max(high, w);
+    }
+  }
+  const bool excitatory = low >= 0;
+  const bool inhibitory = !excitatory && high <= 0;
+  const bool mixed = !excitatory && !inhibitory;
+  std::vector<std::int64_t> out(weights.empty() ? 0 : weights[0].size(), 0);
+  for (const auto& row : weights) {
+    for (std::size_t post = 0; post < row.size(); ++post) {
+      // Inhibitory weights are clipped and truncated as magnitudes, then negated back.
+      std::int64_t w = inhibitory ? -row[post] : row[post];
+      w = std::clamp<std::int64_t>(w, mixed ? -256 : 0, 255);
+      const int dropped_bits = mixed ? 1 : 0;
+      w = (w >> dropped_bits) << dropped_bits;
+      out[post] += inhibitory ? -w : w;
+    }
+  }
+  for (std::int64_t& a : out) a = exponent >= 0 ? a << exponent : a >> -exponent;
+  return out;
+}
+
+// Sums Dense outputs into the neuron's a_in, as Lava's InPort adds the ports connected to it.
+std::vector<std::int64_t> add(std::vector<std::int64_t> a, const std::vector<std::int64_t>& b) {
+  for (std::size_t i = 0; i < a.size(); ++i) a[i] += b[i];
+  return a;
+}
+
+constexpr const char* kAinHead = R"(format: ganglion-circuit/1
+groups:
+  - {name: n, model: loihi_lif, size: 2, params: {du: 4095, dv: 4095, vth: 131071}}
+)";
+
+// a_in of each neuron of group `n` in the tick after every input fired (tick 3): with du = 4095 the
+// current is exactly that tick's a_in << 6, and vth is out of reach, so u / 64 reads a_in.
+std::vector<std::int64_t> a_in_after_one_volley(const circuit::Circuit& c, unsigned threads = 1) {
+  runtime::Simulator sim(*c.network, runtime::SimulatorOptions{threads});
+  const GroupId n = c.network->group_id("n");
+  auto& state = c.network->typed_group<LoihiLif>(n).state();
+  sim.run(5);
+  std::vector<std::int64_t> a_in;
+  for (std::int32_t u : state.u) {
+    EXPECT_EQ(u % 64, 0);
+    a_in.push_back(u / 64);
+  }
+  return a_in;
+}
+
+circuit::Circuit load(const std::string& body) {
+  runtime::Registry registry;
+  kernels::register_builtin_kernels(registry);
+  return circuit::parse_circuit(kAinHead + body, "lava.yaml", registry);
+}
+
+TEST(LoihiLifSynapses, MixedSignProjectionDropsTheLowestWeightBitAsLava) {
+  const std::vector<std::vector<std::int64_t>> weights = {{101, -50}, {-3, 7}};
+  const auto expected = lava_dense_output(weights, 0);
+  ASSERT_EQ(expected, (std::vector<std::int64_t>{96, -44}));  // 100 − 4 and −50 + 6
+  const circuit::Circuit c = load(R"(inputs:
+  - {name: s, generator: periodic, size: 2, params: {period: 1000, phase: 3}}
+connections:
+  - {pre: s, post: n, connectivity: {matrix: [[101, -50], [-3, 7]]}}
+)");
+  EXPECT_EQ(a_in_after_one_volley(c), expected);
+  EXPECT_EQ(c.loihi_weights_truncated, 3u);  // 101, −3 and 7 lose their lowest bit; −50 is even
+  EXPECT_EQ(c.loihi_weights_clipped, 0u);
+}
+
+TEST(LoihiLifSynapses, InhibitoryOnlyMinus256IsClippedToMinus255AndMixedKeepsIt) {
+  ASSERT_EQ(lava_dense_output({{-256, -256}}, 0), (std::vector<std::int64_t>{-255, -255}));
+  ASSERT_EQ(lava_dense_output({{-256, 1}}, 0), (std::vector<std::int64_t>{-256, 0}));
+  const circuit::Circuit inhibitory = load(R"(inputs:
+  - {name: s, generator: periodic, size: 1, params: {period: 1000, phase: 3}}
+connections:
+  - {pre: s, post: n, connectivity: all_to_all, weight: -256}
+)");
+  EXPECT_EQ(a_in_after_one_volley(inhibitory), (std::vector<std::int64_t>{-255, -255}));
+  EXPECT_EQ(inhibitory.loihi_weights_clipped, 1u);  // one constant weight for the projection
+  const circuit::Circuit mixed = load(R"(inputs:
+  - {name: s, generator: periodic, size: 1, params: {period: 1000, phase: 3}}
+connections:
+  - {pre: s, post: n, connectivity: {matrix: [[-256, 1]]}}
+)");
+  EXPECT_EQ(a_in_after_one_volley(mixed), (std::vector<std::int64_t>{-256, 0}));
+  EXPECT_EQ(mixed.loihi_weights_clipped, 0u);
+}
+
+// Four projections with exponent −1, two onto each neuron: Lava shifts each one's sum, so
+// (1 >> 1) + (1 >> 1) = 0 and (−1 >> 1) + (−1 >> 1) = −2, where flooring the total gave 1 and −1.
+constexpr const char* kTwoShiftedProjectionsPerNeuron = R"(inputs:
+  - {name: s, generator: periodic, size: 4, params: {period: 1000, phase: 3}}
+connections:
+  - {name: a, pre: s, post: n, connectivity: {list: [[0, 0, 1]]}, weight_exponent: -1}
+  - {name: b, pre: s, post: n, connectivity: {list: [[1, 0, 1]]}, weight_exponent: -1}
+  - {name: c, pre: s, post: n, connectivity: {list: [[2, 1, -1]]}, weight_exponent: -1}
+  - {name: d, pre: s, post: n, connectivity: {list: [[3, 1, -1]]}, weight_exponent: -1}
+)";
+
+TEST(LoihiLifSynapses, EachProjectionIsShiftedByItsExponentSeparately) {
+  const auto one = lava_dense_output({{1, 0}}, -1);
+  const auto minus_one = lava_dense_output({{0, -1}}, -1);
+  const auto expected = add(add(one, one), add(minus_one, minus_one));
+  ASSERT_EQ(expected, (std::vector<std::int64_t>{0, -2}));
+  const circuit::Circuit c = load(kTwoShiftedProjectionsPerNeuron);
+  EXPECT_EQ(a_in_after_one_volley(c), expected);
+  const auto& group = c.network->typed_group<LoihiLif>(c.network->group_id("n"));
+  EXPECT_EQ(group.params().shifted_receptors, 4u);
+  EXPECT_EQ(group.receptors(), 5u);
+  for (std::uint32_t r = 0; r < 4; ++r) EXPECT_EQ(group.params().receptor_shift[r], 1u);
+}
+
+TEST(LoihiLifSynapses, ShiftedProjectionsGiveTheSameInputAtAnyThreadCount) {
+  runtime::Registry registry;
+  kernels::register_builtin_kernels(registry);
+  // One compartment per core: the four sources and two neurons sit on six cores.
+  const std::string text = std::string(kAinHead) + "network: {limits: {compartments: 1}}\n" + kTwoShiftedProjectionsPerNeuron;
+  for (unsigned threads : {1u, 2u, 3u}) {
+    const circuit::Circuit c = circuit::parse_circuit(text, "lava.yaml", registry);
+    ASSERT_EQ(c.network->cores().size(), 6u);
+    EXPECT_EQ(a_in_after_one_volley(c, threads), (std::vector<std::int64_t>{0, -2})) << threads << " threads";
+  }
+}
+
+// 25 synapses of 125·2^5 give 100000, and one of −1·2^−8 gives −1 >> 8 = −1: Lava's integer a_in is
+// 99999. A float sum of the scaled weights rounds 100000 − 2^−8 back to 100000.
+TEST(LoihiLifSynapses, IntegerSumStaysExactAbove2To16) {
+  const std::vector<std::vector<std::int64_t>> volley(25, std::vector<std::int64_t>{125, 125});
+  const auto expected = add(lava_dense_output(volley, 5), lava_dense_output({{-1, -1}}, -8));
+  ASSERT_EQ(expected, (std::vector<std::int64_t>{99999, 99999}));
+  ASSERT_EQ(static_cast<float>(100000.0f + static_cast<float>(-1.0 / 256.0)), 100000.0f);
+  const circuit::Circuit c = load(R"(inputs:
+  - {name: volley, generator: periodic, size: 25, params: {period: 1000, phase: 3}}
+  - {name: one, generator: periodic, size: 1, params: {period: 1000, phase: 3}}
+connections:
+  - {pre: volley, post: n, connectivity: all_to_all, weight: 125, weight_exponent: 5}
+  - {pre: one, post: n, connectivity: all_to_all, weight: -1, weight_exponent: -8}
+)");
+  EXPECT_EQ(a_in_after_one_volley(c), expected);
+}
+
+TEST(LoihiLifSynapses, RejectsAConnectionWhoseInputSumFloatCannotHoldExactly) {
+  // 600 · 255 · 2^7 = 19 584 000 > 2^24 onto each neuron in one tick.
+  try {
+    load(R"(inputs:
+  - {name: s, generator: periodic, size: 600}
+connections:
+  - {pre: s, post: n, connectivity: all_to_all, weight: 255, weight_exponent: 7}
+)");
+    FAIL() << "expected a ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.field(), "connections[0].weight");
+    EXPECT_NE(std::string(e.what()).find("2^24"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("19584000"), std::string::npos) << e.what();
+  }
+}
+
+TEST(LoihiLifSynapses, CountsConstantInputsTowardTheExactSumBound) {
+  // 16 000 000 of constant input plus 26 · 255 · 2^7 = 848 640 of synapses: 16 848 640 > 2^24.
+  try {
+    load(R"(inputs:
+  - {name: bias, generator: constant, target: n, value: 16000000}
+  - {name: s, generator: periodic, size: 26}
+connections:
+  - {pre: s, post: n, connectivity: all_to_all, weight: 255, weight_exponent: 7}
+)");
+    FAIL() << "expected a ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.field(), "connections[0].weight");
+    EXPECT_NE(std::string(e.what()).find("16848640"), std::string::npos) << e.what();
+  }
+}
+
+TEST(LoihiLifSynapses, RejectsASixteenthShiftedProjectionOntoOneGroup) {
+  std::string body = "inputs:\n  - {name: s, generator: periodic, size: 1}\nconnections:\n";
+  for (int k = 0; k < 16; ++k) {
+    body += "  - {name: p" + std::to_string(k) + ", pre: s, post: n, connectivity: all_to_all, weight: 1, weight_exponent: -2}\n";
+  }
+  try {
+    load(body);
+    FAIL() << "expected a ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.field(), "connections[15].weight_exponent");
+    EXPECT_NE(std::string(e.what()).find("at most 15"), std::string::npos) << e.what();
   }
 }
 
