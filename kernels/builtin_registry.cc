@@ -94,6 +94,12 @@ void register_builtin_kernels(runtime::Registry& registry) {
         p.vt_mv = m.number("vt_mv", p.vt_mv);
         p.vr_mv = m.number("vr_mv", p.vr_mv);
         p.refractory_ms = m.number("refractory_ms", p.refractory_ms);
+        const std::string rounding = m.text("refractory_rounding", "brian2");
+        if (rounding == "nearest") {
+          p.refractory_rounding = CubaLif::RefractoryRounding::kNearest;
+        } else if (rounding != "brian2") {
+          m.fail("refractory_rounding", "expected brian2 (truncation, Brian2's timestep) or nearest, got '" + rounding + "'");
+        }
         p.random_initial_v = m.boolean("random_initial_v", p.random_initial_v);
         return p;
       },

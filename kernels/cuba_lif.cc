@@ -1,6 +1,7 @@
 #include "kernels/cuba_lif.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 
 namespace ganglion::kernels {
@@ -50,6 +51,18 @@ std::uint32_t update_cuba_contiguous(const CubaLif::Derived& d, std::uint32_t n,
 }
 
 }  // namespace
+
+std::int32_t CubaLif::refractory_steps(const Params& p) {
+  constexpr double kMaxSteps = 2147483647.0;  // int32; refractory_ms is validated finite and >= 0
+  if (p.refractory_rounding == RefractoryRounding::kNearest) {
+    return static_cast<std::int32_t>(std::min(std::round(p.refractory_ms / p.dt_ms), kMaxSteps));
+  }
+  // Brian2 holds times in seconds and shifts by a thousandth of a step before truncating, so that an
+  // exact multiple of dt never falls to the step below through rounding.
+  const double t_ref = p.refractory_ms * 0.001;
+  const double dt = p.dt_ms * 0.001;
+  return static_cast<std::int32_t>(std::min((t_ref + 1e-3 * dt) / dt, kMaxSteps));
+}
 
 runtime::UpdateResult CubaLif::update(const Params&, State& s, std::uint32_t i, const float* input,
                                       const runtime::UpdateContext&) {

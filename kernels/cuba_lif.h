@@ -10,11 +10,17 @@
 // Receives: receptor 0 adds to ge (mV), receptor 1 adds to gi (mV), at the start of the tick the
 // spike arrives, before integration — the same effective timing as Brian2's default schedule, where
 // `ge += we` runs after the state update of the spike's step.
-// Refractory, as Brian2's `refractory=5*ms` with `(unless refractory)`: after a spike at tick n, v is
-// held at Vr (ge and gi still decay) in ticks n+1 .. n+R−1 and integrates again at tick n+R, where
-// R = round(t_ref/dt) = 50; the neuron can spike again at n+R at the earliest (Brian2:
-// not_refractory = timestep(t − lastspike) >= timestep(t_ref)). `refractory` counts the held ticks
-// left.
+// Refractory, as Brian2 counts `refractory=t_ref` with `(unless refractory)`: after a spike at tick n,
+// v is held at Vr (ge and gi still decay) in ticks n+1 .. n+R−1 and integrates again at tick n+R, so
+// the neuron can spike again at n+R at the earliest (Brian2: not_refractory = timestep(t − lastspike)
+// >= timestep(t_ref)). R is Brian2's timestep(t_ref, dt) = int64((t_ref + 1e-3·dt)/dt), truncated
+// after the small shift (brian2/core/functions.py; 50 for the defaults, 49 for 4.96 ms), evaluated in
+// seconds as Brian2 holds them (t_ref_ms·0.001), so a value written as `X*ms` gives Brian2's count.
+// refractory_rounding = kNearest gives round(t_ref/dt) instead (ganglion's rule before). `refractory`
+// counts the held ticks left.
+// Input: a value on receptor 0 adds to ge at the start of every tick it arrives, before the decay; a
+// constant c each tick makes ge settle at c·Pe/(1 − Pe) after the tick (c/(1 − Pe) ≈ 50.5·c while
+// integrating, for the defaults). docs/kernels.md gives the formula for a Brian2-style bias.
 // State and arithmetic are single precision (float): v, ge, gi are floats, and the propagators Pm,
 // Pe, Pi, Ae, Ai and El, Vt, Vr are computed in double from Params once and rounded to float
 // (Derived). Every update is the float expression above evaluated left to right, without FMA. Float
@@ -42,6 +48,9 @@ struct CubaLif {
   static constexpr const char* kName = "cuba_lif";
   static constexpr std::size_t kReceptors = 2;
 
+  // How t_ref/dt becomes a whole number of ticks: Brian2's timestep() truncation, or nearest.
+  enum class RefractoryRounding { kBrian2, kNearest };
+
   struct Params {
     double dt_ms = 0.1;
     double tau_m_ms = 20.0;
@@ -51,6 +60,7 @@ struct CubaLif {
     double vt_mv = -50.0;
     double vr_mv = -60.0;
     double refractory_ms = 5.0;
+    RefractoryRounding refractory_rounding = RefractoryRounding::kBrian2;
     bool random_initial_v = true;  // uniform in [Vr, Vt]; else v = Vr
   };
 
@@ -62,6 +72,8 @@ struct CubaLif {
     std::int32_t refractory_steps = 0;
   };
   static Derived derive(const Params& p);
+  // R, the ticks from a spike to the first integration after it (see the refractory rule above).
+  static std::int32_t refractory_steps(const Params& p);
   static void validate(const Params& p, std::string_view where);
 
   struct State {

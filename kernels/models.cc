@@ -36,7 +36,7 @@ CubaLif::Derived CubaLif::derive(const Params& p) {
   d.el = static_cast<float>(p.el_mv);
   d.vt = static_cast<float>(p.vt_mv);
   d.vr = static_cast<float>(p.vr_mv);
-  d.refractory_steps = static_cast<std::int32_t>(std::lround(p.refractory_ms / p.dt_ms));
+  d.refractory_steps = refractory_steps(p);
   return d;
 }
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -202,14 +203,22 @@ TEST(CubaLif, ExactIntegrationMatchesTheClosedFormSolution) {
 
 // Drive so strong that every integration crosses threshold: the inter-spike interval is then the
 // refractory period exactly, and v sits at Vr for all of it.
-class CubaLifRefractory : public ::testing::TestWithParam<double> {};
+struct RefractoryCase {
+  double refractory_ms;
+  CubaLif::RefractoryRounding rounding;
+  Tick steps;  // expected R
+};
 
-TEST_P(CubaLifRefractory, ClampsExactlyRoundTrefOverDtSteps) {
+class CubaLifRefractory : public ::testing::TestWithParam<RefractoryCase> {};
+
+TEST_P(CubaLifRefractory, HoldsExactlyTheCountedTicksBetweenSpikes) {
   CubaLif::Params params;
   params.random_initial_v = false;
   params.el_mv = 1e5;
-  params.refractory_ms = GetParam();
-  const auto steps = static_cast<Tick>(std::lround(params.refractory_ms / params.dt_ms));
+  params.refractory_ms = GetParam().refractory_ms;
+  params.refractory_rounding = GetParam().rounding;
+  const Tick steps = GetParam().steps;
+  EXPECT_EQ(CubaLif::refractory_steps(params), steps);
   SingleNeuron neuron(params);
   Simulator simulator(neuron.network);
   std::vector<Tick> spike_ticks;
@@ -233,10 +242,52 @@ TEST_P(CubaLifRefractory, ClampsExactlyRoundTrefOverDtSteps) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Periods, CubaLifRefractory, ::testing::Values(5.0, 2.0, 0.1, 0.0),
-                         [](const ::testing::TestParamInfo<double>& period) {
-                           return "tenths_of_ms_" + std::to_string(std::lround(period.param * 10));
+// Brian2's counts at dt = 0.1 ms: timestep(t_ref, dt) = int((t_ref + 1e-3·dt)/dt) in seconds
+// (brian2/core/functions.py), e.g. 4.96 ms → int(49.601) = 49 where rounding gives 50.
+constexpr auto kBrian2 = CubaLif::RefractoryRounding::kBrian2;
+constexpr auto kNearest = CubaLif::RefractoryRounding::kNearest;
+INSTANTIATE_TEST_SUITE_P(Brian2Counts, CubaLifRefractory,
+                         ::testing::Values(RefractoryCase{4.94, kBrian2, 49}, RefractoryCase{4.96, kBrian2, 49},
+                                           RefractoryCase{5.04, kBrian2, 50}, RefractoryCase{5.06, kBrian2, 50},
+                                           RefractoryCase{5.0, kBrian2, 50}, RefractoryCase{2.0, kBrian2, 20},
+                                           RefractoryCase{0.1, kBrian2, 1}, RefractoryCase{0.0, kBrian2, 0},
+                                           RefractoryCase{4.96, kNearest, 50}, RefractoryCase{5.06, kNearest, 51},
+                                           RefractoryCase{4.94, kNearest, 49}),
+                         [](const ::testing::TestParamInfo<RefractoryCase>& c) {
+                           return std::string(c.param.rounding == kBrian2 ? "brian2_" : "nearest_") + "hundredths_of_ms_" +
+                                  std::to_string(std::lround(c.param.refractory_ms * 100));
                          });
+
+// A constant input c on receptor 0 adds to ge every tick before the decay, so ge settles at
+// c·Pe/(1 − Pe) after each tick (≈ 49.5·c; c/(1 − Pe) ≈ 50.5·c while integrating), and v at
+// El + c·Ae/((1 − Pe)(1 − Pm)) ≈ El + 49.9996·c. A Brian2 bias I in dv/dt is that shift of El:
+// c = I·(1 − Pe)(1 − Pm)/Ae gives the same resting v (docs/kernels.md).
+TEST(CubaLif, ConstantInputSettlesGeAtCTimesPeOverOneMinusPe) {
+  CubaLif::Params params;
+  params.random_initial_v = false;
+  params.el_mv = -55.0;  // below Vt: no spikes
+  const double pe = std::exp(-params.dt_ms / params.tau_e_ms);
+  const double pm = std::exp(-params.dt_ms / params.tau_m_ms);
+  const double ae = params.tau_e_ms / (params.tau_e_ms - params.tau_m_ms) * (pe - pm);
+  constexpr double kBiasMv = 2.5;
+  const double c = kBiasMv * (1.0 - pe) * (1.0 - pm) / ae;
+  EXPECT_NEAR(c, 0.0500004, 1e-7);
+  SingleNeuron driven(params);
+  CubaLif::Params biased_params = params;
+  biased_params.el_mv += kBiasMv;
+  SingleNeuron biased(biased_params);
+  Simulator driven_sim(driven.network);
+  driven_sim.add_output_hook([&](IoPhase& io) { io.inject(0, static_cast<float>(c), 0); });
+  Simulator biased_sim(biased.network);
+  driven_sim.run(4000);  // 20 membrane time constants
+  biased_sim.run(4000);
+  EXPECT_NEAR(driven.state().ge[0], c * pe / (1.0 - pe), 1e-5);
+  EXPECT_NEAR(c / (1.0 - pe), 50.5017 * c, 1e-4 * c);
+  // v is a float, and Pm rounded to float moves the fixed point by up to ~1e-4 of (v − El): 1e-3 mV.
+  EXPECT_NEAR(driven.state().v[0], params.el_mv + c * ae / ((1.0 - pe) * (1.0 - pm)), 1e-3);
+  EXPECT_NEAR(driven.state().v[0], params.el_mv + kBiasMv, 1e-3);
+  EXPECT_NEAR(biased.state().v[0], params.el_mv + kBiasMv, 1e-3);
+}
 
 TEST(CubaLif, RefractoryMatchesBrian2TimingWithModerateDrive) {
   // El just above Vt: after a spike the neuron holds Vr for R − 1 updates, integrates from the R-th
