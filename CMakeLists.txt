@@ -92,6 +92,9 @@ endif()
 if(TARGET ganglion_circuit_tests AND TARGET izhikevich_plugin)
   add_dependencies(ganglion_circuit_tests izhikevich_plugin izhikevich_plugin_wrong_version)
 endif()
+if(TARGET ganglion_energy_tests AND TARGET izhikevich_plugin AND TARGET ganglion::circuit)
+  add_dependencies(ganglion_energy_tests izhikevich_plugin)
+endif()
 
 # ---- Debian package (issue 4): `cpack -G DEB` in a build folder → ganglion_<version>_<arch>.deb ---------------
 # One package with the programs, the robot's default configs in /etc/ganglion (conffiles), the docs and the

@@ -25,6 +25,7 @@
 #include <functional>
 #include <map>
 #include <optional>
+#include <set>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -171,6 +172,11 @@ class Registry {
   std::vector<std::string> generator_names() const { return names(generators_); }
   std::vector<std::string> rule_names() const { return names(rules_); }
 
+  // Plug-in files registered into this registry (circuit::load_plugin records each by its canonical
+  // path), so that a file named twice (--plugin and a circuit's `plugins:`) registers once.
+  void add_plugin_file(std::string path) { plugin_files_.insert(std::move(path)); }
+  bool has_plugin_file(std::string_view path) const { return plugin_files_.count(path) != 0; }
+
   // A ConfigError thrown by `f` whose field is a key of `params` is re-thrown at that key's location.
   template <class F>
   static auto rethrow_at_field(const ParamMap& params, F&& f) -> decltype(f()) {
@@ -201,6 +207,7 @@ class Registry {
   std::map<std::string, ModelEntry, std::less<>> models_;
   std::map<std::string, ModelEntry, std::less<>> generators_;
   std::map<std::string, RuleEntry, std::less<>> rules_;
+  std::set<std::string, std::less<>> plugin_files_;
 };
 
 }  // namespace ganglion::runtime

@@ -9,6 +9,7 @@ namespace {
 constexpr std::string_view kUsage =
     "usage: ganglion-energy --workload hexapod|cuba|random|circuit:FILE [--size N] [--seeds K]\n"
     "                       [--profile NAME|FILE]... [--json OUT] [--ticks T] [--activity A] [--watts W]\n"
+    "                       [--plugin PATH]...\n"
     "\n"
     "Counts every operation of a spiking workload and prices the counts with hardware energy profiles.\n"
     "\n"
@@ -23,13 +24,15 @@ constexpr std::string_view kUsage =
     "  --ticks T        ticks a run (default hexapod 1000, cuba 10000, random 100, circuit 1000)\n"
     "  --activity A     random: spike probability of a source a tick, in [0, 1] (default 0.01)\n"
     "  --watts W        host watts for the CPU-time estimate when RAPL cannot be read (default 15)\n"
+    "  --plugin PATH    circuit: load a plug-in library before the file (repeatable); the file's own\n"
+    "                   plugins: are loaded too, relative to it\n"
     "  --help           print this help and exit\n"
     "  --version        print the version and exit\n"
     "\n"
     "Profile energies are estimates from published figures; host energy is measured with Linux\n"
     "powercap/RAPL when readable, otherwise CPU seconds x watts, labelled an estimate.\n"
     "Exit status: 0 success; 1 the run failed, the JSON file could not be written or the workload is\n"
-    "not in this build; 2 bad flags or values, or a profile or circuit file that is unreadable or invalid.\n";
+    "not in this build; 2 bad flags or values, or a profile, circuit file or plug-in that is unreadable or invalid.\n";
 
 template <class T>
 T parse_integer(std::string_view flag, std::string_view text, T min) {
@@ -96,6 +99,10 @@ EnergyOptions parse_energy_options(std::span<const std::string_view> args) {
       const std::string_view p = value();
       if (p.empty()) throw UsageError("--profile: expected a profile name or file, got ''");
       o.profiles.emplace_back(p);
+    } else if (flag == "--plugin") {
+      const std::string_view path = value();
+      if (path.empty()) throw UsageError("--plugin: expected a plug-in library path, got ''");
+      o.workload.plugins.emplace_back(std::string(path));
     } else if (flag == "--json") {
       const std::string_view f = value();
       if (f.empty()) throw UsageError("--json: expected a file name, got ''");
@@ -118,6 +125,9 @@ EnergyOptions parse_energy_options(std::span<const std::string_view> args) {
     }
   }
   if (!have_workload && !o.help && !o.version) throw UsageError("--workload: required (hexapod, cuba, random or circuit:FILE)");
+  if (!o.workload.plugins.empty() && o.workload.kind != "circuit") {
+    throw UsageError("--plugin: only the circuit:FILE workload loads plug-ins");
+  }
   if (o.workload.size && o.workload.kind == "hexapod") {
     throw UsageError("--size: the hexapod workload has a fixed size (8 neurons)");
   }

@@ -3,11 +3,12 @@
 //
 //   ganglion-energy --workload hexapod|cuba|random|circuit:FILE [--size N] [--seeds K]
 //                   [--profile NAME|FILE]... [--json OUT] [--ticks T] [--activity A] [--watts W]
+//                   [--plugin PATH]...
 //
 // Output: per workload a table on stdout (apps/energy/energy_bench_report.h); with --json the same as
 // JSON. Exit status: 0 done; 1 the run failed, the JSON file could not be written, or the workload is
-// not in this build; 2 bad flags or values (the message names the flag), or a profile or circuit file
-// that cannot be read or is invalid.
+// not in this build; 2 bad flags or values (the message names the flag), or a profile, circuit file or
+// plug-in that cannot be read or is invalid.
 #include <exception>
 #include <fstream>
 #include <iostream>

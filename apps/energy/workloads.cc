@@ -10,6 +10,7 @@
 #ifdef GANGLION_ENERGY_HAVE_CIRCUIT
 #include "kernels/builtin_registry.h"
 #include "kernels/circuit/circuit.h"
+#include "kernels/circuit/plugin_loader.h"
 #include "runtime/registry.h"
 #endif
 #ifdef GANGLION_ENERGY_HAVE_HEXAPOD
@@ -125,6 +126,7 @@ WorkloadResult run_circuit(const WorkloadSpec& spec, HostMeter& meter) {
   result.ticks = spec.ticks.value_or(kCircuitTicks);
   runtime::Registry registry;
   kernels::register_builtin_kernels(registry);
+  for (const auto& plugin : spec.plugins) circuit::load_plugin(plugin, registry);
   HostFigures total{};
   for (std::uint64_t s = 0; s < spec.seeds; ++s) {
     // One seed keeps the file's own network seed; several run seeds first_seed.. in its place.

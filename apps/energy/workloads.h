@@ -16,7 +16,8 @@
 //              when the run converged (as the paper's "spikes during learning" and the hexapod sweep's
 //              summary), the whole run otherwise. Throws WorkloadUnavailable ("… not available in this
 //              build …") when ganglion was built without the hexapod app.
-//     circuit  a circuit file (kernels/circuit/circuit.h: load_circuit with the built-in kernels, then a
+//     circuit  a circuit file (kernels/circuit/circuit.h: load_circuit with the built-in kernels, the
+//              plug-ins in `plugins` and those the file names under `plugins:`, then a
 //              CircuitSession for its inputs and modulator sources), default 1000 ticks. One seed keeps the
 //              file's own network seed; --seeds K > 1 runs seeds first_seed.. in its place. Errors in the
 //              file are ConfigErrors naming FILE:LINE:COL. "not available in this build"
@@ -46,6 +47,7 @@ namespace ganglion::apps::energy {
 struct WorkloadSpec {
   std::string kind = "random";          // hexapod | cuba | random | circuit
   std::filesystem::path circuit_file;   // circuit
+  std::vector<std::filesystem::path> plugins;  // circuit: plug-ins loaded before the file (and its own `plugins:`)
   std::optional<std::uint64_t> size;    // neurons (cuba, random)
   std::uint64_t seeds = 1;
   std::uint64_t first_seed = 1;

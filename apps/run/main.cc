@@ -7,6 +7,7 @@
 // energy.json (runtime/energy_report.h) and config.json (the resolved circuit and the run's flags).
 // Prints the energy report. Exit codes: 0 success; 1 the run failed (I/O, a runtime error);
 // 2 usage error (flags); 3 the circuit, a plug-in or an energy profile was rejected.
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
@@ -194,6 +195,15 @@ int main(int argc, char** argv) {
     copts.document.overrides = o.overrides;
     copts.seed = o.seed;
     circuit = circuit::load_circuit(o.circuit, registry, copts);
+    // The circuit's own `plugins:` are loaded by now; list those --plugin did not name.
+    for (const auto& path : circuit.plugins) {
+      const std::string key = circuit::plugin_file_key(path);
+      const bool listed = std::any_of(o.plugins.begin(), o.plugins.end(),
+                                      [&](const fs::path& given) { return circuit::plugin_file_key(given) == key; });
+      if (listed) continue;
+      const auto info = circuit::load_plugin(path, registry);
+      plugins.push_back({{"path", info.path}, {"name", info.name}, {"version", info.plugin_version}, {"from", "circuit"}});
+    }
     for (const auto& name : circuit.energy_profiles) profiles.push_back(runtime::find_energy_profile(name));
   } catch (const ConfigError& e) {
     std::cerr << "ganglion-run: " << e.what() << '\n';

@@ -7,7 +7,9 @@
 #include <fstream>
 #include <limits>
 #include <set>
+#include <utility>
 
+#include "kernels/circuit/plugin_loader.h"
 #include "kernels/loihi_lif.h"
 #include "runtime/random.h"
 
@@ -172,6 +174,35 @@ std::string checked_file(const Node& n, const std::string& path) {
   return n.scalar;
 }
 
+// A plug-in a circuit names under `plugins:`, with its path resolved against the directory of the file
+// that names it (an included file's plug-ins are relative to that file).
+struct NamedPlugin {
+  fs::path path;
+  SourceLocation location;
+  std::string field;
+};
+
+std::vector<NamedPlugin> named_plugins(const Node& root) {
+  std::vector<NamedPlugin> out;
+  const Node* list = root.find("plugins");
+  if (list == nullptr) return out;
+  expect_list(*list, "plugins", "plug-in library paths");
+  for (std::size_t i = 0; i < list->items.size(); ++i) {
+    const Node& item = list->items[i];
+    const std::string field = item_path("plugins", i);
+    if (item.kind != Node::Kind::kScalar || item.scalar.empty()) fail(item.location, field, "expected a plug-in library path");
+    const fs::path given(item.scalar);
+    const fs::path path = given.is_absolute() ? given : (fs::path(item.location.file).parent_path() / given).lexically_normal();
+    out.push_back({path, item.location, field});
+  }
+  return out;
+}
+
+// Whether the plug-in at `path` was loaded into `registry` (circuit::load_plugin records it).
+bool plugin_loaded(const fs::path& path, const runtime::Registry& registry) {
+  return registry.has_plugin_file(plugin_file_key(path));
+}
+
 bool format_is_npy(MapReader& r, const std::string& file) {
   const Node* f = r.get("format");
   if (f == nullptr) return file.size() >= 4 && file.compare(file.size() - 4, 4, ".npy") == 0;
@@ -200,6 +231,14 @@ class Builder {
     top.get("format");
     top.get("include");
     top.get("params");
+    top.get("plugins");
+    for (const NamedPlugin& plugin : named_plugins(root)) {
+      if (!plugin_loaded(plugin.path, registry_)) {
+        fail(plugin.location, plugin.field,
+             "plug-in '" + plugin.path.string() + "' is not loaded: load the circuit with a registry it can be loaded into");
+      }
+      circuit_.plugins.push_back(plugin.path);
+    }
     circuit_.name = top.text("name", "");
     circuit_.description = top.text("description", "");
     if (!circuit_.document.files.empty()) circuit_.file = circuit_.document.files.front();
@@ -934,6 +973,26 @@ Circuit load_circuit(const fs::path& path, const runtime::Registry& registry, co
 }
 
 Circuit parse_circuit(const std::string& text, const std::string& name, const runtime::Registry& registry,
+                      const CircuitOptions& options) {
+  return build_circuit(parse_document(text, name, options.document), registry, options);
+}
+
+Circuit build_circuit(Document document, runtime::Registry& registry, const CircuitOptions& options) {
+  for (const NamedPlugin& plugin : named_plugins(document.root)) {
+    try {
+      load_plugin(plugin.path, registry);
+    } catch (const ConfigError& e) {
+      fail(plugin.location, plugin.field, e.what());
+    }
+  }
+  return build_circuit(std::move(document), std::as_const(registry), options);
+}
+
+Circuit load_circuit(const fs::path& path, runtime::Registry& registry, const CircuitOptions& options) {
+  return build_circuit(load_document(path, options.document), registry, options);
+}
+
+Circuit parse_circuit(const std::string& text, const std::string& name, runtime::Registry& registry,
                       const CircuitOptions& options) {
   return build_circuit(parse_document(text, name, options.document), registry, options);
 }

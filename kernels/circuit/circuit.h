@@ -111,6 +111,7 @@ struct Circuit {
   std::vector<ActuatorBinding> actuators;
   std::vector<SensorBinding> sensors;
   std::vector<std::string> energy_profiles;  // names or paths; default {"loihi"}
+  std::vector<std::filesystem::path> plugins; // `plugins:`, each resolved against the file that names it
   Document document;                          // the resolved description (for config.json)
   // Weight mantissas of connections onto loihi_lif that Lava's quantisation changed (kernels/loihi_lif.h):
   // clipped (an inhibitory-only −256 to −255), and truncated (the lowest bit of a mixed-sign projection).
@@ -129,6 +130,13 @@ Circuit load_circuit(const std::filesystem::path& path, const runtime::Registry&
 Circuit parse_circuit(const std::string& text, const std::string& name, const runtime::Registry& registry,
                       const CircuitOptions& options = {});
 Circuit build_circuit(Document document, const runtime::Registry& registry, const CircuitOptions& options);
+// The same, first loading into `registry` every plug-in the circuit names under `plugins:` that is not
+// loaded yet (one already loaded from the same file, e.g. by --plugin, is not loaded twice). With a
+// const Registry, a named plug-in that is not loaded is an error at its entry.
+Circuit load_circuit(const std::filesystem::path& path, runtime::Registry& registry, const CircuitOptions& options = {});
+Circuit parse_circuit(const std::string& text, const std::string& name, runtime::Registry& registry,
+                      const CircuitOptions& options = {});
+Circuit build_circuit(Document document, runtime::Registry& registry, const CircuitOptions& options);
 
 // Parses an event kind name: sensor_sample, movement_done, reward, stop, fault, frame, spike_input,
 // or a number >= 1000 (EventKind::kUser and up).

@@ -130,7 +130,7 @@ std::string read_bounded(const fs::path& path, const DocumentLimits& limits, con
   return text;
 }
 
-const std::set<std::string, std::less<>> kListSections = {"groups", "inputs", "connections", "modulators", "recorders"};
+const std::set<std::string, std::less<>> kListSections = {"groups", "inputs", "connections", "modulators", "recorders", "plugins"};
 const std::set<std::string, std::less<>> kMapSections = {"params", "network", "cores"};
 
 // Merges `from` (an included file's root, already merged with its own includes) into `into`, where

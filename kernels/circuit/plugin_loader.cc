@@ -2,9 +2,17 @@
 
 #include <dlfcn.h>
 
+#include <system_error>
+
 #include "runtime/plugin_api.h"
 
 namespace ganglion::circuit {
+
+std::string plugin_file_key(const std::filesystem::path& path) {
+  std::error_code ec;
+  const std::filesystem::path canonical = std::filesystem::weakly_canonical(path, ec);
+  return ec ? path.lexically_normal().string() : canonical.string();
+}
 
 PluginInfo load_plugin(const std::filesystem::path& path, runtime::Registry& registry) {
   const std::string where = "plug-in '" + path.string() + "'";
@@ -34,7 +42,10 @@ PluginInfo load_plugin(const std::filesystem::path& path, runtime::Registry& reg
   if (info->register_into == nullptr) throw ConfigError(where, "register_into", "is null");
   PluginInfo out{path.string(), info->name != nullptr ? info->name : "", info->plugin_version != nullptr ? info->plugin_version : "",
                  info->ganglion_version != nullptr ? info->ganglion_version : ""};
+  const std::string key = plugin_file_key(path);
+  if (registry.has_plugin_file(key)) return out;
   info->register_into(registry);
+  registry.add_plugin_file(key);
   return out;
 }
 

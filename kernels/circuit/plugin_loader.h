@@ -6,6 +6,9 @@
 // a ConfigError naming the path: the library cannot be opened (dlerror's reason), has no entry point,
 // returns null, or was built for another API version ("plug-in 'P' was built for plug-in API version 7;
 // this ganglion expects version 1"). Libraries are never unloaded (what they registered lives on).
+// The registry records the library's canonical path (Registry::add_plugin_file); loading the same file
+// into the same registry again checks it as above and registers nothing twice.
+// plugin_file_key(path) is that recorded form: the canonical path where the file exists.
 #pragma once
 
 #include <filesystem>
@@ -23,5 +26,6 @@ struct PluginInfo {
 };
 
 PluginInfo load_plugin(const std::filesystem::path& path, runtime::Registry& registry);
+std::string plugin_file_key(const std::filesystem::path& path);
 
 }  // namespace ganglion::circuit

@@ -1,8 +1,11 @@
 // The example Izhikevich plug-in loads, runs with its known regular-spiking behaviour, and a plug-in
-// built for another API version is rejected.
+// built for another API version is rejected. A circuit's `plugins:` load relative to the file naming them.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <utility>
 #include <vector>
 
 #include "kernels/builtin_registry.h"
@@ -96,6 +99,90 @@ TEST(Plugin, RejectsMissingLibraryAndNonPlugin) {
     circuit::load_plugin("libc.so.6", registry);
     FAIL();
   } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot be loaded"), std::string::npos) << e.what();
+  }
+}
+
+// A folder with a circuit that names the Izhikevich plug-in by a path relative to itself, and an
+// included file in a subfolder that names the same library relative to itself.
+class CircuitPlugins : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = std::filesystem::temp_directory_path() /
+           ("ganglion_plugins_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    std::filesystem::remove_all(dir_);
+    std::filesystem::create_directories(dir_ / "lib");
+    std::filesystem::create_directories(dir_ / "parts");
+    std::filesystem::copy_file(kPluginDir + "libizhikevich_plugin.so", dir_ / "lib" / "libizhikevich_plugin.so");
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+  std::filesystem::path write(const std::string& name, const std::string& text) {
+    const auto path = dir_ / name;
+    std::ofstream(path) << text;
+    return path;
+  }
+  std::filesystem::path dir_;
+};
+
+constexpr const char* kIzhikevichGroup = R"(format: ganglion-circuit/1
+groups:
+  - {name: rs, model: izhikevich, size: 1}
+)";
+
+TEST_F(CircuitPlugins, LoadsThePluginsACircuitNamesRelativeToItsFile) {
+  const auto file = write("c.yaml", std::string(kIzhikevichGroup) + "plugins: [lib/libizhikevich_plugin.so]\n");
+  runtime::Registry registry;
+  kernels::register_builtin_kernels(registry);
+  const circuit::Circuit c = circuit::load_circuit(file, registry);
+  ASSERT_EQ(c.plugins.size(), 1u);
+  EXPECT_EQ(c.plugins[0], dir_ / "lib" / "libizhikevich_plugin.so");
+  ASSERT_NE(registry.find_model("izhikevich"), nullptr);
+  EXPECT_TRUE(registry.has_plugin_file(circuit::plugin_file_key(dir_ / "lib" / "libizhikevich_plugin.so")));
+  EXPECT_EQ(c.network->group(0).model(), "izhikevich");
+}
+
+TEST_F(CircuitPlugins, ResolvesAnIncludedFilesPluginsAgainstThatFile) {
+  write("parts/model.yaml", "format: ganglion-circuit/1\nplugins: [../lib/libizhikevich_plugin.so]\n");
+  const auto file = write("c.yaml", std::string(kIzhikevichGroup) + "include: parts/model.yaml\n");
+  runtime::Registry registry;
+  const circuit::Circuit c = circuit::load_circuit(file, registry);
+  ASSERT_EQ(c.plugins.size(), 1u);
+  EXPECT_EQ(std::filesystem::weakly_canonical(c.plugins[0]),
+            std::filesystem::weakly_canonical(dir_ / "lib" / "libizhikevich_plugin.so"));
+}
+
+TEST_F(CircuitPlugins, DoesNotLoadAPluginTwiceWhenItIsAlreadyLoadedFromTheSameFile) {
+  const auto file = write("c.yaml", std::string(kIzhikevichGroup) + "plugins: [lib/libizhikevich_plugin.so]\n");
+  runtime::Registry registry;
+  // As --plugin would, by another spelling of the same path.
+  circuit::load_plugin(dir_ / "parts" / ".." / "lib" / "libizhikevich_plugin.so", registry);
+  EXPECT_NO_THROW(circuit::load_circuit(file, registry));
+  EXPECT_NO_THROW(circuit::load_circuit(file, registry));
+}
+
+TEST_F(CircuitPlugins, ConstRegistryRejectsANamedPluginThatIsNotLoaded) {
+  const auto file = write("c.yaml", std::string(kIzhikevichGroup) + "plugins: [lib/libizhikevich_plugin.so]\n");
+  runtime::Registry registry;
+  try {
+    circuit::load_circuit(file, std::as_const(registry));
+    FAIL() << "expected a ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.where(), file.string() + ":4:11");
+    EXPECT_EQ(e.field(), "plugins[0]");
+    EXPECT_NE(std::string(e.what()).find("is not loaded"), std::string::npos) << e.what();
+  }
+}
+
+TEST_F(CircuitPlugins, ReportsAPluginThatCannotBeLoadedAtItsEntry) {
+  const auto file = write("c.yaml", std::string(kIzhikevichGroup) + "plugins:\n  - lib/libmissing.so\n");
+  runtime::Registry registry;
+  try {
+    circuit::load_circuit(file, registry);
+    FAIL() << "expected a ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.where(), file.string() + ":5:5");
+    EXPECT_EQ(e.field(), "plugins[0]");
     EXPECT_NE(std::string(e.what()).find("cannot be loaded"), std::string::npos) << e.what();
   }
 }

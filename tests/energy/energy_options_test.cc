@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -47,6 +48,13 @@ TEST(EnergyOptions, CircuitWorkloadTakesItsFile) {
   EXPECT_EQ(o.workload.kind, "circuit");
   EXPECT_EQ(o.workload.circuit_file, "tests/data/x.circuit");
   EXPECT_EQ(error_of({"--workload", "circuit:"}), "--workload: circuit: needs a file, as in circuit:FILE");
+}
+
+TEST(EnergyOptions, CircuitWorkloadTakesPluginsInOrder) {
+  const auto o = parse({"--workload", "circuit:c.yaml", "--plugin", "lib/a.so", "--plugin=b.so"});
+  EXPECT_EQ(o.workload.plugins, (std::vector<std::filesystem::path>{"lib/a.so", "b.so"}));
+  EXPECT_EQ(error_of({"--workload", "random", "--plugin", "a.so"}), "--plugin: only the circuit:FILE workload loads plug-ins");
+  EXPECT_EQ(error_of({"--workload", "circuit:c.yaml", "--plugin="}), "--plugin: expected a plug-in library path, got ''");
 }
 
 TEST(EnergyOptions, HelpAndVersionNeedNoWorkload) {

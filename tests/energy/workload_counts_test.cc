@@ -293,6 +293,45 @@ TEST(ExactCounts, CircuitWorkloadCountsMatchHandArithmetic) {
   EXPECT_EQ(results[0].median().metrics.neurons, 3u);
 }
 
+// A circuit of the example Izhikevich plug-in's model (RS neuron, I = 10): priced once with --plugin
+// and once with the file's own `plugins:`, relative to it. Both count the model's own spikes.
+constexpr const char* kIzhikevichCircuit = R"(format: ganglion-circuit/1
+groups:
+  - {name: rs, model: izhikevich, size: 1}
+inputs:
+  - {name: drive, generator: constant, target: rs, value: 10}
+)";
+
+TEST(ExactCounts, CircuitWorkloadPricesAPluginModelGivenByFlagOrByTheFile) {
+  const auto dir = std::filesystem::temp_directory_path() / "ganglion-energy-plugin-circuit";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir / "lib");
+  const auto plugin = dir / "lib" / "libizhikevich_plugin.so";
+  std::filesystem::copy_file(std::filesystem::path(GANGLION_BINARY_DIR) / "examples" / "izhikevich_plugin" / "libizhikevich_plugin.so",
+                             plugin);
+  const auto by_flag = dir / "by_flag.circuit.yaml";
+  std::ofstream(by_flag) << kIzhikevichCircuit;
+  const auto by_file = dir / "by_file.circuit.yaml";
+  std::ofstream(by_file) << kIzhikevichCircuit << "plugins: [lib/libizhikevich_plugin.so]\n";
+  WorkloadSpec spec;
+  spec.kind = "circuit";
+  spec.ticks = 300;
+  spec.circuit_file = by_flag;
+  spec.plugins = {plugin};
+  const auto flagged = run_workload(spec);
+  spec.circuit_file = by_file;
+  spec.plugins.clear();
+  const auto named = run_workload(spec);
+  std::filesystem::remove_all(dir);
+  ASSERT_EQ(flagged.size(), 1u);
+  ASSERT_EQ(named.size(), 1u);
+  const runtime::Counts& a = flagged[0].median().counts;
+  EXPECT_EQ(a.spikes, 7u);  // ticks 3, 30, 78, 140, 194, 242, 291: tests/circuit/plugin_test.cc's reference
+  EXPECT_EQ(a.spikes, named[0].median().counts.spikes);
+  EXPECT_EQ(a.ticks, 300u);
+  EXPECT_EQ(a.neuron_updates_active + a.neuron_updates_inactive, 300u);
+}
+
 TEST(ExactCounts, CircuitWorkloadReportsTheFileOfABadCircuit) {
   const auto file = std::filesystem::temp_directory_path() / "ganglion-energy-bad.circuit.yaml";
   std::ofstream(file) << "format: ganglion-circuit/1\ngroups:\n  - name: a\n    model: no_such_model\n    size: 2\n";
