@@ -296,36 +296,39 @@ connections:
   EXPECT_EQ(a_in_after_one_volley(c), expected);
 }
 
+// The ConfigError that loading `body` throws.
+ConfigError load_error(const std::string& body) {
+  try {
+    load(body);
+  } catch (const ConfigError& e) {
+    return e;
+  }
+  ADD_FAILURE() << "expected a ConfigError";
+  return ConfigError("", "", "");
+}
+
 TEST(LoihiLifSynapses, RejectsAConnectionWhoseInputSumFloatCannotHoldExactly) {
   // 600 · 255 · 2^7 = 19 584 000 > 2^24 onto each neuron in one tick.
-  try {
-    load(R"(inputs:
+  const ConfigError e = load_error(R"(inputs:
   - {name: s, generator: periodic, size: 600}
 connections:
   - {pre: s, post: n, connectivity: all_to_all, weight: 255, weight_exponent: 7}
 )");
-    FAIL() << "expected a ConfigError";
-  } catch (const ConfigError& e) {
-    EXPECT_EQ(e.field(), "connections[0].weight");
-    EXPECT_NE(std::string(e.what()).find("2^24"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("19584000"), std::string::npos) << e.what();
-  }
+  EXPECT_EQ(e.field(), "connections[0].weight");
+  EXPECT_NE(std::string(e.what()).find("2^24"), std::string::npos) << e.what();
+  EXPECT_NE(std::string(e.what()).find("19584000"), std::string::npos) << e.what();
 }
 
 TEST(LoihiLifSynapses, CountsConstantInputsTowardTheExactSumBound) {
   // 16 000 000 of constant input plus 26 · 255 · 2^7 = 848 640 of synapses: 16 848 640 > 2^24.
-  try {
-    load(R"(inputs:
+  const ConfigError e = load_error(R"(inputs:
   - {name: bias, generator: constant, target: n, value: 16000000}
   - {name: s, generator: periodic, size: 26}
 connections:
   - {pre: s, post: n, connectivity: all_to_all, weight: 255, weight_exponent: 7}
 )");
-    FAIL() << "expected a ConfigError";
-  } catch (const ConfigError& e) {
-    EXPECT_EQ(e.field(), "connections[0].weight");
-    EXPECT_NE(std::string(e.what()).find("16848640"), std::string::npos) << e.what();
-  }
+  EXPECT_EQ(e.field(), "connections[0].weight");
+  EXPECT_NE(std::string(e.what()).find("16848640"), std::string::npos) << e.what();
 }
 
 TEST(LoihiLifSynapses, RejectsASixteenthShiftedProjectionOntoOneGroup) {
@@ -333,13 +336,9 @@ TEST(LoihiLifSynapses, RejectsASixteenthShiftedProjectionOntoOneGroup) {
   for (int k = 0; k < 16; ++k) {
     body += "  - {name: p" + std::to_string(k) + ", pre: s, post: n, connectivity: all_to_all, weight: 1, weight_exponent: -2}\n";
   }
-  try {
-    load(body);
-    FAIL() << "expected a ConfigError";
-  } catch (const ConfigError& e) {
-    EXPECT_EQ(e.field(), "connections[15].weight_exponent");
-    EXPECT_NE(std::string(e.what()).find("at most 15"), std::string::npos) << e.what();
-  }
+  const ConfigError e = load_error(body);
+  EXPECT_EQ(e.field(), "connections[15].weight_exponent");
+  EXPECT_NE(std::string(e.what()).find("at most 15"), std::string::npos) << e.what();
 }
 
 }  // namespace

@@ -5,7 +5,6 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <utility>
 #include <vector>
 
 #include "kernels/builtin_registry.h"
@@ -161,30 +160,34 @@ TEST_F(CircuitPlugins, DoesNotLoadAPluginTwiceWhenItIsAlreadyLoadedFromTheSameFi
   EXPECT_NO_THROW(circuit::load_circuit(file, registry));
 }
 
+// The ConfigError that loading `file` throws.
+template <class Registry>
+ConfigError load_error(const std::filesystem::path& file, Registry& registry) {
+  try {
+    circuit::load_circuit(file, registry);
+  } catch (const ConfigError& e) {
+    return e;
+  }
+  ADD_FAILURE() << "expected a ConfigError";
+  return ConfigError("", "", "");
+}
+
 TEST_F(CircuitPlugins, ConstRegistryRejectsANamedPluginThatIsNotLoaded) {
   const auto file = write("c.yaml", std::string(kIzhikevichGroup) + "plugins: [lib/libizhikevich_plugin.so]\n");
-  runtime::Registry registry;
-  try {
-    circuit::load_circuit(file, std::as_const(registry));
-    FAIL() << "expected a ConfigError";
-  } catch (const ConfigError& e) {
-    EXPECT_EQ(e.where(), file.string() + ":4:11");
-    EXPECT_EQ(e.field(), "plugins[0]");
-    EXPECT_NE(std::string(e.what()).find("is not loaded"), std::string::npos) << e.what();
-  }
+  const runtime::Registry registry;
+  const ConfigError e = load_error(file, registry);
+  EXPECT_EQ(e.where(), file.string() + ":4:11");
+  EXPECT_EQ(e.field(), "plugins[0]");
+  EXPECT_NE(std::string(e.what()).find("is not loaded"), std::string::npos) << e.what();
 }
 
 TEST_F(CircuitPlugins, ReportsAPluginThatCannotBeLoadedAtItsEntry) {
   const auto file = write("c.yaml", std::string(kIzhikevichGroup) + "plugins:\n  - lib/libmissing.so\n");
   runtime::Registry registry;
-  try {
-    circuit::load_circuit(file, registry);
-    FAIL() << "expected a ConfigError";
-  } catch (const ConfigError& e) {
-    EXPECT_EQ(e.where(), file.string() + ":5:5");
-    EXPECT_EQ(e.field(), "plugins[0]");
-    EXPECT_NE(std::string(e.what()).find("cannot be loaded"), std::string::npos) << e.what();
-  }
+  const ConfigError e = load_error(file, registry);
+  EXPECT_EQ(e.where(), file.string() + ":5:5");
+  EXPECT_EQ(e.field(), "plugins[0]");
+  EXPECT_NE(std::string(e.what()).find("cannot be loaded"), std::string::npos) << e.what();
 }
 
 TEST(Registry, RejectsRegisteringANameTwice) {
