@@ -246,6 +246,7 @@ int main(int argc, char** argv) {
         {"run", {{"ticks_requested", o.ticks}, {"ticks_run", result.ticks_run}, {"seed", circuit.network->config().seed},
                  {"threads", o.threads}, {"pacing", pacing}}},
         {"plugins", plugins},
+        {"loihi_weights", {{"clipped", circuit.loihi_weights_clipped}, {"truncated", circuit.loihi_weights_truncated}}},
         {"files", files}};
     write_json(o.out / "config.json", config);
     if (!o.quiet) {
