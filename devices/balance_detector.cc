@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <string>
 
@@ -46,6 +47,11 @@ void BalanceDetector::add_sample(const std::array<double, 3>& gyro_rad_s, const 
     const double tilt = tilt_deg();
     if (std::isfinite(tilt)) peak_deg_ = std::isfinite(peak_deg_) ? std::max(peak_deg_, tilt) : tilt;
     peak_rate_ = std::max(peak_rate_, estimator_.rate_rad_s());
+    const double magnitude = norm(accel_m_s2);
+    if (std::isfinite(magnitude)) {
+      min_accel_ = std::min(min_accel_, magnitude);
+      max_accel_ = std::max(max_accel_, magnitude);
+    }
   }
 }
 
@@ -96,6 +102,8 @@ void BalanceDetector::begin_movement() {
   initial_deg_ = tilt_deg();
   peak_deg_ = initial_deg_;
   peak_rate_ = estimator_.rate_rad_s();
+  min_accel_ = std::numeric_limits<double>::infinity();
+  max_accel_ = 0.0;
   moving_ = true;
 }
 
@@ -107,6 +115,8 @@ BalanceVerdict BalanceDetector::end_movement() {
   verdict.peak_deg = std::isfinite(peak_deg_) && std::isfinite(verdict.final_deg) ? std::max(peak_deg_, verdict.final_deg)
                                                                                   : verdict.final_deg;
   verdict.peak_rate_rad_s = peak_rate_;
+  verdict.min_accel_m_s2 = std::isfinite(min_accel_) ? min_accel_ : 0.0;
+  verdict.max_accel_m_s2 = max_accel_;
   verdict.valid = std::isfinite(verdict.initial_deg) && std::isfinite(verdict.final_deg);
   const double g = parameters_.use_peak ? verdict.peak_deg : verdict.final_deg;
   verdict.balance_lost = verdict.valid && g - verdict.initial_deg > parameters_.threshold_deg;

@@ -53,6 +53,8 @@ struct BalanceVerdict {
   double final_deg = 0.0;        // G_final
   double peak_deg = 0.0;         // largest tilt during the movement
   double peak_rate_rad_s = 0.0;  // largest tipping rate during the movement
+  double min_accel_m_s2 = 0.0;   // smallest |accel| during the movement (a drop reads near 0)
+  double max_accel_m_s2 = 0.0;   // largest |accel| during the movement (an impact reads several g)
   bool valid = false;            // the tilts were measured
   bool balance_lost = false;
 };
@@ -96,6 +98,8 @@ class BalanceDetector {
   double initial_deg_ = 0.0;
   double peak_deg_ = 0.0;
   double peak_rate_ = 0.0;
+  double min_accel_ = 0.0;
+  double max_accel_ = 0.0;
 };
 
 }  // namespace ganglion::devices

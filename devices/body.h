@@ -34,7 +34,7 @@ namespace ganglion::devices {
 //   0 gyro_initial  gyro magnitude before the movement, rad/s
 //   1 gyro_final    gyro magnitude at the end of the movement, rad/s
 //   2 visual_motion forward motion the camera saw, strides (1 = one full stride forward)
-//   3 accel         accelerometer magnitude at the end, m/s²
+//   3 accel         smallest accelerometer magnitude during the movement, m/s² (a body without one: at the end)
 //   4 yaw           heading change the camera saw, rad (positive = left)
 //   5 legs          the leg set that moved, as a number 0..63
 struct MovementReport {

@@ -27,7 +27,8 @@
 //                              divided by stride_px, the shift of one scripted tripod step that calibrate()
 //                              measured. Before a calibration (stride_px 0) it is the paper's binary signal:
 //                              1 when the decision says forward, else 0.
-//                accel         magnitude of the last accelerometer sample, m/s²
+//                accel         the smallest accelerometer magnitude during the movement, m/s² (a drop reads
+//                              near 0: the reward's free-fall cue); the last sample's when none came
 //                yaw           the scan-line odometry's rotation between the two frames, rad
 //   calibrate(parameters, out)  self-calibration, the same code on the Pi and in MuJoCo, after bring_up() and
 //              before the loop activates the body. It fails (a failed status; on the Pi the app's safe stop
@@ -295,7 +296,7 @@ class RobotBody : public Body {
     report.gyro_final = finite_or_zero(g) * parameters_.report_per_degree;
     report.visual_motion = parameters_.stride_px != 0.0 ? decision_verdict_.progress_px / parameters_.stride_px
                                                         : (decision_verdict_.forward ? 1.0 : 0.0);
-    report.accel = last_accel_;
+    report.accel = verdict_.max_accel_m_s2 > 0.0 ? verdict_.min_accel_m_s2 : last_accel_;
     report.yaw = decision_verdict_.odometry.rotation_rad;
     if (!calibrating_) {
       report.sequence = sequence_++;

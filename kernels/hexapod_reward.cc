@@ -25,6 +25,9 @@ void validate(const HexapodRewardParams& p, std::string_view where) {
   finite(p.unfired_tripod, "unfired_tripod");
   finite(p.unfired_empty, "unfired_empty");
   finite(p.unfired_three_legs, "unfired_three_legs");
+  if (!(p.free_fall_accel >= 0.0 && p.free_fall_accel <= 9.0)) {
+    throw ConfigError(w, "free_fall_accel", "must be in [0, 9] m/s² (0 turns it off), got " + std::to_string(p.free_fall_accel));
+  }
   if (!(p.progress_target >= 0.0 && p.progress_target <= 2.0)) {
     throw ConfigError(w, "progress_target", "must be in [0, 2] strides (0 turns it off), got " + std::to_string(p.progress_target));
   }
@@ -34,12 +37,13 @@ void validate(const HexapodRewardParams& p, std::string_view where) {
 }
 
 HexapodRewardTerms hexapod_reward(const HexapodRewardParams& p, std::uint8_t legs_moved, double gyro_initial,
-                                  double gyro_final, double visual_motion, Tick tick) {
+                                  double gyro_final, double visual_motion, Tick tick, double accel) {
   HexapodRewardTerms r;
   r.legs = std::popcount(static_cast<unsigned>(legs_moved & 0x3F));
   r.tipped = gyro_final - gyro_initial > p.gyro_threshold;
-  r.short_step = !r.tipped && p.progress_target > 0.0 && r.legs >= 1 && r.legs <= 3 && !(visual_motion >= p.progress_target);
-  r.balance_lost = r.tipped || r.short_step;
+  r.dropped = p.free_fall_accel > 0.0 && accel < p.free_fall_accel;
+  r.short_step = !r.tipped && !r.dropped && p.progress_target > 0.0 && r.legs >= 1 && !(visual_motion >= p.progress_target);
+  r.balance_lost = r.tipped || r.dropped || r.short_step;
   if (r.balance_lost) {
     r.gyro = r.legs > 3 ? p.lost_many_legs : r.legs < 3 ? p.lost_few_legs : p.lost_three_legs;
     r.unfired = r.legs > 3 ? p.unfired_many_legs : r.legs < 3 ? p.unfired_few_legs : p.unfired_three_legs;
@@ -47,7 +51,10 @@ HexapodRewardTerms hexapod_reward(const HexapodRewardParams& p, std::uint8_t leg
     r.gyro = p.balance_kept;
     r.unfired = r.legs == 3 ? p.unfired_tripod : r.legs == 0 ? p.unfired_empty : 0.0;
   }
-  r.forward = visual_motion > p.visual_threshold;
+  // With a progress target, forward means a full step with balance kept: a short step, or a body that lurched
+  // forward while it tipped or dropped, earns visual_none, as on the paper body (where only a balanced tripod
+  // moves forward at all).
+  r.forward = visual_motion > p.visual_threshold && !(p.progress_target > 0.0 && r.balance_lost);
   r.visual = r.forward ? p.visual_forward : p.visual_none;
   r.ramp = std::min(1.0, static_cast<double>(tick) / p.ramp_ticks);
   r.total = r.gyro + r.visual * r.ramp;

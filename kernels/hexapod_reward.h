@@ -9,12 +9,16 @@
 //     R_gyro = lost_many_legs (−2) if more than 3 legs moved, lost_few_legs (+2) if fewer than 3 moved, and
 //     lost_three_legs (0) for exactly three (Algorithm 2 assigns nothing there); otherwise R_gyro =
 //     balance_kept (+5).
+//   Free fall (off on the paper body): with free_fall_accel > 0, a movement whose smallest accelerometer
+//   magnitude (`accel`) fell below it dropped the body, and balance was lost whatever the tilt: a hexapod that
+//   lifts all its legs lands flat on its belly, level, after 0.1 s of free fall.
 //   Progress (off on the paper body, on for the physics bodies: docs/hexapod.md): with progress_target > 0, a
-//   movement of 1 to 3 legs that kept its balance but advanced less than progress_target strides (visual_motion,
+//   movement of one or more legs that kept its balance but advanced less than progress_target strides (visual_motion,
 //   the camera's progress measured against the calibrated tripod stride) is a short step, and is rewarded as if
 //   balance had been lost with that many legs: a step that does not carry the body forward is not a successful
-//   step. This is what separates the tripod from balanced 1- and 2-leg gaits, which advance 1/3 to 2/3 of a
-//   stride. balance_lost then says what the reward table used; tipped says what the gyro saw.
+//   step, and it is not forward either (R_visual = visual_none); nor is a movement that tipped or dropped,
+//   however far it lurched. This is what separates the tripod from balanced 1- and 2-leg gaits, which advance 1/3 to 2/3 of a
+//   stride, and from 4-leg lifts that happen to balance on a diagonal pair of feet. balance_lost then says what the reward table used; tipped says what the gyro saw.
 //   Forward movement is visual_motion > visual_threshold: R_visual = visual_forward (+2), else visual_none (−1).
 //   Eq. 2 is read as R_total = R_gyro + R_visual · min(1, tick / ramp_ticks) (DESIGN.md §4), ramp_ticks = T1 200.
 //   R_unfired is the leg-count part of the gyro reward that the `paper` reading (DESIGN.md §5) also applies to
@@ -47,12 +51,14 @@ struct HexapodRewardParams {
   double unfired_tripod = -2.0;     // R_unfired, 3 legs moved and balance kept (the idle tripod)
   double unfired_empty = 0.0;       // R_unfired, no leg moved
   double unfired_three_legs = 0.0;  // R_unfired, balance lost with exactly 3 legs (the paper reading gives none)
-  double progress_target = 0.0;     // strides; a balanced 1-3 leg step advancing less is short (0: off)
+  double progress_target = 0.0;     // strides; a balanced step advancing less is short (0: off)
+  double free_fall_accel = 0.0;     // m/s²; a movement whose smallest |accel| is below it lost balance (0: off)
 };
 
 struct HexapodRewardTerms {
   bool balance_lost = false;  // as the reward table saw it: tipped, or a short step
   bool tipped = false;        // gyro_final − gyro_initial > gyro_threshold
+  bool dropped = false;       // accel < free_fall_accel
   bool short_step = false;    // kept balance but advanced less than progress_target
   bool forward = false;
   int legs = 0;           // number of legs moved
@@ -65,7 +71,9 @@ struct HexapodRewardTerms {
 
 void validate(const HexapodRewardParams& params, std::string_view where);
 
+// `accel` is the report's smallest accelerometer magnitude during the movement (m/s²), read only with a free-fall
+// threshold.
 HexapodRewardTerms hexapod_reward(const HexapodRewardParams& params, std::uint8_t legs_moved, double gyro_initial,
-                                  double gyro_final, double visual_motion, Tick tick);
+                                  double gyro_final, double visual_motion, Tick tick, double accel = 9.80665);
 
 }  // namespace ganglion::kernels

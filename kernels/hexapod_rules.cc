@@ -34,6 +34,7 @@ void validate(const HexapodRuleParams& p, std::string_view where) {
   }
   if (!std::isfinite(p.lost_three_legs_fired)) throw ConfigError(w, "lost_three_legs_fired", "must be finite");
   if (!std::isfinite(p.empty_unfired)) throw ConfigError(w, "empty_unfired", "must be finite");
+  if (!std::isfinite(p.few_legs_unfired)) throw ConfigError(w, "few_legs_unfired", "must be finite");
 }
 
 void set_hexapod_rule(runtime::NetworkBuilder& b, const HexapodCpg& cpg, HexapodRuleKind kind, HexapodRuleParams p) {

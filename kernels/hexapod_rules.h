@@ -47,6 +47,7 @@ struct HexapodRuleParams {
   runtime::ModulatorId legs_moved = 0;       // legs moved at t (improved)
   double lost_three_legs_fired = -2.0;       // improved: extra reward to fired neurons, balance lost with 3 legs
   double empty_unfired = 2.0;                // improved: extra reward to unfired neurons when no leg moved
+  double few_legs_unfired = 2.0;             // improved: the same when 1 or 2 legs moved and the reward gave none
 };
 
 // η for synapse (pre → post) at learn tick `tick`, in [0, 1).
@@ -106,7 +107,11 @@ struct HexapodImprovedRule {
     const double lost_legs = row.modulators[p.lost_legs];
     const double fired = row.modulators[p.reward] + (lost_legs == 3.0 ? p.lost_three_legs_fired : 0.0);
     double unfired = row.modulators[p.reward_unfired];
-    if (row.modulators[p.legs_moved] == 0.0) unfired += p.empty_unfired;
+    const double legs = row.modulators[p.legs_moved];
+    if (legs == 0.0) unfired += p.empty_unfired;
+    // Fewer than three legs always recruits, as Algorithm 2 does when they lose balance: on a body where a
+    // pair can keep its balance and still advance (physics), the paper rule gives the silent neurons nothing.
+    if ((legs == 1.0 || legs == 2.0) && row.modulators[p.reward_unfired] == 0.0) unfired += p.few_legs_unfired;
     return detail::hexapod_learn_row<true>(p, row, fired, unfired);
   }
 };

@@ -115,6 +115,10 @@ nlohmann::json calibration_json(const devices::BodyCalibration& c, const devices
 
 double default_progress_target(std::string_view body) { return body == "paper" ? 0.0 : kProgressTarget; }
 
+double default_free_fall_accel(std::string_view body) {
+  return is_physics_body_name(body) || body == "robot" ? kFreeFallAccel : 0.0;
+}
+
 PreparedBody prepare_body(std::string_view name, std::uint64_t seed, bool calibrate) {
   PreparedBody prepared;
   prepared.body = make_body(name, seed);
@@ -197,13 +201,14 @@ void set_tracing(Body& body) {
 void write_trace_csv(const Body& body, const std::filesystem::path& path) {
 #if GANGLION_HAVE_MUJOCO
   std::ofstream out(path);
-  out << "movement,legs,true_excursion_deg,true_peak_deg,estimated_excursion_deg,peak_rate_rad_s,progress_px,"
-         "visual_motion,forward_m\n";
+  out << "movement,legs,true_excursion_deg,true_peak_deg,estimated_excursion_deg,peak_rate_rad_s,min_accel_m_s2,"
+         "max_accel_m_s2,progress_px,visual_motion,forward_m\n";
   char line[256];
   for (const auto& t : as_mujoco(body, "trace").trace()) {
-    std::snprintf(line, sizeof line, "%lld,%u,%.4f,%.4f,%.4f,%.4f,%d,%.4f,%.6f\n", static_cast<long long>(t.movement),
-                  static_cast<unsigned>(t.legs), t.true_excursion_deg, t.true_peak_deg, t.estimated_excursion_deg,
-                  t.peak_rate_rad_s, t.progress_px, t.visual_motion, t.forward_m);
+    std::snprintf(line, sizeof line, "%lld,%u,%.4f,%.4f,%.4f,%.4f,%.3f,%.3f,%d,%.4f,%.6f\n",
+                  static_cast<long long>(t.movement), static_cast<unsigned>(t.legs), t.true_excursion_deg,
+                  t.true_peak_deg, t.estimated_excursion_deg, t.peak_rate_rad_s, t.min_accel_m_s2, t.max_accel_m_s2,
+                  t.progress_px, t.visual_motion, t.forward_m);
     out << line;
   }
   if (!out) throw ConfigError(path.string(), "write", "cannot write the movement trace");

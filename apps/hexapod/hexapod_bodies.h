@@ -56,6 +56,10 @@ PreparedBody prepare_body(std::string_view name, std::uint64_t seed, bool calibr
 // strides (quasistatic: its geometry; MuJoCo and the robot: the calibrated stride).
 inline constexpr double kProgressTarget = 0.8;
 double default_progress_target(std::string_view body);
+// The reward's free_fall_accel: 0 (off) on the simulated bodies, kFreeFallAccel (0.3 g) on the MuJoCo bodies and
+// the robot, whose report carries the smallest accelerometer magnitude of the movement.
+inline constexpr double kFreeFallAccel = 0.3 * 9.80665;
+double default_free_fall_accel(std::string_view body);
 void check_body_name(std::string_view name);
 std::vector<std::string> body_names();
 bool have_mujoco();

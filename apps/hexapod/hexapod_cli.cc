@@ -62,6 +62,7 @@ const std::map<std::string, FlagSpec>& flag_table() {
       {"--ramp-ticks", {true, {"learn", "walk", "sweep"}}},
       {"--gyro-threshold", {true, {"learn", "walk", "sweep"}}},
       {"--progress-target", {true, {"learn", "walk", "sweep"}}},
+      {"--free-fall", {true, {"learn", "walk", "sweep"}}},
       {"--lost-three-legs", {true, {"learn", "sweep"}}},
       {"--unfired-three-legs", {true, {"learn", "sweep"}}},
       {"--unfired-tripod", {true, {"learn", "sweep"}}},
@@ -182,6 +183,9 @@ void apply_flag(HexapodCommand& c, const std::string& flag, const std::string& v
       r.window_ticks = parse_integer(flag, value, 1);
     } else if (flag == "--ramp-ticks") {
       r.reward.ramp_ticks = parse_number(flag, value);
+    } else if (flag == "--free-fall") {
+      r.reward.free_fall_accel = parse_number(flag, value);
+      r.free_fall_given = true;
     } else if (flag == "--progress-target") {
       r.reward.progress_target = parse_number(flag, value);
       r.progress_target_given = true;
@@ -209,7 +213,7 @@ void apply_flag(HexapodCommand& c, const std::string& flag, const std::string& v
     } else if (flag == "--gait") {
       const auto names = gait_names();
       if (std::find(names.begin(), names.end(), value) == names.end()) {
-        throw UsageError("flag --gait: unknown gait '" + value + "' (known: tripod, wave, ripple, four)");
+        throw UsageError("flag --gait: unknown gait '" + value + "' (known: tripod, wave, ripple, four, drop)");
       }
       c.gait = value;
     } else if (flag == "--seconds") {
@@ -250,7 +254,7 @@ commands:
   learn   [--body paper|quasistatic|mujoco|mujoco-fast] [--rule literal|paper|improved] [--seed N]
           [--ticks T] [--lr X] [--out DIR] [--checkpoint-every N] [--raster] [--quiet] [--resume DIR]
   walk    --weights FILE [--body B] [--seed N] [--ticks T] [--out DIR] [--raster] [--quiet]
-  walk    --gait tripod|wave|ripple|four --body mujoco|mujoco-fast [--seconds S (10)] [--seed N] [--out DIR]
+  walk    --gait tripod|wave|ripple|four|drop --body mujoco|mujoco-fast [--seconds S (10)] [--seed N] [--out DIR]
   learn, walk with --body mujoco: [--record FILE.mp4] [--frames DIR]  (chase camera, 30 fps simulated)
   replay  DIR [--raster] [--quiet] [--no-plots]
   sweep   --body B[,B] --seeds N --lr LIST --rule R[,R] --ticks T --out DIR [--threads N] [--first-seed N]
@@ -342,7 +346,7 @@ HexapodCommand parse_hexapod_args(const std::vector<std::string>& args) {
     c.run.circuit.set_learning_rate = sweep_has_lr;
   }
   if (c.subcommand == "walk" && c.weights.empty() && c.gait.empty()) {
-    throw UsageError("walk needs --weights FILE or --gait tripod|wave|ripple|four");
+    throw UsageError("walk needs --weights FILE or --gait tripod|wave|ripple|four|drop");
   }
   if (!c.gait.empty() && !c.weights.empty()) throw UsageError("flag --gait: give --gait or --weights, not both");
   if (has_seconds && c.gait.empty()) throw UsageError("flag --seconds applies to walk --gait only (use --ticks)");
@@ -422,12 +426,13 @@ json config_json(const HexapodRunConfig& r) {
                   {"visual_threshold", w.visual_threshold}, {"unfired_few_legs", w.unfired_few_legs},
                   {"unfired_many_legs", w.unfired_many_legs}, {"unfired_tripod", w.unfired_tripod},
                   {"unfired_empty", w.unfired_empty}, {"unfired_three_legs", w.unfired_three_legs},
-                  {"progress_target", w.progress_target}}},
+                  {"progress_target", w.progress_target}, {"free_fall_accel", w.free_fall_accel}}},
       {"window_ticks", r.window_ticks},
       {"circuit", circuit_json(r.circuit)},
       {"calibrate", r.calibrate},
       {"gyro_threshold_given", r.gyro_threshold_given},
       {"progress_target_given", r.progress_target_given},
+      {"free_fall_given", r.free_fall_given},
   };
 }
 
@@ -472,6 +477,8 @@ HexapodRunConfig config_from_json(const json& j, const std::string& file) {
     // Folders from before the progress target keep the reward they ran with.
     p.progress_target = w.value("progress_target", 0.0);
     r.progress_target_given = j.value("progress_target_given", !w.contains("progress_target"));
+    p.free_fall_accel = w.value("free_fall_accel", 0.0);
+    r.free_fall_given = j.value("free_fall_given", !w.contains("free_fall_accel"));
     r.window_ticks = j.at("window_ticks");
     r.calibrate = j.value("calibrate", true);
     r.gyro_threshold_given = j.value("gyro_threshold_given", false);

@@ -56,6 +56,7 @@ std::string rule_label(const HexapodRunConfig& c) { return rule_label(c.circuit,
 HexapodLoop::HexapodLoop(HexapodRunConfig config, std::unique_ptr<devices::Body> body)
     : config_(std::move(config)), convergence_(config_.window_ticks) {
   if (!config_.progress_target_given) config_.reward.progress_target = default_progress_target(config_.body);
+  if (!config_.free_fall_given) config_.reward.free_fall_accel = default_free_fall_accel(config_.body);
   validate(config_);
   if (config_.circuit.file.empty()) {
     build_builtin();
@@ -242,14 +243,15 @@ void HexapodLoop::on_input(runtime::IoPhase& phase) {
   record.gyro_final = report.gyro_final;
   record.visual_motion = report.visual_motion;
   record.reward = kernels::hexapod_reward(config_.reward, report.legs, report.gyro_initial, report.gyro_final,
-                                          report.visual_motion, t);
+                                          report.visual_motion, t, report.accel);
   if (config_.learn) {
     auto set = [&](const std::optional<runtime::ModulatorId>& id, double value) {
       if (id) phase.set_modulator(*id, value);
     };
     set(interface_.reward, record.reward.total);
     set(interface_.reward_unfired, record.reward.unfired);
-    set(interface_.lost_legs, record.reward.balance_lost ? record.reward.legs : -1.0);
+    // The improved rule punishes the fired set for a real loss of balance with 3 legs, not for a short step.
+    set(interface_.lost_legs, record.reward.tipped || record.reward.dropped ? record.reward.legs : -1.0);
     set(interface_.legs_moved, record.reward.legs);
   }
   if (record.reward.balance_lost) phase.inject(interface_.balance_neuron, interface_.balance_value);

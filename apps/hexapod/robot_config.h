@@ -56,7 +56,7 @@ struct RobotConfig {
   int lift_counts = 90;
   int swing_counts = 35;
   std::chrono::milliseconds update_period{20};
-  std::chrono::milliseconds settle_time{100};
+  std::chrono::milliseconds settle_time{40};
   std::chrono::milliseconds movement_timeout{5000};  // a step that has not finished by then is a fault
   // imu
   std::chrono::milliseconds sample_period{10};

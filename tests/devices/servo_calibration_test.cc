@@ -17,7 +17,7 @@ std::string data_file(const std::string& name) { return std::string(GANGLION_TES
 
 TEST(ServoCalibrationTest, DefaultsAreCentredFullRangeAndMirrorTheRightSide) {
   const ServoArrayCalibration calibration = default_raspclaws_calibration();
-  EXPECT_EQ(calibration.slew_counts_per_update, 10);
+  EXPECT_EQ(calibration.slew_counts_per_update, 6);
   for (int channel = 0; channel < raspclaws::kServoCount; ++channel) {
     const ServoCalibration& servo = calibration.servos[channel];
     EXPECT_EQ(servo.centre(), 300);

@@ -113,14 +113,14 @@ TEST_F(StepSequencerTest, PhasesRunInOrderLiftThenSwingThenLower) {
 
 TEST_F(StepSequencerTest, TimingComesFromStepTimingOnTheSimulatedClock) {
   activate();
-  StepSequencer<SimulatedTimer> stepper(io.get_executor(), servos);  // 20 ms updates, 100 ms settle
+  StepSequencer<SimulatedTimer> stepper(io.get_executor(), servos);  // 20 ms updates, 40 ms settle, slew 6
   SimulatedClock::duration done_at{};
   ingress.set_waker([&](const Event&) { done_at = SimulatedClock::now().time_since_epoch(); });
   ASSERT_TRUE(stepper.start_step(leg_set({2, 4, 6})));
   io.run();
-  // lift 90 counts: 9 updates at 0..160 ms, settle to 260; swing 35 counts: 4 updates at 260..320,
-  // settle to 420; lower: 9 updates at 420..580, settle to 680.
-  EXPECT_EQ(done_at, 680ms);
+  // lift 90 counts: 15 updates at 0..280 ms, settle to 320; swing 35 counts: 6 updates at 320..420,
+  // settle to 460; lower: 15 updates at 460..740, settle to 780.
+  EXPECT_EQ(done_at, 780ms);
   EXPECT_EQ(pulses(), kAfterEvenStep);
 }
 
@@ -224,8 +224,8 @@ TEST_F(StepSequencerTest, CancelStopsWhereItIsWithoutAnEvent) {
   io.run();
   EXPECT_FALSE(stepper.busy());
   EXPECT_TRUE(drain_all(ingress).empty());
-  EXPECT_EQ(model.channel(3).high_counts(), 310);  // left_II lift: one slew step up
-  EXPECT_EQ(model.channel(7).high_counts(), 290);  // right_I lift (mirrored)
+  EXPECT_EQ(model.channel(3).high_counts(), 306);  // left_II lift: one slew step (6 counts) up
+  EXPECT_EQ(model.channel(7).high_counts(), 294);  // right_I lift (mirrored)
 }
 
 TEST_F(StepSequencerTest, ParametersAreValidated) {

@@ -31,45 +31,58 @@ PoseFrameSource::PoseFrameSource(const MujocoWorld& world, int width, int height
       width_(width),
       height_(height),
       pixels_per_metre_(pixels_per_metre),
-      pixels_per_radian_(width / (53.5 * std::numbers::pi / 180.0)) {}
+      // The footprint's centre lies ahead_m in front of the torso, so that turning by an angle shifts the image
+      // sideways by ahead_m · angle · pixels_per_metre: as many pixels per radian as the OV5647's 53.5° field of
+      // view across `width` gives a forward-looking camera.
+      ahead_m_(width / (53.5 * std::numbers::pi / 180.0) / pixels_per_metre) {}
 
 bool PoseFrameSource::grab(cv::Mat& out) {
-  // The texture is a sum of sines in ground coordinates (u across, v along the heading): three oblique ones of
-  // incommensurate frequencies, so a shift of a pixel in either direction changes the image everywhere, and one
-  // along each axis, so that the row and column means (what the scan-line odometries compare) carry a pattern
-  // too, as the grain of a real floor does (two incommensurate ones each, so that the profiles do not repeat
-  // within the odometry's search range). Each oblique term is expanded as sin(a + b) = sin a cos b +
-  // cos a sin b over per-column and per-row tables: no trigonometry per pixel.
+  // A patch of textured ground, fixed in the world, seen from straight above: pixel (row, col) shows the ground
+  // point ahead_m + (centre row − row)/ppm in front of the torso and (centre col − col)/ppm to its left, so walking
+  // forward slides the image down its rows and turning slides it along its columns, whatever the heading.
+  // The texture is a sum of plane waves in world coordinates, of several directions and wavelengths (4 cm to
+  // 1 m), so that a shift of a pixel changes the image everywhere and the row and column means (what the scan-line
+  // odometries compare) carry a pattern that does not repeat within their search range. A plane wave is
+  // separable in image coordinates for any heading: sin(a_row + b_col) = sin a cos b + cos a sin b, over
+  // per-row and per-column tables, so there is no trigonometry per pixel.
   struct Wave {
-    double ku, kv, phase, amplitude;
+    double kx, ky, phase, amplitude;  // rad/m in world axes, rad, grey levels
   };
-  static constexpr std::array<Wave, 7> kWaves{{{0.41, 0.13, 0.0, 36.0},
-                                               {-0.07, 0.23, 1.0, 26.0},
-                                               {0.305, 0.37, 2.0, 20.0},
-                                               {0.0, 0.29, 0.5, 12.0},
-                                               {0.0, 0.083, 2.1, 16.0},
-                                               {0.17, 0.0, 1.3, 10.0},
-                                               {0.061, 0.0, 0.4, 12.0}}};
+  static constexpr std::array<Wave, 9> kWaves{{{164.0, 52.0, 0.0, 30.0},
+                                               {-28.0, 92.0, 1.0, 22.0},
+                                               {122.0, 148.0, 2.0, 16.0},
+                                               {116.0, 0.0, 0.5, 12.0},
+                                               {33.2, 0.0, 2.1, 16.0},
+                                               {0.0, 68.0, 1.3, 10.0},
+                                               {0.0, 24.4, 0.4, 12.0},
+                                               {9.1, 5.3, 2.7, 14.0},
+                                               {-4.4, 8.9, 0.9, 14.0}}};
   const auto p = world_.torso_position();
   const double yaw = world_.torso_yaw();
-  const double along = (p[0] * std::cos(yaw) + p[1] * std::sin(yaw)) * pixels_per_metre_;
-  const double across = yaw * pixels_per_radian_;
+  const double c = std::cos(yaw);
+  const double s = std::sin(yaw);
   const auto w = static_cast<std::size_t>(width_);
   const auto h = static_cast<std::size_t>(height_);
+  const double centre_row = 0.5 * (height_ - 1);
+  const double centre_col = 0.5 * (width_ - 1);
   column_sin_.resize(kWaves.size() * w);
   column_cos_.resize(kWaves.size() * w);
   row_sin_.resize(kWaves.size() * h);
   row_cos_.resize(kWaves.size() * h);
   for (std::size_t k = 0; k < kWaves.size(); ++k) {
+    const Wave& wave = kWaves[k];
+    const double k_ahead = wave.kx * c + wave.ky * s;  // the wave's frequency along the heading
+    const double k_left = -wave.kx * s + wave.ky * c;  // and to its left
+    const double base = wave.kx * p[0] + wave.ky * p[1] + wave.phase;
     for (std::size_t col = 0; col < w; ++col) {
-      const double a = kWaves[k].ku * (static_cast<double>(col) + across);
-      column_sin_[k * w + col] = kWaves[k].amplitude * std::sin(a);
-      column_cos_[k * w + col] = kWaves[k].amplitude * std::cos(a);
+      const double b = k_left * (centre_col - static_cast<double>(col)) / pixels_per_metre_;
+      column_sin_[k * w + col] = wave.amplitude * std::sin(b);
+      column_cos_[k * w + col] = wave.amplitude * std::cos(b);
     }
     for (std::size_t row = 0; row < h; ++row) {
-      const double b = kWaves[k].kv * (static_cast<double>(row) + along) + kWaves[k].phase;
-      row_sin_[k * h + row] = std::sin(b);
-      row_cos_[k * h + row] = std::cos(b);
+      const double a = k_ahead * (ahead_m_ + (centre_row - static_cast<double>(row)) / pixels_per_metre_) + base;
+      row_sin_[k * h + row] = std::sin(a);
+      row_cos_[k * h + row] = std::cos(a);
     }
   }
   out.create(height_, width_, CV_8UC1);
@@ -78,7 +91,7 @@ bool PoseFrameSource::grab(cv::Mat& out) {
     for (std::size_t col = 0; col < w; ++col) {
       double value = 128.0;
       for (std::size_t k = 0; k < kWaves.size(); ++k) {
-        value += column_sin_[k * w + col] * row_cos_[k * h + row] + column_cos_[k * w + col] * row_sin_[k * h + row];
+        value += row_sin_[k * h + row] * column_cos_[k * w + col] + row_cos_[k * h + row] * column_sin_[k * w + col];
       }
       dst[col] = static_cast<unsigned char>(std::clamp(value, 0.0, 255.0));
     }
@@ -112,6 +125,15 @@ MujocoHardware::MujocoHardware(const MujocoBodyParameters& parameters)
                                                       hw_config.camera_height);
   } else {
     hw_frames = std::make_unique<PoseFrameSource>(hw_world, hw_config.camera_width, hw_config.camera_height);
+    // The pose camera sees none of the scenery, and a long run must not end against a wall 2 m away: walls and
+    // crates (geoms named wall_* and crate_*) stop colliding.
+    mjModel& m = hw_world.model();
+    for (int g = 0; g < m.ngeom; ++g) {
+      const char* name = mj_id2name(&m, mjOBJ_GEOM, g);
+      if (name == nullptr) continue;
+      const std::string_view n(name);
+      if (n.starts_with("wall_") || n.starts_with("crate_")) m.geom_contype[g] = m.geom_conaffinity[g] = 0;
+    }
   }
 }
 
@@ -217,6 +239,8 @@ void MujocoBody::on_movement_finished(const MovementReport& report) {
   t.true_peak_deg = movement_max_tilt_;
   t.estimated_excursion_deg = verdict.peak_deg - verdict.initial_deg;
   t.peak_rate_rad_s = verdict.peak_rate_rad_s;
+  t.min_accel_m_s2 = verdict.min_accel_m_s2;
+  t.max_accel_m_s2 = verdict.max_accel_m_s2;
   t.progress_px = last_decision().progress_px;
   t.visual_motion = report.visual_motion;
   t.forward_m = pose().x - movement_start_forward_;

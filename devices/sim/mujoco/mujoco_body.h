@@ -94,6 +94,8 @@ struct MovementTrace {
   double true_peak_deg = 0.0;            // largest true tilt during the movement
   double estimated_excursion_deg = 0.0;  // the balance detector's G − G_initial
   double peak_rate_rad_s = 0.0;          // the detector's largest tipping rate
+  double min_accel_m_s2 = 0.0;           // the detector's smallest and largest |accel|
+  double max_accel_m_s2 = 0.0;
   int progress_px = 0;                   // the camera's ground shift
   double visual_motion = 0.0;            // what the report said, strides
   double forward_m = 0.0;                // true torso displacement along the starting heading in the movement
@@ -108,7 +110,7 @@ struct RecordOptions {
   std::string camera = "chase";
 };
 
-// A camera without GL: a procedural texture on the ground ahead, moved by the torso's true pose.
+// A camera without GL: a patch of procedural ground texture ahead of the torso, seen from above at its true pose.
 class PoseFrameSource final : public camera::FrameSource {
  public:
   PoseFrameSource(const MujocoWorld& world, int width, int height, double pixels_per_metre = 400.0);
@@ -120,7 +122,7 @@ class PoseFrameSource final : public camera::FrameSource {
   int width_;
   int height_;
   double pixels_per_metre_;
-  double pixels_per_radian_;
+  double ahead_m_;  // the footprint's centre ahead of the torso
   // Buffers: the texture's per-column and per-row sine tables (sized on the first grab).
   std::vector<double> column_sin_, column_cos_, row_sin_, row_cos_;
 };

@@ -32,7 +32,7 @@
   <asset>
     <texture name="sky" type="skybox" builtin="gradient" rgb1="0.55 0.7 0.9" rgb2="0.1 0.15 0.25" width="256" height="256"/>
     <texture name="floor" type="2d" builtin="checker" rgb1="0.85 0.85 0.8" rgb2="0.25 0.3 0.35" width="256" height="256" mark="cross" markrgb="0.9 0.3 0.2"/>
-    <material name="floor" texture="floor" texrepeat="20 20" reflectance="0.05"/>
+    <material name="floor" texture="floor" texrepeat="120 120" reflectance="0.05"/>
     <texture name="wall" type="2d" builtin="checker" rgb1="0.7 0.55 0.35" rgb2="0.3 0.5 0.3" width="128" height="128" mark="random" random="0.05" markrgb="1 1 1"/>
     <material name="wall" texture="wall" texrepeat="8 2"/>
     <texture name="crate" type="cube" builtin="checker" rgb1="0.8 0.2 0.2" rgb2="0.95 0.9 0.2" width="64" height="64"/>
@@ -44,7 +44,9 @@
 
   <worldbody>
     <light name="sun" pos="0 0 3" dir="0 0 -1" directional="true" diffuse="0.5 0.5 0.5"/>
-    <geom name="floor" type="plane" size="10 10 0.1" material="floor" friction="0.8 0.005 0.0001"/>
+    <!-- A 120 m floor: a 1000-tick run walks about 32 m. The walls and crates are for the rendered camera; the
+         mujoco-fast body, which does not render, turns their collisions off so that it can walk on (mujoco_body.h). -->
+    <geom name="floor" type="plane" size="60 60 0.1" material="floor" friction="0.8 0.005 0.0001"/>
     <!-- Surroundings for the camera: walls 2 m ahead and beside, and crates in the field of view. -->
     <geom name="wall_front" type="box" pos="2.5 0 0.3" size="0.05 3 0.3" material="wall"/>
     <geom name="wall_left" type="box" pos="0 2.0 0.3" size="3 0.05 0.3" material="wall"/>

@@ -18,10 +18,11 @@ std::vector<std::uint8_t> reference_gait(std::string_view name) {
   if (name == "wave") return {legs({3}), legs({2}), legs({1}), legs({4}), legs({5}), legs({6})};
   if (name == "ripple") return {legs({3, 5}), legs({2, 6}), legs({1, 4})};
   if (name == "four") return {legs({1, 2, 4, 5}), legs({3, 6})};
-  throw ConfigError("gait", "name", "unknown gait '" + std::string(name) + "' (known: tripod, wave, ripple, four)");
+  if (name == "drop") return {legs({1, 2, 3, 4, 5, 6}), 0};
+  throw ConfigError("gait", "name", "unknown gait '" + std::string(name) + "' (known: tripod, wave, ripple, four, drop)");
 }
 
-std::vector<std::string> reference_gait_names() { return {"tripod", "wave", "ripple", "four"}; }
+std::vector<std::string> reference_gait_names() { return {"tripod", "wave", "ripple", "four", "drop"}; }
 
 std::int64_t walk_reference_gait(MujocoBody& body, std::string_view gait, double seconds, runtime::Ingress& ingress) {
   const std::vector<std::uint8_t> cycle = reference_gait(gait);

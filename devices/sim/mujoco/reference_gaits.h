@@ -8,6 +8,7 @@
 //     ripple  {3,5}, {2,6}, {1,4}                      (two legs at a time, one per side)
 //     four    {1,2,4,5}, {3,6}                         (a 4-leg lift on a line of support, then the other two:
 //                                                       what losing balance looks like, for the docs)
+//     drop    {1,2,3,4,5,6}, {}                        (every leg lifts: the body drops flat on its belly)
 //   Any other name throws ConfigError("gait", "name", ...) listing these.
 //   walk_reference_gait(body, gait, seconds, ingress)  commands the cycle repeatedly until the body's
 //     simulated time has advanced by `seconds`; the body must be activated on `ingress`, whose movement
