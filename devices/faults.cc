@@ -1,7 +1,6 @@
 #include "devices/faults.h"
 
 #include <cstdio>
-#include <cstdlib>
 
 namespace ganglion::devices {
 
@@ -46,11 +45,6 @@ std::string device_label(std::string_view chip, std::uint8_t address) {
   char hex[8];
   std::snprintf(hex, sizeof hex, "0x%02X", static_cast<unsigned>(address));
   return std::string(chip) + " at " + hex;
-}
-
-void invariant_failure(const char* where, const char* what) {
-  std::fprintf(stderr, "ganglion devices: broken invariant in %s: %s\n", where, what);
-  std::abort();
 }
 
 }  // namespace ganglion::devices

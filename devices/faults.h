@@ -52,7 +52,4 @@ struct DeviceStatus {
 // "PCA9685 at 0x40" — the device names used in messages.
 std::string device_label(std::string_view chip, std::uint8_t address);
 
-// A broken invariant inside the device layer (STYLE.md 7): prints where and what to stderr and aborts.
-[[noreturn]] void invariant_failure(const char* where, const char* what);
-
 }  // namespace ganglion::devices

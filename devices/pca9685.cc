@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <string>
 
+#include "runtime/check.h"
 #include "runtime/types.h"
 
 namespace ganglion::devices {
@@ -119,7 +120,7 @@ DeviceStatus Pca9685::set_frequency(double frequency_hz) {
 DeviceStatus Pca9685::set_channel(int channel, std::uint16_t on_count, std::uint16_t off_count) {
   if (!found()) return not_probed();
   if (channel < 0 || channel >= kChannels || on_count >= kCountsPerPeriod || off_count >= kCountsPerPeriod) {
-    invariant_failure("Pca9685::set_channel", "channel or count out of range");
+    runtime::invariant_failure("Pca9685::set_channel", "channel or count out of range");
   }
   return write({channel_base(channel), static_cast<std::uint8_t>(on_count & 0xFF),
                 static_cast<std::uint8_t>(on_count >> 8), static_cast<std::uint8_t>(off_count & 0xFF),
@@ -129,7 +130,7 @@ DeviceStatus Pca9685::set_channel(int channel, std::uint16_t on_count, std::uint
 
 DeviceStatus Pca9685::set_full_off(int channel) {
   if (!found()) return not_probed();
-  if (channel < 0 || channel >= kChannels) invariant_failure("Pca9685::set_full_off", "channel out of range");
+  if (channel < 0 || channel >= kChannels) runtime::invariant_failure("Pca9685::set_full_off", "channel out of range");
   return write({static_cast<std::uint8_t>(channel_base(channel) + 3), kFullOnOff}, "channel full off");
 }
 

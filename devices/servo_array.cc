@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cstdlib>
 
+#include "runtime/check.h"
+
 namespace ganglion::devices {
 
 ServoArray::ServoArray(Pca9685& pwm, ServoArrayCalibration calibration, EventPort& port)
@@ -13,7 +15,9 @@ ServoArray::ServoArray(Pca9685& pwm, ServoArrayCalibration calibration, EventPor
 }
 
 int ServoArray::checked(int channel) {
-  if (channel < 0 || channel >= raspclaws::kServoCount) invariant_failure("ServoArray", "channel out of range");
+  if (channel < 0 || channel >= raspclaws::kServoCount) {
+    runtime::invariant_failure("ServoArray", "channel out of range");
+  }
   return channel;
 }
 
@@ -38,7 +42,7 @@ int ServoArray::set_target_counts(int channel, int counts) { return target_[chec
 
 void ServoArray::set_leg_target(int leg_number, int swing_offset, int lift_offset) {
   const raspclaws::Leg* leg = raspclaws::leg(leg_number);
-  if (leg == nullptr) invariant_failure("ServoArray::set_leg_target", "leg out of 1..6");
+  if (leg == nullptr) runtime::invariant_failure("ServoArray::set_leg_target", "leg out of 1..6");
   set_target(leg->swing_channel, swing_offset);
   set_target(leg->lift_channel, lift_offset);
 }

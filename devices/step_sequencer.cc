@@ -1,5 +1,6 @@
 #include "devices/step_sequencer.h"
 
+#include "runtime/check.h"
 #include "runtime/types.h"
 
 namespace ganglion::devices {
@@ -7,7 +8,7 @@ namespace ganglion::devices {
 LegSet leg_set(std::initializer_list<int> legs) {
   LegSet set;
   for (int number : legs) {
-    if (raspclaws::leg(number) == nullptr) invariant_failure("leg_set", "leg out of 1..6");
+    if (raspclaws::leg(number) == nullptr) runtime::invariant_failure("leg_set", "leg out of 1..6");
     set.set(static_cast<std::size_t>(number - 1));
   }
   return set;

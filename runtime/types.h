@@ -5,6 +5,9 @@
 //            neurons are contiguous from the group's first id.
 // ConfigError is thrown at a boundary where input can be wrong (a network description, a file, a flag).
 // Its message always names where the problem is (group, projection, file:line) and which field.
+// DeviceFault is thrown when a device fails at run time (a servo board stops answering): the input
+// was fine, the hardware was not. It is not a ConfigError, so an app can catch the two apart. Broken
+// invariants are neither: they abort (runtime/check.h).
 #pragma once
 
 #include <cstdint>
@@ -31,6 +34,18 @@ class ConfigError : public std::runtime_error {
  private:
   std::string where_;
   std::string field_;
+};
+
+class DeviceFault : public std::runtime_error {
+ public:
+  // `device` names the device (e.g. "PCA9685 at 0x40"), `what` the failure.
+  DeviceFault(const std::string& device, const std::string& what)
+      : std::runtime_error(device + ": " + what), device_(device) {}
+
+  const std::string& device() const { return device_; }
+
+ private:
+  std::string device_;
 };
 
 }  // namespace ganglion
