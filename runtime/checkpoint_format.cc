@@ -27,10 +27,9 @@ void CheckpointWriter::raw(const void* data, std::size_t n) {
 }
 
 void CheckpointWriter::counts(const Counts& c) {
-  for (std::uint64_t v : {c.spikes, c.synaptic_operations, c.neuron_updates_active, c.neuron_updates_inactive,
-                          c.learning_updates, c.routed_messages, c.hops_east_west, c.hops_north_south, c.ticks}) {
-    u64(v);
-  }
+#define GANGLION_COUNT_WRITE(field, kind) u64(c.field);
+  GANGLION_ENERGY_COUNTS(GANGLION_COUNT_WRITE)
+#undef GANGLION_COUNT_WRITE
 }
 
 const std::vector<std::byte>& CheckpointWriter::finish() {
@@ -80,10 +79,9 @@ std::vector<std::byte> CheckpointReader::bytes() {
 
 Counts CheckpointReader::counts() {
   Counts c;
-  for (std::uint64_t* v : {&c.spikes, &c.synaptic_operations, &c.neuron_updates_active, &c.neuron_updates_inactive,
-                           &c.learning_updates, &c.routed_messages, &c.hops_east_west, &c.hops_north_south, &c.ticks}) {
-    *v = u64();
-  }
+#define GANGLION_COUNT_READ(field, kind) c.field = u64();
+  GANGLION_ENERGY_COUNTS(GANGLION_COUNT_READ)
+#undef GANGLION_COUNT_READ
   return c;
 }
 

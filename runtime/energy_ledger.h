@@ -1,8 +1,8 @@
 // ganglion/runtime/energy_ledger.h — operation counts that energy profiles price.
 //
 // Each core keeps one Counts and adds to it only from its own worker thread; totals are the sum
-// over cores, so they do not depend on the thread count. The names follow DESIGN.md §3 and, where
-// NeuroBench has a name, NeuroBench's ("synaptic operations").
+// over cores, so they do not depend on the thread count. Where NeuroBench has a name for a count,
+// it is NeuroBench's ("synaptic operations"), so results line up with that benchmark.
 //
 //   spikes                   spikes emitted by neurons (including input generators)
 //   synaptic_operations      one per delivered spike per target synapse
@@ -13,48 +13,46 @@
 //   hops_east_west           mesh hops along x of those messages (Loihi: 3.0 pJ each)
 //   hops_north_south         mesh hops along y of those messages (Loihi: 4.0 pJ each)
 //   ticks                    barriers, one per tick
+//
+// GANGLION_ENERGY_COUNTS is the one list of the counts, in canonical order: the Counts fields, their
+// arithmetic, CountKind (runtime/energy_profile.h), the names in profiles and reports, and the
+// checkpoint's ledger section are all expanded from it. X(field, Kind) is called once per count.
+// Adding a count here changes the checkpoint layout, so it needs a new kCheckpointVersion.
 #pragma once
 
 #include <cstdint>
 
+#define GANGLION_ENERGY_COUNTS(X)                     \
+  X(spikes, kSpikes)                                  \
+  X(synaptic_operations, kSynapticOperations)         \
+  X(neuron_updates_active, kNeuronUpdatesActive)      \
+  X(neuron_updates_inactive, kNeuronUpdatesInactive)  \
+  X(learning_updates, kLearningUpdates)               \
+  X(routed_messages, kRoutedMessages)                 \
+  X(hops_east_west, kHopsEastWest)                    \
+  X(hops_north_south, kHopsNorthSouth)                \
+  X(ticks, kTicks)
+
 namespace ganglion::runtime {
 
 struct Counts {
-  std::uint64_t spikes = 0;
-  std::uint64_t synaptic_operations = 0;
-  std::uint64_t neuron_updates_active = 0;
-  std::uint64_t neuron_updates_inactive = 0;
-  std::uint64_t learning_updates = 0;
-  std::uint64_t routed_messages = 0;
-  std::uint64_t hops_east_west = 0;
-  std::uint64_t hops_north_south = 0;
-  std::uint64_t ticks = 0;
+#define GANGLION_COUNT_FIELD(field, kind) std::uint64_t field = 0;
+  GANGLION_ENERGY_COUNTS(GANGLION_COUNT_FIELD)
+#undef GANGLION_COUNT_FIELD
 
   std::uint64_t hops() const { return hops_east_west + hops_north_south; }
 
   Counts& operator+=(const Counts& o) {
-    spikes += o.spikes;
-    synaptic_operations += o.synaptic_operations;
-    neuron_updates_active += o.neuron_updates_active;
-    neuron_updates_inactive += o.neuron_updates_inactive;
-    learning_updates += o.learning_updates;
-    routed_messages += o.routed_messages;
-    hops_east_west += o.hops_east_west;
-    hops_north_south += o.hops_north_south;
-    ticks += o.ticks;
+#define GANGLION_COUNT_ADD(field, kind) field += o.field;
+    GANGLION_ENERGY_COUNTS(GANGLION_COUNT_ADD)
+#undef GANGLION_COUNT_ADD
     return *this;
   }
   friend Counts operator+(Counts a, const Counts& b) { return a += b; }
   friend Counts operator-(Counts a, const Counts& b) {
-    a.spikes -= b.spikes;
-    a.synaptic_operations -= b.synaptic_operations;
-    a.neuron_updates_active -= b.neuron_updates_active;
-    a.neuron_updates_inactive -= b.neuron_updates_inactive;
-    a.learning_updates -= b.learning_updates;
-    a.routed_messages -= b.routed_messages;
-    a.hops_east_west -= b.hops_east_west;
-    a.hops_north_south -= b.hops_north_south;
-    a.ticks -= b.ticks;
+#define GANGLION_COUNT_SUBTRACT(field, kind) a.field -= b.field;
+    GANGLION_ENERGY_COUNTS(GANGLION_COUNT_SUBTRACT)
+#undef GANGLION_COUNT_SUBTRACT
     return a;
   }
   friend bool operator==(const Counts&, const Counts&) = default;

@@ -13,6 +13,7 @@
 #include <system_error>
 #include <utility>
 
+#include "runtime/check.h"
 #include "runtime/types.h"
 
 #ifndef GANGLION_SOURCE_DATA_DIR
@@ -28,15 +29,15 @@ namespace {
 using nlohmann::json;
 
 constexpr std::array<CountKind, kCountKindCount> kAllCountKinds = {
-    CountKind::kSpikes,          CountKind::kSynapticOperations, CountKind::kNeuronUpdatesActive,
-    CountKind::kNeuronUpdatesInactive, CountKind::kLearningUpdates, CountKind::kRoutedMessages,
-    CountKind::kHopsEastWest,    CountKind::kHopsNorthSouth,     CountKind::kTicks,
+#define GANGLION_COUNT_KIND(field, kind) CountKind::kind,
+    GANGLION_ENERGY_COUNTS(GANGLION_COUNT_KIND)
+#undef GANGLION_COUNT_KIND
 };
 
 constexpr std::array<std::string_view, kCountKindCount> kCountNames = {
-    "spikes",           "synaptic_operations", "neuron_updates_active",
-    "neuron_updates_inactive", "learning_updates", "routed_messages",
-    "hops_east_west",   "hops_north_south",    "ticks",
+#define GANGLION_COUNT_NAME(field, kind) #field,
+    GANGLION_ENERGY_COUNTS(GANGLION_COUNT_NAME)
+#undef GANGLION_COUNT_NAME
 };
 
 std::string join(std::span<const std::string_view> items) {
@@ -542,17 +543,12 @@ std::optional<CountKind> count_kind_from_name(std::string_view name) {
 
 std::uint64_t count_value(const Counts& counts, CountKind kind) {
   switch (kind) {
-    case CountKind::kSpikes: return counts.spikes;
-    case CountKind::kSynapticOperations: return counts.synaptic_operations;
-    case CountKind::kNeuronUpdatesActive: return counts.neuron_updates_active;
-    case CountKind::kNeuronUpdatesInactive: return counts.neuron_updates_inactive;
-    case CountKind::kLearningUpdates: return counts.learning_updates;
-    case CountKind::kRoutedMessages: return counts.routed_messages;
-    case CountKind::kHopsEastWest: return counts.hops_east_west;
-    case CountKind::kHopsNorthSouth: return counts.hops_north_south;
-    case CountKind::kTicks: return counts.ticks;
+#define GANGLION_COUNT_CASE(field, kind) \
+  case CountKind::kind: return counts.field;
+    GANGLION_ENERGY_COUNTS(GANGLION_COUNT_CASE)
+#undef GANGLION_COUNT_CASE
   }
-  std::abort();  // not a CountKind: a broken invariant
+  invariant_failure("count_value", "not a CountKind");
 }
 
 const EnergyPrice* EnergyProfile::price(CountKind kind) const {

@@ -24,8 +24,8 @@
 //   energy_profile_search_path()  $GANGLION_PROFILE_DIR (if set and non-empty), then the source tree's
 //                               runtime/profiles, then <prefix>/share/ganglion/profiles.
 //
-// The shipped profiles (runtime/profiles/*.json) are estimates from published figures; DESIGN.md §3
-// and docs/energy.md give each figure's source.
+// The shipped profiles (runtime/profiles/*.json) are estimates from published figures; each file and
+// docs/energy.md give each figure's source.
 #pragma once
 
 #include <array>
@@ -42,19 +42,16 @@
 
 namespace ganglion::runtime {
 
-// The ledger's counts, in the field order of Counts. The names are the keys of profile files and reports.
+// The ledger's counts, in the field order of Counts (GANGLION_ENERGY_COUNTS). The names are the keys
+// of profile files and reports.
 enum class CountKind : std::size_t {
-  kSpikes,
-  kSynapticOperations,
-  kNeuronUpdatesActive,
-  kNeuronUpdatesInactive,
-  kLearningUpdates,
-  kRoutedMessages,
-  kHopsEastWest,
-  kHopsNorthSouth,
-  kTicks,
+#define GANGLION_COUNT_KIND(field, kind) kind,
+  GANGLION_ENERGY_COUNTS(GANGLION_COUNT_KIND)
+#undef GANGLION_COUNT_KIND
 };
-inline constexpr std::size_t kCountKindCount = 9;
+#define GANGLION_COUNT_ONE(field, kind) +1
+inline constexpr std::size_t kCountKindCount = 0 GANGLION_ENERGY_COUNTS(GANGLION_COUNT_ONE);
+#undef GANGLION_COUNT_ONE
 
 // Every CountKind, in canonical order, and their names ("spikes", "synaptic_operations", ...) in the same order.
 std::span<const CountKind> count_kinds();
