@@ -5,6 +5,7 @@
 #include <limits>
 #include <tuple>
 
+#include "runtime/check.h"
 #include "runtime/random.h"
 
 namespace ganglion::runtime {
@@ -345,16 +346,32 @@ void NetworkBuilder::place(GroupId group, CoreId first_core) {
 }
 
 Network NetworkBuilder::build() && {
+  GANGLION_CHECK(!built_, "NetworkBuilder::build() called twice");
+  built_ = true;
   Network net;
   net.config_ = config_;
-  const std::uint32_t capacity = config_.limits.compartments;
+  lay_out_cores(net, place_groups());
+  const SynapseTally tally = count_synapses(net);
+  reserve_cores(net, tally);
+  fill_rows_and_routes(net);
+  net.projections_.reserve(projections_.size());
+  for (ProjectionId p = 0; p < projections_.size(); ++p) {
+    auto it = rules_.find(p);
+    net.projections_.push_back(
+        Projection{projections_[p], tally.synapses_per_projection[p], it == rules_.end() ? nullptr : it->second});
+  }
+  complete_routes(net);
+  net.modulator_names_ = modulators_;
+  for (auto& init : initialisers_) init(config_.seed);
+  net.groups_ = std::move(groups_);
+  net.built_ = true;
+  return net;
+}
 
-  // Placement: groups in order; a placed group starts its own core and must fit in it.
-  struct Slice {
-    GroupId group;
-    std::uint32_t begin, end;
-    CoreId core;
-  };
+// Groups in order; a placed group starts its own core and must fit in it, the others fill cores up to
+// their capacity, splitting where a core is full.
+std::vector<NetworkBuilder::Slice> NetworkBuilder::place_groups() const {
+  const std::uint32_t capacity = config_.limits.compartments;
   std::vector<Slice> slices;
   CoreId core = 0;
   std::uint32_t fill = 0;
@@ -397,6 +414,11 @@ Network NetworkBuilder::build() && {
       core_used = true;
     }
   }
+  return slices;
+}
+
+// Creates the cores the slices need, with their mesh positions, segments and global id ranges.
+void NetworkBuilder::lay_out_cores(Network& net, const std::vector<Slice>& slices) const {
   const CoreId core_count = slices.empty() ? 0 : slices.back().core + 1;
   if (core_count > kMaxCores) {
     throw ConfigError("network", "cores",
@@ -426,11 +448,14 @@ Network NetworkBuilder::build() && {
     net.core_first_.push_back(k.first_global);
   }
   for (const auto& g : groups_) net.neuron_count_ += g->size();
+}
 
-  // Pass 1: count rows and synapses per core, routes per source neuron.
-  std::vector<std::uint64_t> rows_per_core(core_count, 0), synapses_per_core(core_count, 0);
-  std::vector<std::uint32_t> routes_per_neuron(net.neuron_count_, 0);
-  std::vector<std::uint64_t> synapses_per_projection(projections_.size(), 0);
+// First pass over every projection's synapses: rows and synapses per core, routes per source neuron.
+NetworkBuilder::SynapseTally NetworkBuilder::count_synapses(const Network& net) const {
+  const std::size_t core_count = net.cores_.size();
+  SynapseTally tally{std::vector<std::uint64_t>(core_count, 0), std::vector<std::uint64_t>(core_count, 0),
+                     std::vector<std::uint32_t>(net.neuron_count_, 0),
+                     std::vector<std::uint64_t>(projections_.size(), 0)};
   for (ProjectionId p = 0; p < projections_.size(); ++p) {
     const auto& spec = projections_[p];
     const NeuronId pre_first = groups_[spec.pre]->first_id();
@@ -441,55 +466,65 @@ Network NetworkBuilder::build() && {
                      [&](std::uint32_t i, std::uint32_t j, float, std::uint32_t) {
                        const CoreId c = net.core_of(post_first + j);
                        if (static_cast<std::int64_t>(i) != last_pre || c != last_core) {
-                         ++rows_per_core[c];
-                         ++routes_per_neuron[pre_first + i];
+                         ++tally.rows_per_core[c];
+                         ++tally.routes_per_neuron[pre_first + i];
                          last_pre = i;
                          last_core = c;
                        }
-                       ++synapses_per_core[c];
-                       ++synapses_per_projection[p];
+                       ++tally.synapses_per_core[c];
+                       ++tally.synapses_per_projection[p];
                      });
-    if (synapses_per_projection[p] > std::numeric_limits<std::uint32_t>::max()) {
+    if (tally.synapses_per_projection[p] > std::numeric_limits<std::uint32_t>::max()) {
       throw ConfigError(projection_where(spec.name), "connectivity", "more than 2^32 - 1 synapses");
     }
   }
+  return tally;
+}
+
+// Checks the synapse, fan-in and fan-out limits, and sizes every core's storage to the tally, so the
+// second pass only appends within capacity.
+void NetworkBuilder::reserve_cores(Network& net, const SynapseTally& tally) const {
   std::uint64_t total_synapses = 0;
-  for (auto n : synapses_per_core) total_synapses += n;
+  for (auto n : tally.synapses_per_core) total_synapses += n;
   if (total_synapses > config_.max_synapses) {
     throw ConfigError("network", "synapses",
                       std::to_string(total_synapses) + " synapses exceed the limit of " +
                           std::to_string(config_.max_synapses));
   }
+  const std::size_t core_count = net.cores_.size();
   for (CoreId c = 0; c < core_count; ++c) {
     Core& k = net.cores_[c];
-    if (config_.limits.fan_in != 0 && rows_per_core[c] > config_.limits.fan_in) {
+    if (config_.limits.fan_in != 0 && tally.rows_per_core[c] > config_.limits.fan_in) {
       throw ConfigError("core " + std::to_string(c), "fan_in",
-                        std::to_string(rows_per_core[c]) + " incoming axons exceed the limit of " +
+                        std::to_string(tally.rows_per_core[c]) + " incoming axons exceed the limit of " +
                             std::to_string(config_.limits.fan_in));
     }
     std::uint64_t routes = 0;
-    for (NeuronId n = k.first_global; n < k.first_global + k.local_count; ++n) routes += routes_per_neuron[n];
+    for (NeuronId n = k.first_global; n < k.first_global + k.local_count; ++n) routes += tally.routes_per_neuron[n];
     if (config_.limits.fan_out != 0 && routes > config_.limits.fan_out) {
       throw ConfigError("core " + std::to_string(c), "fan_out",
                         std::to_string(routes) + " outgoing routes exceed the limit of " +
                             std::to_string(config_.limits.fan_out));
     }
-    k.row_begin.reserve(rows_per_core[c] + 1);
-    k.row_projection.reserve(rows_per_core[c]);
-    k.row_pre.reserve(rows_per_core[c]);
-    k.row_first_synapse.reserve(rows_per_core[c]);
-    k.target.reserve(synapses_per_core[c]);
-    k.weight.reserve(synapses_per_core[c]);
-    k.delay.reserve(synapses_per_core[c]);
+    k.row_begin.reserve(tally.rows_per_core[c] + 1);
+    k.row_projection.reserve(tally.rows_per_core[c]);
+    k.row_pre.reserve(tally.rows_per_core[c]);
+    k.row_first_synapse.reserve(tally.rows_per_core[c]);
+    k.target.reserve(tally.synapses_per_core[c]);
+    k.weight.reserve(tally.synapses_per_core[c]);
+    k.delay.reserve(tally.synapses_per_core[c]);
     k.fan_out.assign(k.local_count + 1, Core::FanOut{});
     for (std::uint32_t i = 0; i < k.local_count; ++i) {
-      k.fan_out[i + 1].begin = k.fan_out[i].begin + routes_per_neuron[k.first_global + i];
+      k.fan_out[i + 1].begin = k.fan_out[i].begin + tally.routes_per_neuron[k.first_global + i];
     }
     k.routes.assign(k.fan_out.back().begin, RowMessage{});
     k.routes_to_core.assign(core_count, 0);
   }
+}
 
-  // Pass 2: fill rows and routes.
+// Second pass: appends every synapse to its row on the target's core, and gives each row a route from
+// its presynaptic neuron (destination core and row; the rest is filled by complete_routes()).
+void NetworkBuilder::fill_rows_and_routes(Network& net) const {
   std::vector<std::uint32_t> route_cursor(net.neuron_count_, 0);
   for (ProjectionId p = 0; p < projections_.size(); ++p) {
     const auto& spec = projections_[p];
@@ -526,14 +561,13 @@ Network NetworkBuilder::build() && {
                      });
   }
   for (Core& k : net.cores_) k.row_begin.push_back(static_cast<std::uint32_t>(k.target.size()));
+}
 
-  net.projections_.reserve(projections_.size());
-  for (ProjectionId p = 0; p < projections_.size(); ++p) {
-    auto it = rules_.find(p);
-    net.projections_.push_back(
-        Projection{projections_[p], synapses_per_projection[p], it == rules_.end() ? nullptr : it->second});
-  }
-  std::vector<std::uint32_t> reached(core_count, ~0U);  // per destination core: the last neuron routed to it
+// Turns each route into its full row message (the rows and projections are complete now), and counts
+// what a spike of each neuron costs the mesh: one routed message per other core it reaches, and hops.
+void NetworkBuilder::complete_routes(Network& net) {
+  // Per destination core: the last neuron routed to it.
+  std::vector<std::uint32_t> reached(net.cores_.size(), ~0U);
   for (Core& source : net.cores_) {
     for (std::uint32_t i = 0; i < source.local_count; ++i) {
       Core::FanOut& fan = source.fan_out[i];
@@ -550,10 +584,6 @@ Network NetworkBuilder::build() && {
       }
     }
   }
-  net.modulator_names_ = modulators_;
-  for (auto& init : initialisers_) init(config_.seed);
-  net.groups_ = std::move(groups_);
-  return net;
 }
 
 }  // namespace ganglion::runtime

@@ -14,6 +14,18 @@
 //     message per route, and a message to another core is counted as routed, with Manhattan hops on a
 //     2D mesh. The message carries the row's synapse range and receptor, as a Loihi axon carries its
 //     synapse pointer, so the destination reads no row table to deliver it.
+//
+// Who owns which mutable state. A built Network is the model: its structure (cores, rows, targets,
+// delays, routes, projections, placement) never changes after build(). Two parts of it do change
+// while a network runs, and both belong to the Network but are written only by the Simulator that
+// runs it, each core's part from that core's worker thread:
+//   * synaptic weights (Core::weight), changed by learning rules in the learn phase, and by
+//     set_weights() and checkpoint restore between runs;
+//   * each group's neuron state (the model's State, reached through group()), changed by the
+//     group's update handler in the update phase, and by checkpoint restore.
+// Everything else that changes per tick (accumulators, spike flags, outboxes, rule state per
+// synapse, ledgers, modulators) is the Simulator's (runtime/simulator.h). So cores() is read-only
+// to everyone else; a checkpoint reads group state through visit_state(ConstFieldVisitor&).
 #pragma once
 
 #include <cstdint>
@@ -176,8 +188,10 @@ class Network {
   const std::vector<std::string>& modulator_names() const { return modulator_names_; }
   std::optional<ModulatorId> find_modulator(std::string_view name) const;
 
-  std::vector<Core>& cores() { return cores_; }
+  // Structure and weights, read-only: the Simulator is the one writer of weights (learning, restore).
   const std::vector<Core>& cores() const { return cores_; }
+  // True for a Network made by NetworkBuilder::build(); a default-constructed one is empty.
+  bool built() const { return built_; }
   CoreId core_of(NeuronId id) const;
   std::uint32_t local_index(NeuronId id) const { return id - cores_[core_of(id)].first_global; }
 
@@ -212,6 +226,9 @@ class Network {
 
  private:
   friend class NetworkBuilder;
+  friend class Simulator;  // writes weights in the learn phase and on checkpoint restore
+  std::vector<Core>& mutable_cores() { return cores_; }
+
   NetworkConfig config_;
   std::vector<std::unique_ptr<GroupBase>> groups_;
   std::vector<Projection> projections_;
@@ -219,6 +236,7 @@ class Network {
   std::vector<Core> cores_;
   std::vector<NeuronId> core_first_;  // first global id per core, for core_of()
   std::size_t neuron_count_ = 0;
+  bool built_ = false;
 };
 
 class NetworkBuilder {
@@ -260,10 +278,29 @@ class NetworkBuilder {
 
   std::optional<GroupId> find_group(std::string_view name) const;
 
-  // Validates and partitions. The builder is consumed.
+  // Validates and partitions. The builder is consumed: building twice aborts (runtime/check.h).
   Network build() &&;
 
  private:
+  // The steps of build(), in order.
+  struct Slice {  // neurons [begin, end) of a group, placed on a core
+    GroupId group;
+    std::uint32_t begin, end;
+    CoreId core;
+  };
+  struct SynapseTally {
+    std::vector<std::uint64_t> rows_per_core;
+    std::vector<std::uint64_t> synapses_per_core;
+    std::vector<std::uint32_t> routes_per_neuron;  // by global neuron id
+    std::vector<std::uint64_t> synapses_per_projection;
+  };
+  std::vector<Slice> place_groups() const;
+  void lay_out_cores(Network& net, const std::vector<Slice>& slices) const;
+  SynapseTally count_synapses(const Network& net) const;
+  void reserve_cores(Network& net, const SynapseTally& tally) const;
+  void fill_rows_and_routes(Network& net) const;
+  static void complete_routes(Network& net);
+
   GroupId add_group_base(std::unique_ptr<GroupBase> group);
   void check_new_group(const std::string& name, std::size_t size) const;
   void check_projection(ProjectionId projection) const;
@@ -275,6 +312,7 @@ class NetworkBuilder {
   std::map<ProjectionId, std::shared_ptr<const LearningRuleBase>> rules_;
   std::vector<std::string> modulators_;
   std::map<GroupId, CoreId> placement_;
+  bool built_ = false;
 };
 
 }  // namespace ganglion::runtime

@@ -22,7 +22,7 @@
 //   M::kConsumesInput = true: then update_batch takes `float* input` and leaves every input value
 //                     it was given zeroed itself, so the zeroing costs no second pass over the chunk.
 // The synaptic handler is the runtime's: a delivered spike only adds its weight into the target's
-// accumulator slot for its arrival tick (DESIGN.md §2). A group's update loop is a template over M,
+// accumulator slot for its arrival tick (docs/runtime.md, "A tick"). A group's update loop is a template over M,
 // so the per-neuron call is direct and inlinable; the only virtual call is one per group slice per tick.
 #pragma once
 
@@ -35,6 +35,7 @@
 #include <span>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "runtime/energy_ledger.h"
@@ -61,7 +62,7 @@ struct StateInit {
   NeuronId first_id = 0;
 };
 
-// Visitor over typed state fields; the checkpoint and probes use it.
+// Visitor over typed state fields; checkpoint restore and probes use it.
 class FieldVisitor {
  public:
   virtual ~FieldVisitor() = default;
@@ -69,6 +70,16 @@ class FieldVisitor {
   virtual void field(std::string_view name, std::vector<double>& values) = 0;
   virtual void field(std::string_view name, std::vector<std::int32_t>& values) = 0;
   virtual void field(std::string_view name, std::vector<std::uint8_t>& values) = 0;
+};
+
+// The same fields, read-only; checkpoint saving uses it.
+class ConstFieldVisitor {
+ public:
+  virtual ~ConstFieldVisitor() = default;
+  virtual void field(std::string_view name, const std::vector<float>& values) = 0;
+  virtual void field(std::string_view name, const std::vector<double>& values) = 0;
+  virtual void field(std::string_view name, const std::vector<std::int32_t>& values) = 0;
+  virtual void field(std::string_view name, const std::vector<std::uint8_t>& values) = 0;
 };
 
 template <class M>
@@ -133,6 +144,8 @@ class GroupBase {
                             Tick tick, std::uint64_t seed, std::uint32_t local_offset,
                             std::vector<std::uint32_t>& spiked, Counts& counts) = 0;
   virtual void visit_state(FieldVisitor& visitor) = 0;
+  // Read-only visit of the same fields, in the same order.
+  void visit_state(ConstFieldVisitor& visitor) const;
 
  private:
   friend class NetworkBuilder;
@@ -140,6 +153,33 @@ class GroupBase {
   std::size_t size_;
   NeuronId first_id_ = 0;
 };
+
+namespace detail {
+// Hands each field a model's for_each_field visits on to a ConstFieldVisitor, as const.
+class ReadOnlyFields final : public FieldVisitor {
+ public:
+  explicit ReadOnlyFields(ConstFieldVisitor& visitor) : visitor_(visitor) {}
+  void field(std::string_view name, std::vector<float>& values) override { visitor_.field(name, std::as_const(values)); }
+  void field(std::string_view name, std::vector<double>& values) override { visitor_.field(name, std::as_const(values)); }
+  void field(std::string_view name, std::vector<std::int32_t>& values) override {
+    visitor_.field(name, std::as_const(values));
+  }
+  void field(std::string_view name, std::vector<std::uint8_t>& values) override {
+    visitor_.field(name, std::as_const(values));
+  }
+
+ private:
+  ConstFieldVisitor& visitor_;
+};
+}  // namespace detail
+
+// A model declares for_each_field once, over its mutable fields (the NeuronModel contract), so the
+// read-only visit goes through it: sound, because no group is ever created const and ReadOnlyFields
+// passes every field on as const.
+inline void GroupBase::visit_state(ConstFieldVisitor& visitor) const {
+  detail::ReadOnlyFields fields(visitor);
+  const_cast<GroupBase&>(*this).visit_state(fields);
+}
 
 template <NeuronModel M>
 class NeuronGroup final : public GroupBase {
@@ -201,6 +241,7 @@ class NeuronGroup final : public GroupBase {
     counts.neuron_updates_inactive += (end - begin) - active;
   }
 
+  using GroupBase::visit_state;
   void visit_state(FieldVisitor& visitor) override { state_.for_each_field(visitor); }
 
  private:

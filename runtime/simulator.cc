@@ -5,8 +5,10 @@
 #include <cstdlib>
 #include <cstring>
 #include <stdexcept>
+#include <utility>
 
 #include "runtime/atomic_file.h"
+#include "runtime/check.h"
 #include "runtime/checkpoint_format.h"
 #include "runtime/random.h"
 
@@ -28,6 +30,7 @@ Simulator::Simulator(Network& network, SimulatorOptions options)
       barrier_(static_cast<std::ptrdiff_t>(std::max(1u, options.threads)), Completion{this}),
       finish_barrier_(static_cast<std::ptrdiff_t>(std::max(1u, options.threads))) {
   if (options.threads < 1) throw ConfigError("simulator", "threads", "must be at least 1");
+  GANGLION_CHECK(network.built(), "a Simulator needs a Network made by NetworkBuilder::build()");
   for (const auto& p : network_.projections()) {
     plastic_.push_back(p.rule != nullptr);
     every_row_.push_back(p.rule != nullptr && p.rule->may_learn_every_row());
@@ -102,12 +105,24 @@ Counts Simulator::counts() const {
   return total;
 }
 
+void Simulator::add_output_hook(IoHook hook) {
+  GANGLION_CHECK(!running_, "hooks are added between runs, not from a hook");
+  output_hooks_.push_back(std::move(hook));
+}
+
+void Simulator::add_input_hook(IoHook hook) {
+  GANGLION_CHECK(!running_, "hooks are added between runs, not from a hook");
+  input_hooks_.push_back(std::move(hook));
+}
+
 SpikeMonitor& Simulator::add_spike_monitor(GroupId group, Tick begin, Tick end) {
+  GANGLION_CHECK(!running_, "monitors are added between runs, not from a hook");
   spike_monitors_.push_back(std::make_unique<SpikeMonitor>(network_.group(group), begin, end));
   return *spike_monitors_.back();
 }
 
 StateProbe& Simulator::add_state_probe(GroupId group, std::string field, std::vector<std::uint32_t> neurons) {
+  GANGLION_CHECK(!running_, "probes are added between runs, not from a hook");
   state_probes_.push_back(std::make_unique<StateProbe>(network_.group(group), std::move(field), std::move(neurons)));
   return *state_probes_.back();
 }
@@ -115,7 +130,7 @@ StateProbe& Simulator::add_state_probe(GroupId group, std::string field, std::ve
 // ---- phases ---------------------------------------------------------------------------------------
 
 void Simulator::learn(CoreId c) {
-  Core& core = network_.cores()[c];
+  Core& core = network_.mutable_cores()[c];
   CoreState& state = core_state_[c];
   if (state.arrived_rows.empty() && state.projection_rows.empty()) return;
   const Tick learned_tick = tick_ - 1;
@@ -172,6 +187,7 @@ void Simulator::deliver(CoreId c) {
   const std::uint32_t* const targets = core.target.data();
   const float* const weights = core.weight.data();
   const std::uint8_t* const delays = core.delay.data();
+  GANGLION_CHECK(state.accumulators.size() == slots * stride, "accumulator ring does not match the core");
   std::uint64_t synaptic_operations = 0;
   // The few rows of a tick are scattered over the core's synapse arrays, and each outbox holds only a
   // couple: first prefetch every arriving row's synapses (routing already prefetched their first
@@ -188,15 +204,23 @@ void Simulator::deliver(CoreId c) {
   for (CoreId from = 0; from < cores_; ++from) {
     auto& box = outbox(parity, from, c);
     for (const RowMessage& m : box) {
+      GANGLION_DCHECK(m.core == c, "a message was delivered to a core it was not routed to");
+      GANGLION_DCHECK(m.begin <= m.end && m.end <= core.synapses(), "a message's row is outside the core's synapses");
+      GANGLION_DCHECK(m.receptor < receptors, "a message's receptor is outside the core's receptors");
       float* const acc_receptor = acc + m.receptor;
       if (state.uniform_delay != 0) {
         // Every synapse of this core has the same delay: one slot for the whole row, no delay loads.
         std::size_t slot = base + state.uniform_delay;
         if (slot >= slots) slot -= slots;
         float* const acc_slot = acc_receptor + slot * stride;
-        for (std::uint32_t k = m.begin; k < m.end; ++k) acc_slot[targets[k] * receptors] += weights[k];
+        for (std::uint32_t k = m.begin; k < m.end; ++k) {
+          GANGLION_DCHECK(targets[k] < core.local_count, "a synapse targets a neuron outside its core");
+          acc_slot[targets[k] * receptors] += weights[k];
+        }
       } else {
         for (std::uint32_t k = m.begin; k < m.end; ++k) {
+          GANGLION_DCHECK(targets[k] < core.local_count, "a synapse targets a neuron outside its core");
+          GANGLION_DCHECK(delays[k] >= 1 && delays[k] < slots, "a synapse delay is outside [1, max_delay]");
           std::size_t slot = base + delays[k];
           if (slot >= slots) slot -= slots;
           acc_receptor[slot * stride + targets[k] * receptors] += weights[k];
@@ -224,6 +248,7 @@ void Simulator::update(CoreId c) {
                                 core.receptors, tick_, network_.config().seed, segment.local_offset, state.spiked,
                                 state.counts);
   }
+  GANGLION_CHECK(state.spiked.size() <= core.local_count, "a core reported more spikes than it has neurons");
   state.counts.spikes += state.spiked.size();
   // The spiking neurons' routing entries are cold (a neuron spikes every few thousand ticks): start
   // fetching them now, and route() once the thread has updated all its cores.
@@ -254,9 +279,14 @@ void Simulator::route(CoreId c) {
     state.counts.hops_east_west += fan.hops_east_west;
     state.counts.hops_north_south += fan.hops_north_south;
     const std::uint32_t end = core.fan_out[local + 1].begin;
+    GANGLION_DCHECK(local < core.local_count && fan.begin <= end && end <= core.routes.size(),
+                    "a spiking neuron's routes are outside the core's route table");
     for (std::uint32_t k = fan.begin; k < end; ++k) {
       const RowMessage& route = core.routes[k];
-      outbox(parity, c, route.core).push_back(route);
+      std::vector<RowMessage>& box = outbox(parity, c, route.core);
+      // Outboxes are reserved to the routes between each pair of cores, so this never allocates.
+      GANGLION_DCHECK(box.size() < box.capacity(), "an outbox holds more messages than routes lead to its core");
+      box.push_back(route);
       // deliver() at t+1 reads this row: start fetching its first synapses now, so they arrive while
       // the other cores update (prefetches change no value).
       const Core& dest = network_.cores()[route.core];
@@ -322,7 +352,9 @@ void Simulator::worker_loop(unsigned thread) {
 }
 
 RunResult Simulator::run(Tick ticks, TickSource& source) {
+  GANGLION_CHECK(!running_, "Simulator::run() called during a run (from a hook)");
   if (ticks <= 0) return {};
+  running_ = true;
   source_ = &source;
   run_end_ = tick_ + ticks;
   run_ticks_ = 0;
@@ -343,6 +375,7 @@ RunResult Simulator::run(Tick ticks, TickSource& source) {
     finish_barrier_.arrive_and_wait();
   }
   source_ = nullptr;
+  running_ = false;
   if (error_) std::rethrow_exception(error_);
   result_.ticks_run = run_ticks_;
   return result_;
@@ -354,6 +387,7 @@ RunResult Simulator::run(Tick ticks) {
 }
 
 void Simulator::finish() {
+  GANGLION_CHECK(!running_, "Simulator::finish() called during a run (from a hook)");
   if (!learn_pending_) return;
   for (CoreId c = 0; c < cores_; ++c) learn(c);
   for (auto& s : core_state_) s.arrived_rows.clear();
@@ -364,13 +398,13 @@ void Simulator::finish() {
 
 namespace {
 
-class StateWriter final : public FieldVisitor {
+class StateWriter final : public ConstFieldVisitor {
  public:
   explicit StateWriter(CheckpointWriter& out) : out_(out) {}
-  void field(std::string_view name, std::vector<float>& v) override { put(name, v); }
-  void field(std::string_view name, std::vector<double>& v) override { put(name, v); }
-  void field(std::string_view name, std::vector<std::int32_t>& v) override { put(name, v); }
-  void field(std::string_view name, std::vector<std::uint8_t>& v) override { put(name, v); }
+  void field(std::string_view name, const std::vector<float>& v) override { put(name, v); }
+  void field(std::string_view name, const std::vector<double>& v) override { put(name, v); }
+  void field(std::string_view name, const std::vector<std::int32_t>& v) override { put(name, v); }
+  void field(std::string_view name, const std::vector<std::uint8_t>& v) override { put(name, v); }
 
  private:
   template <class T>
@@ -433,8 +467,7 @@ void Simulator::save_checkpoint(const std::filesystem::path& path, std::span<con
   out.vector(modulators_);
   for (std::size_t g = 0; g < network_.group_count(); ++g) {
     StateWriter writer(out);
-    // visit_state is non-const because restore shares the visitor; writing does not modify.
-    const_cast<Network&>(network_).group(static_cast<GroupId>(g)).visit_state(writer);
+    std::as_const(network_).group(static_cast<GroupId>(g)).visit_state(writer);
   }
   for (CoreId c = 0; c < cores_; ++c) {
     const Core& core = network_.cores()[c];
@@ -462,6 +495,7 @@ void Simulator::save_checkpoint(const std::filesystem::path& path, std::span<con
 }
 
 std::vector<std::byte> Simulator::load_checkpoint(const std::filesystem::path& path) {
+  GANGLION_CHECK(!running_, "Simulator::load_checkpoint() called during a run (from a hook)");
   CheckpointReader in(read_file(path), path.string());
   if (in.u64() != structure_hash(network_)) {
     in.fail("it was saved from a different network (structure hash differs)");
@@ -477,7 +511,7 @@ std::vector<std::byte> Simulator::load_checkpoint(const std::filesystem::path& p
   }
   std::vector<std::uint32_t> rows;
   for (CoreId c = 0; c < cores_; ++c) {
-    Core& core = network_.cores()[c];
+    Core& core = network_.mutable_cores()[c];
     CoreState& state = core_state_[c];
     in.vector_exact(core.weight, "core " + std::to_string(c) + " weights");
     in.vector_exact(state.accumulators, "core " + std::to_string(c) + " accumulators");

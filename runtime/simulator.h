@@ -98,8 +98,9 @@ class Simulator {
   // The next tick to run.
   Tick tick() const { return tick_; }
 
-  void add_output_hook(IoHook hook) { output_hooks_.push_back(std::move(hook)); }
-  void add_input_hook(IoHook hook) { input_hooks_.push_back(std::move(hook)); }
+  // Hooks, monitors and probes are added between runs; adding one from a hook aborts (runtime/check.h).
+  void add_output_hook(IoHook hook);
+  void add_input_hook(IoHook hook);
 
   // Runs up to `ticks` ticks, paced by `source` (free-running when omitted). Stops early when a hook
   // asks or the source ends the run. An exception from a hook ends the run and is rethrown here.
@@ -182,6 +183,7 @@ class Simulator {
 
   Tick tick_ = 0;
   bool learn_pending_ = false;
+  bool running_ = false;  // inside run(): hooks may not start another run or change the hook lists
   std::uint64_t barriers_ = 0;
 
   // Run control, written only in the io phase (ordered by the barrier).
