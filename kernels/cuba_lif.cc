@@ -1,7 +1,11 @@
 #include "kernels/cuba_lif.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
+#include <utility>
+
+#include "kernels/parameter_checks.h"
 
 namespace ganglion::kernels {
 namespace {
@@ -50,6 +54,44 @@ std::uint32_t update_cuba_contiguous(const CubaLif::Derived& d, std::uint32_t n,
 }
 
 }  // namespace
+
+// Double arithmetic with no multiply-add pairs, so -ffp-contract=off (this file) changes nothing here.
+CubaLif::Derived CubaLif::derive(const Params& p) {
+  Derived d;
+  const double pm = std::exp(-p.dt_ms / p.tau_m_ms);
+  const double pe = std::exp(-p.dt_ms / p.tau_e_ms);
+  const double pi = std::exp(-p.dt_ms / p.tau_i_ms);
+  d.pm = static_cast<float>(pm);
+  d.pe = static_cast<float>(pe);
+  d.pi = static_cast<float>(pi);
+  d.ae = static_cast<float>(p.tau_e_ms / (p.tau_e_ms - p.tau_m_ms) * (pe - pm));
+  d.ai = static_cast<float>(p.tau_i_ms / (p.tau_i_ms - p.tau_m_ms) * (pi - pm));
+  d.el = static_cast<float>(p.el_mv);
+  d.vt = static_cast<float>(p.vt_mv);
+  d.vr = static_cast<float>(p.vr_mv);
+  d.refractory_steps = static_cast<std::int32_t>(std::lround(p.refractory_ms / p.dt_ms));
+  return d;
+}
+
+void CubaLif::validate(const Params& p, std::string_view where) {
+  using detail::got;
+  using detail::require;
+  auto positive = [&](double v, const char* field) {
+    require(std::isfinite(v) && v > 0.0, where, field, "must be finite and positive, " + got(v));
+  };
+  positive(p.dt_ms, "dt_ms");
+  positive(p.tau_m_ms, "tau_m_ms");
+  positive(p.tau_e_ms, "tau_e_ms");
+  positive(p.tau_i_ms, "tau_i_ms");
+  require(p.tau_e_ms != p.tau_m_ms, where, "tau_e_ms", "must differ from tau_m_ms (exact propagator)");
+  require(p.tau_i_ms != p.tau_m_ms, where, "tau_i_ms", "must differ from tau_m_ms (exact propagator)");
+  for (auto [v, field] : {std::pair{p.el_mv, "el_mv"}, {p.vt_mv, "vt_mv"}, {p.vr_mv, "vr_mv"}}) {
+    require(std::isfinite(v), where, field, "must be finite, " + got(v));
+  }
+  require(p.vr_mv < p.vt_mv, where, "vr_mv", "reset must be below threshold vt_mv");
+  require(std::isfinite(p.refractory_ms) && p.refractory_ms >= 0.0, where, "refractory_ms",
+          "must be finite and >= 0, " + got(p.refractory_ms));
+}
 
 runtime::UpdateResult CubaLif::update(const Params&, State& s, std::uint32_t i, const float* input,
                                       const runtime::UpdateContext&) {

@@ -4,7 +4,6 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
-#include <fstream>
 #include <limits>
 #include <set>
 
@@ -863,116 +862,6 @@ Circuit load_circuit(const fs::path& path, const runtime::Registry& registry, co
 Circuit parse_circuit(const std::string& text, const std::string& name, const runtime::Registry& registry,
                       const CircuitOptions& options) {
   return build_circuit(parse_document(text, name, options.document), registry, options);
-}
-
-// ---- session --------------------------------------------------------------------------------------
-
-CircuitSession::CircuitSession(Circuit& circuit, runtime::Simulator& simulator)
-    : circuit_(circuit), simulator_(simulator) {
-  runtime::Network& net = simulator.network();
-  for (const auto& rec : circuit.spike_recorders) {
-    spike_monitors_.push_back(&simulator.add_spike_monitor(net.group_id(rec.group), rec.begin, rec.end));
-  }
-  for (const auto& rec : circuit.state_recorders) {
-    state_probes_.push_back(&simulator.add_state_probe(net.group_id(rec.group), rec.field, rec.neurons));
-  }
-  // Modulators: constants once; schedules and events every tick.
-  for (const auto& source : circuit.modulator_sources) {
-    if (source.kind == ModulatorSource::Kind::kConstant) simulator.set_modulator(source.modulator, source.constant);
-    if (source.kind == ModulatorSource::Kind::kSchedule && !source.schedule.empty() && source.schedule.front().first == 0) {
-      simulator.set_modulator(source.modulator, source.schedule.front().second);
-    }
-  }
-  // Constant inputs for tick 0 go in before the run; the io phase of t injects those for t+1.
-  auto inject_constants = [this](runtime::Simulator& sim, Tick tick) {
-    runtime::Network& network = sim.network();
-    for (const auto& in : circuit_.constant_inputs) {
-      if (tick < in.begin || tick >= in.end) continue;
-      const NeuronId first = network.group(in.group).first_id();
-      for (std::uint32_t n : in.neurons) sim.inject(first + n, in.value, in.receptor);
-    }
-  };
-  if (simulator.tick() == 0) inject_constants(simulator, 0);
-  simulator.add_input_hook([this, inject_constants](runtime::IoPhase& io) {
-    runtime::Simulator& sim = io.simulator();
-    runtime::Network& network = sim.network();
-    const Tick next = io.tick() + 1;
-    for (const auto& source : circuit_.modulator_sources) {
-      if (source.kind == ModulatorSource::Kind::kEvent) {
-        double value = 0.0;
-        for (const auto& e : io.events()) {
-          if (e.kind == source.event && (!source.code || e.code == *source.code)) value += e.value[0];
-        }
-        io.set_modulator(source.modulator, value);
-      } else if (source.kind == ModulatorSource::Kind::kSchedule) {
-        // The value for the learn step of tick t is set in the io phase of t.
-        double value = sim.modulator(source.modulator);
-        for (const auto& [from, v] : source.schedule) {
-          if (from <= io.tick()) value = v;
-        }
-        io.set_modulator(source.modulator, value);
-      }
-    }
-    for (const auto& sensor : circuit_.sensors) {
-      for (const auto& e : io.events()) {
-        if (e.kind != sensor.event || (sensor.code && e.code != *sensor.code)) continue;
-        io.inject(network.group(sensor.group).first_id() + sensor.neuron, sensor.value);
-      }
-    }
-    inject_constants(sim, next);
-  });
-  if (!circuit.actuators.empty()) {
-    simulator.add_output_hook([this](runtime::IoPhase& io) {
-      const runtime::Network& network = io.simulator().network();
-      for (std::uint32_t b = 0; b < circuit_.actuators.size(); ++b) {
-        const auto& binding = circuit_.actuators[b];
-        const auto& group = network.group(binding.group);
-        const NeuronId first = group.first_id();
-        const auto spikes = io.spikes();
-        auto it = std::lower_bound(spikes.begin(), spikes.end(), first);
-        for (; it != spikes.end() && *it < first + group.size(); ++it) {
-          const ActuatorCommand command{io.tick(), b, binding.channels[*it - first]};
-          commands_.push_back(command);
-          if (callback_) callback_(command);
-        }
-      }
-    });
-  }
-}
-
-std::vector<std::string> CircuitSession::write_outputs(const fs::path& dir) const {
-  std::vector<std::string> written;
-  fs::create_directories(dir);
-  for (std::size_t i = 0; i < spike_monitors_.size(); ++i) {
-    const auto& rec = circuit_.spike_recorders[i];
-    const fs::path path = dir / rec.file;
-    if (path.has_parent_path()) fs::create_directories(path.parent_path());
-    if (rec.npy) {
-      spike_monitors_[i]->write_npy(path);
-    } else {
-      spike_monitors_[i]->write_csv(path);
-    }
-    written.push_back(rec.file);
-  }
-  for (std::size_t i = 0; i < state_probes_.size(); ++i) {
-    const auto& rec = circuit_.state_recorders[i];
-    const fs::path path = dir / rec.file;
-    if (path.has_parent_path()) fs::create_directories(path.parent_path());
-    if (rec.npy) {
-      state_probes_[i]->write_npy(path);
-    } else {
-      state_probes_[i]->write_csv(path);
-    }
-    written.push_back(rec.file);
-  }
-  if (!circuit_.actuators.empty()) {
-    std::ofstream out(dir / "actuators.csv");
-    out << "tick,binding,channel\n";
-    for (const auto& c : commands_) out << c.tick << ',' << circuit_.actuators[c.binding].name << ',' << c.channel << '\n';
-    if (!out) throw std::runtime_error("cannot write " + (dir / "actuators.csv").string());
-    written.push_back("actuators.csv");
-  }
-  return written;
 }
 
 }  // namespace ganglion::circuit
