@@ -2,7 +2,7 @@
 file(GLOB kernels_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 add_library(ganglion_kernels ${kernels_sources})
 add_library(ganglion::kernels ALIAS ganglion_kernels)
-target_link_libraries(ganglion_kernels PUBLIC ganglion::runtime PRIVATE ganglion_warnings)
+target_link_libraries(ganglion_kernels PUBLIC ganglion::runtime PRIVATE $<BUILD_INTERFACE:ganglion_warnings>)
 set_target_properties(ganglion_kernels PROPERTIES OUTPUT_NAME ganglion-kernels EXPORT_NAME kernels)
 # cuba_lif.cc: the CUBA batch update vectorises only if the compiler may evaluate both sides of its
 # selects, which needs -fno-trapping-math (no effect on values; no FP-exception flags are read).

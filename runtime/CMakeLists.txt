@@ -7,8 +7,8 @@ target_include_directories(ganglion_runtime PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/ganglion>)
 target_link_libraries(ganglion_runtime
-  PUBLIC Boost::headers Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads
-  PRIVATE ganglion_warnings)
+  PUBLIC Boost::headers nlohmann_json::nlohmann_json Threads::Threads
+  PRIVATE $<BUILD_INTERFACE:ganglion_warnings>)
 # Where shipped data (energy profiles) is found: the source tree for builds, the install prefix after install.
 target_compile_definitions(ganglion_runtime PRIVATE
   GANGLION_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}"
