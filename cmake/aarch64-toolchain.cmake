@@ -1,8 +1,8 @@
 # Cross-compiles for a 64-bit Raspberry Pi (Debian 12 / Pi OS bookworm, aarch64) from an x86_64 Debian host.
 #
 # Needs: crossbuild-essential-arm64 (the compilers), qemu-user-static (to run tests), and an arm64
-# sysroot built by tools/make-sysroot.sh (see DESIGN.md §8: arm64 -dev packages are not installed next
-# to the host's).
+# sysroot built by tools/make-sysroot.sh. The arm64 -dev packages are not installed next to the host's:
+# multiarch co-installation of OpenCV removes the amd64 OpenCV.
 #
 # Sysroot, first found: -DGANGLION_SYSROOT=..., env GANGLION_SYSROOT, <repo>/build/sysroot-arm64.
 # The default is taken relative to this file, not CMAKE_SOURCE_DIR: CMake reads toolchain files again

@@ -61,8 +61,8 @@ void register_hexapod_rule(runtime::Registry& registry, HexapodRuleKind kind) {
       registry.add_rule<HexapodLiteralRule>(parse, "the hexapod paper's eq. 3 as written", "builtin", name);
       break;
     case HexapodRuleKind::kPaper:
-      registry.add_rule<HexapodPaperRule>(parse, "eq. 3 plus the unfired-neuron reading (DESIGN.md §5)", "builtin",
-                                          name);
+      registry.add_rule<HexapodPaperRule>(parse, "eq. 3 plus the unfired-neuron reading (docs/paper-reproduction.md)",
+                                          "builtin", name);
       break;
     case HexapodRuleKind::kImproved:
       registry.add_rule<HexapodImprovedRule>(parse, "the paper rule with complete credit assignment", "builtin", name);

@@ -1,4 +1,4 @@
-// ganglion/kernels/hexapod_convergence.h — the tripod-window convergence detector (DESIGN.md §5).
+// ganglion/kernels/hexapod_convergence.h — the tripod-window convergence detector (docs/hexapod.md).
 //
 // Contract
 //   observe(tick, legs) is called once per tick, in tick order, with the fired set (bit k = leg k+1).

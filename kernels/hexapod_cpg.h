@@ -7,7 +7,8 @@
 //     group "hexapod.gyro"   1 RelaySource: the io phase of tick t injects `gyro_injection` when balance was
 //                            lost at t, so it fires at t+1 (and its spike reaches the CPG at t+2)
 //     group "hexapod.cpg"    6 PaperLif neurons (eq. 1), neuron k drives leg k+1; legs are numbered around
-//                            the body so that {1,3,5} and {2,4,6} are the tripods (DESIGN.md §5)
+//                            the body so that {1,3,5} and {2,4,6} are the tripods, as in the paper's
+//                            learned weights (1,3,5 drive 2,4,6 and back)
 //     projections "hexapod.input_to_cpg" (1×6), "hexapod.gyro_to_cpg" (1×6), "hexapod.cpg_to_cpg"
 //                            (6×6 all-to-all without self-synapses: with a refractory tick a self-synapse's
 //                            spike always lands while the neuron ignores input, so it could never act or
@@ -18,7 +19,7 @@
 //                            rule's credit assignment reads it), "hexapod.legs_moved" (legs moved at t, same)
 //   and returns the ids. The learning rule is chosen by set_hexapod_rule (kernels/hexapod_rules.h).
 // Defaults are the paper's: α 1.1, V_thresh 1, reset 0, refractory 1 tick (minimum inter-spike interval 2,
-// DESIGN.md §4), initial weights U(0, 1).
+// kernels/paper_lif.h), initial weights U(0, 1).
 #pragma once
 
 #include <array>

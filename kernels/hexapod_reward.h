@@ -10,8 +10,8 @@
 //     lost_three_legs (0) for exactly three (Algorithm 2 assigns nothing there); otherwise R_gyro =
 //     balance_kept (+5).
 //   Forward movement is visual_motion > visual_threshold: R_visual = visual_forward (+2), else visual_none (−1).
-//   Eq. 2 is read as R_total = R_gyro + R_visual · min(1, tick / ramp_ticks) (DESIGN.md §4), ramp_ticks = T1 200.
-//   R_unfired is the leg-count part of the gyro reward that the `paper` reading (DESIGN.md §5) also applies to
+//   Eq. 2 is read as R_total = R_gyro + R_visual · min(1, tick / ramp_ticks), ramp_ticks = T1 200.
+//   R_unfired is the leg-count part of the gyro reward that the `paper` rule (kernels/hexapod_rules.h) also applies to
 //   neurons that did not fire: unfired_few_legs (+2) when balance was lost with fewer than 3 legs,
 //   unfired_many_legs (−2) when more than 3 moved, unfired_tripod (−2, to the idle tripod) when 3 legs moved
 //   with balance kept, unfired_empty (0) when no leg moved, unfired_three_legs (0) when balance was lost with exactly 3 legs,

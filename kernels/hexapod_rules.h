@@ -8,7 +8,8 @@
 //
 //   HexapodLiteralRule  eq. 3 as written: for post i spiked at t and pre j spiked at t−1,
 //                       W_ij += θ·η·R_total[t]. Nothing else changes.
-//   HexapodPaperRule    eq. 3, plus the reading of DESIGN.md §5 that reproduces the paper's figures: for post
+//   HexapodPaperRule    eq. 3, plus the reading that reproduces the paper's figures (docs/paper-reproduction.md,
+//                       "literal and paper"; eq. 3 alone converges in about 20% of runs): for post
 //                       i that did NOT spike at t, and pre j that spiked at t−1, W_ij += θ·η·R_unfired[t]
 //                       (the leg-count part of the gyro reward: +2 if balance was lost with fewer than 3
 //                       legs, −2 with more than 3, −2 to the idle tripod when a tripod moved).

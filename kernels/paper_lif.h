@@ -4,7 +4,7 @@
 //   spike when V[t] > threshold; then V = reset and the neuron is refractory
 //
 // Receives: one receptor, the summed weights of the spikes that arrived this tick (I in eq. 1).
-// Refractory reading (DESIGN.md §4): the seed's "refractory period of two time units" is read as a
+// Refractory reading: the seed's "refractory period of two time units" is read as a
 // minimum inter-spike interval of 2 ticks, i.e. `refractory` = 1 tick after a spike in which the
 // neuron ignores input, holds V at reset and cannot fire. A tripod gait needs each neuron to fire
 // every second tick, which this allows and a longer refractory would not.

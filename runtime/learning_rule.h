@@ -21,7 +21,7 @@
 //                            is called for every row of the projection on that core, not only the
 //                            rows that carried a spike; row.pre_spiked says which did. Rows are then
 //                            visited in row order, otherwise in delivery order.
-// Rules without them behave exactly as before (pre_spiked is always true, synapse_state empty).
+// Rules without them see only the rows that carried a spike: pre_spiked is always true, synapse_state empty.
 #pragma once
 
 #include <concepts>

@@ -3,8 +3,12 @@
 // A draw is a pure function of (seed, stream, counter): no generator state is carried between
 // draws, so a run gives the same numbers at any thread count and after a checkpoint resume, as
 // long as each consumer derives its stream and counter from stable identities (a neuron id, a
-// synapse id, a tick). The mixer is SplitMix64's finaliser (Steele, Lea, Flood 2014) applied to a
-// Weyl-spaced combination of the three keys; it passes BigCrush as a counter-mode generator.
+// synapse id, a tick). mix64 is one step of SplitMix64 (add the golden gamma, then its finaliser):
+// Steele, Lea, Flood, "Fast splittable pseudorandom number generators", OOPSLA 2014. For a fixed
+// (seed, stream), the draws at counters 0, 1, 2, ... are exactly SplitMix64's output sequence from
+// the state mix64(seed ^ mix64(stream + constant)), and that sequence passes TestU01's BigCrush
+// (same paper). Nothing is claimed for the correlation between different streams; they start from
+// hashed states.
 #pragma once
 
 #include <cstdint>

@@ -23,6 +23,25 @@
 // Checkpoints capture the whole state between ticks (weights, neuron state, accumulators, in-flight
 // messages, the pending learn step, modulators, ledgers, ingress sequence numbers) and are written
 // atomically; a resumed run continues bit-identically.
+//
+// Cost of the outboxes. There is one outbox per ordered pair of cores and tick parity: 2·C² vectors
+// for C cores, each reserved at construction to the routes between its pair (16 bytes a route). The
+// vector headers alone take 48·C² bytes (48 MB at 1024 cores, 3 KB at 8), and each core's deliver
+// looks at C outboxes a tick, so a tick reads C² outbox sizes even when nothing spiked. That is why
+// circuit files limit the core count (CircuitLimits::max_cores, 1024).
+//
+// Who owns which state. The Network owns structure, weights and neuron state; the Simulator is their
+// only writer while it exists (runtime/network.h). The Simulator owns everything else that changes
+// per tick: per core (CoreState) the accumulator ring, spike flags, delivered rows, rule state per
+// synapse and the ledger, each written only by the core's worker thread; the outboxes, written by
+// their source core in routing and read by their destination core after the barrier; and, written
+// only in the io phase or between runs, the tick, the pending learn step, modulators, spikes(t),
+// monitors, probes and the ingress. Hooks run in the io phase on one thread and may call
+// set_modulator, inject and the read-only accessors.
+//
+// Misuse aborts (runtime/check.h): a Simulator over a Network that NetworkBuilder::build() did not
+// make, and, from a hook during a run, run(), finish(), load_checkpoint() or adding a hook, monitor or
+// probe. Wrong values (an unknown modulator or neuron, a bad checkpoint file) are ConfigErrors.
 #pragma once
 
 #include <barrier>

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Builds the arm64 (aarch64) sysroot that cmake/aarch64-toolchain.cmake cross-compiles against.
 #
-# Recipe: docs DESIGN.md §8. apt runs with its own state, so it resolves arm64 dependencies without
+# Recipe: apt runs with its own state, so it resolves arm64 dependencies without
 # touching the host's dpkg database; the .debs are unpacked with `dpkg -x`; the links that maintainer
 # scripts and update-alternatives would have made are made by hand.
 #
