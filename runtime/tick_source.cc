@@ -13,6 +13,13 @@ void poll_ready(boost::asio::io_context& io) {
   if (io.stopped()) io.restart();
 }
 
+std::chrono::nanoseconds checked_period(std::chrono::nanoseconds period) {
+  if (period <= std::chrono::nanoseconds::zero()) {
+    throw ConfigError("real-time tick source", "period", "must be positive");
+  }
+  return period;
+}
+
 }  // namespace
 
 bool FreeRunningTickSource::pace(boost::asio::io_context& io) {
@@ -20,35 +27,38 @@ bool FreeRunningTickSource::pace(boost::asio::io_context& io) {
   return true;
 }
 
-RealTimeTickSource::RealTimeTickSource(boost::asio::io_context& io, std::chrono::nanoseconds period)
-    : timer_(io), period_(period) {
-  if (period <= std::chrono::nanoseconds::zero()) {
-    throw ConfigError("real-time tick source", "period", "must be positive");
-  }
+void SteadyPacingClock::wait_until(boost::asio::io_context& io, time_point deadline) {
+  timer_.expires_at(deadline);
+  bool fired = false;
+  poll_ready(io);
+  timer_.async_wait([&fired](const boost::system::error_code&) { fired = true; });
+  while (!fired) io.run_one();
 }
 
+RealTimeTickSource::RealTimeTickSource(boost::asio::io_context& io, std::chrono::nanoseconds period)
+    : own_clock_(std::make_unique<SteadyPacingClock>(io)), clock_(*own_clock_), period_(checked_period(period)) {}
+
+RealTimeTickSource::RealTimeTickSource(PacingClock& clock, std::chrono::nanoseconds period)
+    : clock_(clock), period_(checked_period(period)) {}
+
 bool RealTimeTickSource::pace(boost::asio::io_context& io) {
-  using Clock = boost::asio::steady_timer::clock_type;
-  const auto now = Clock::now();
+  const auto now = clock_.now();
   if (!started_) {
     // The first tick's deadline is one period after the first pace; later ones follow on the grid.
-    timer_.expires_at(now + period_);
+    deadline_ = now + period_;
     started_ = true;
   } else {
-    timer_.expires_at(timer_.expiry() + period_);
-    if (timer_.expiry() < now) {
+    deadline_ += period_;
+    if (deadline_ < now) {
       ++stats_.overruns;
-      while (timer_.expiry() + period_ <= now) {
-        timer_.expires_at(timer_.expiry() + period_);
+      while (deadline_ + period_ <= now) {
+        deadline_ += period_;
         ++stats_.missed_periods;
       }
     }
   }
   ++stats_.ticks;
-  bool fired = false;
-  poll_ready(io);
-  timer_.async_wait([&fired](const boost::system::error_code&) { fired = true; });
-  while (!fired) io.run_one();
+  clock_.wait_until(io, deadline_);
   return true;
 }
 

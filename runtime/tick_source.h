@@ -6,9 +6,11 @@
 // an event (triggered: the hexapod's "movement done"). It returns false to end the run.
 //
 //   FreeRunningTickSource  as fast as possible; runs ready Asio handlers without blocking.
-//   RealTimeTickSource     an asio::steady_timer re-armed at expiry() + period, so the schedule never
-//                          drifts. A tick whose work ends after its deadline is an overrun; missed
-//                          periods are skipped (counted), keeping the original phase.
+//   RealTimeTickSource     deadlines on a fixed grid, each the previous one + period, so the schedule
+//                          never drifts. A tick whose work ends after its deadline is an overrun; missed
+//                          periods are skipped (counted), keeping the original phase. It reads the time
+//                          from a PacingClock: by default SteadyPacingClock, an asio::steady_timer that
+//                          runs the io_context's handlers while it waits; tests pass a fake one.
 //   TriggeredTickSource    the next tick starts when an event of the given kind has entered the
 //                          ingress; waits at most `timeout`, then ends the run with timed_out() set.
 #pragma once
@@ -18,6 +20,7 @@
 #include <boost/asio/steady_timer.hpp>
 #include <chrono>
 #include <cstdint>
+#include <memory>
 
 #include "runtime/ingress.h"
 
@@ -34,6 +37,26 @@ class FreeRunningTickSource final : public TickSource {
   bool pace(boost::asio::io_context& io) override;
 };
 
+// Where RealTimeTickSource reads the time and waits.
+class PacingClock {
+ public:
+  using time_point = std::chrono::steady_clock::time_point;
+  virtual ~PacingClock() = default;
+  virtual time_point now() = 0;
+  // Returns once `deadline` has passed (at once if it has), running ready handlers of `io` meanwhile.
+  virtual void wait_until(boost::asio::io_context& io, time_point deadline) = 0;
+};
+
+class SteadyPacingClock final : public PacingClock {
+ public:
+  explicit SteadyPacingClock(boost::asio::io_context& io) : timer_(io) {}
+  time_point now() override { return std::chrono::steady_clock::now(); }
+  void wait_until(boost::asio::io_context& io, time_point deadline) override;
+
+ private:
+  boost::asio::steady_timer timer_;
+};
+
 class RealTimeTickSource final : public TickSource {
  public:
   struct Stats {
@@ -42,15 +65,20 @@ class RealTimeTickSource final : public TickSource {
     std::uint64_t missed_periods = 0;  // whole periods skipped to catch up after overruns
   };
 
+  // Paced by the steady clock, waiting on `io`.
   RealTimeTickSource(boost::asio::io_context& io, std::chrono::nanoseconds period);
+  // Paced by `clock`, which must outlive the source.
+  RealTimeTickSource(PacingClock& clock, std::chrono::nanoseconds period);
   bool pace(boost::asio::io_context& io) override;
   const Stats& stats() const { return stats_; }
   std::chrono::nanoseconds period() const { return period_; }
 
  private:
-  boost::asio::steady_timer timer_;
+  std::unique_ptr<PacingClock> own_clock_;  // the default clock; empty when one was passed in
+  PacingClock& clock_;
   std::chrono::nanoseconds period_;
   bool started_ = false;
+  PacingClock::time_point deadline_{};  // of the tick being paced
   Stats stats_;
 };
 

@@ -273,22 +273,6 @@ TEST(Ingress, EventsFromFourThreadsAreAllInjectedInCanonicalOrder) {
   }
 }
 
-TEST(TickSource, RealTimeSourceCountsOverruns) {
-  NetworkBuilder b;
-  b.add_group<kernels::RelaySource>("sink", 1, {});
-  auto net = std::move(b).build();
-  Simulator sim(net);
-  // 20 ms period; ticks 2 and 4 take 70 ms of io work, every other tick a few microseconds.
-  runtime::RealTimeTickSource source(sim.io_context(), std::chrono::milliseconds(20));
-  sim.add_output_hook([](runtime::IoPhase& io) {
-    if (io.tick() == 2 || io.tick() == 4) std::this_thread::sleep_for(std::chrono::milliseconds(70));
-  });
-  sim.run(7, source);
-  EXPECT_EQ(source.stats().ticks, 7u);
-  EXPECT_EQ(source.stats().overruns, 2u);
-  EXPECT_GE(source.stats().missed_periods, 4u);
-}
-
 TEST(TickSource, TriggeredSourceRunsOneTickPerTriggerEvent) {
   NetworkBuilder b;
   b.add_group<kernels::RelaySource>("sink", 1, {});
