@@ -41,15 +41,18 @@ Trace run_recurrent(unsigned threads, Tick ticks, std::uint64_t seed = 11) {
   return trace;
 }
 
-TEST(Scheduler, SameSeedSameSpikesAndWeightsAtOneAndTwoThreads) {
+// 300 neurons on 9 cores: at 2, 3 and 4 threads the cores are shared out differently (core mod threads).
+TEST(Scheduler, SameSeedSameSpikesAndWeightsAtOneToFourThreads) {
   const Trace one = run_recurrent(1, 400);
-  const Trace two = run_recurrent(2, 400);
   ASSERT_GT(one.spikes.size(), 1000u);
-  EXPECT_EQ(one.spikes, two.spikes);
-  EXPECT_EQ(one.weights, two.weights);
-  EXPECT_EQ(one.counts, two.counts);
   EXPECT_GT(one.counts.routed_messages, 0u);
   EXPECT_GT(one.counts.learning_updates, 0u);
+  for (unsigned threads = 2; threads <= 4; ++threads) {
+    const Trace other = run_recurrent(threads, 400);
+    EXPECT_EQ(one.spikes, other.spikes) << threads << " threads";
+    EXPECT_EQ(one.weights, other.weights) << threads << " threads";
+    EXPECT_EQ(one.counts, other.counts) << threads << " threads";
+  }
 }
 
 TEST(Scheduler, SameSeedSameRunEveryTime) {
@@ -320,6 +323,43 @@ TEST(Scheduler, HookExceptionEndsRunAndIsRethrown) {
   });
   EXPECT_THROW(sim.run(100), std::runtime_error);
   EXPECT_EQ(sim.tick(), 6);
+}
+
+class SchedulerDeathTest : public ::testing::Test {
+ protected:
+  void SetUp() override { GTEST_FLAG_SET(death_test_style, "threadsafe"); }
+};
+
+TEST_F(SchedulerDeathTest, RunningFromAHookAborts) {
+  auto net = testing::make_recurrent_network(11, 20, 40);
+  Simulator sim(net);
+  sim.add_output_hook([](runtime::IoPhase& io) { io.simulator().run(1); });
+  EXPECT_DEATH(sim.run(2), "Simulator::run\\(\\) called during a run \\(from a hook\\)");
+}
+
+TEST_F(SchedulerDeathTest, AddingAHookFromAHookAborts) {
+  auto net = testing::make_recurrent_network(11, 20, 40);
+  Simulator sim(net);
+  sim.add_input_hook([](runtime::IoPhase& io) { io.simulator().add_input_hook([](runtime::IoPhase&) {}); });
+  EXPECT_DEATH(sim.run(2), "hooks are added between runs, not from a hook");
+}
+
+TEST_F(SchedulerDeathTest, RestoringACheckpointFromAHookAborts) {
+  auto net = testing::make_recurrent_network(11, 20, 40);
+  Simulator sim(net);
+  sim.add_output_hook([](runtime::IoPhase& io) { io.simulator().load_checkpoint("unused.ckpt"); });
+  EXPECT_DEATH(sim.run(2), "load_checkpoint\\(\\) called during a run");
+}
+
+TEST(Scheduler, HooksAndRunsMayFollowAFinishedRun) {
+  auto net = testing::make_recurrent_network(11, 20, 40);
+  Simulator sim(net);
+  EXPECT_EQ(sim.run(3).ticks_run, 3);
+  int calls = 0;
+  sim.add_output_hook([&calls](runtime::IoPhase&) { ++calls; });
+  EXPECT_EQ(sim.run(2).ticks_run, 2);
+  EXPECT_EQ(calls, 2);
+  EXPECT_EQ(sim.tick(), 5);
 }
 
 }  // namespace
