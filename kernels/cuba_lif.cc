@@ -1,6 +1,7 @@
 #include "kernels/cuba_lif.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstring>
 #include <utility>
@@ -52,6 +53,21 @@ std::uint32_t update_cuba_contiguous(const CubaLif::Derived& d, std::uint32_t n,
   }
   return spikes;
 }
+
+// Neurons of [0, n) whose v, ge or gi is NaN or infinite (all exponent bits set), read as integers
+// so the loop vectorises. Runs right after the update, while the chunk is in L1.
+std::uint32_t count_non_finite_cuba(std::uint32_t n, const float* __restrict v, const float* __restrict ge,
+                                    const float* __restrict gi) {
+  constexpr std::uint32_t kExponent = 0x7F800000u;
+  std::uint32_t count = 0;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const auto bad = [&](const float* x) { return (std::bit_cast<std::uint32_t>(x[i]) & kExponent) == kExponent; };
+    count += static_cast<std::uint32_t>(bad(v) | bad(ge) | bad(gi));
+  }
+  return count;
+}
+
+bool non_finite(float x) { return (std::bit_cast<std::uint32_t>(x) & 0x7F800000u) == 0x7F800000u; }
 
 }  // namespace
 
@@ -107,7 +123,7 @@ runtime::UpdateResult CubaLif::update(const Params&, State& s, std::uint32_t i, 
   const bool spiked = refractory == 0 && v > d.vt;
   s.v[i] = spiked ? d.vr : v;
   s.refractory[i] = spiked ? d.refractory_steps : refractory;
-  return {spiked, true};
+  return {spiked, true, non_finite(s.v[i]) || non_finite(s.ge[i]) || non_finite(s.gi[i]), false};
 }
 
 runtime::BatchUpdateResult CubaLif::update_batch(const Params& p, State& s, std::uint32_t begin, std::uint32_t end,
@@ -119,12 +135,15 @@ runtime::BatchUpdateResult CubaLif::update_batch(const Params& p, State& s, std:
     result.spikes = update_cuba_contiguous(s.d, end - begin, s.v.data() + begin,
                                            s.ge.data() + begin, s.gi.data() + begin, s.refractory.data() + begin,
                                            input, spiked);
+    result.non_finite = count_non_finite_cuba(end - begin, s.v.data() + begin, s.ge.data() + begin,
+                                              s.gi.data() + begin);
   } else {
     for (std::uint32_t i = begin; i < end; ++i, input += input_stride) {
-      const bool spike = update(p, s, i, input, c).spiked;
+      const runtime::UpdateResult one = update(p, s, i, input, c);
       std::fill(input, input + input_stride, 0.0f);
-      spiked[i - begin] = spike ? 1 : 0;
-      result.spikes += spike ? 1 : 0;
+      spiked[i - begin] = one.spiked ? 1 : 0;
+      result.spikes += one.spiked ? 1 : 0;
+      result.non_finite += one.non_finite ? 1 : 0;
     }
   }
   return result;

@@ -62,9 +62,9 @@ void validate(const HexapodRuleParams& params, std::string_view where);
 namespace detail {
 // The shared row kernel: fired posts move by θ·η·fired_reward, unfired ones by θ·η·unfired_reward.
 template <bool kUpdateUnfired>
-std::uint64_t hexapod_learn_row(const HexapodRuleParams& p, const runtime::LearnRow& row, double fired_reward,
-                                double unfired_reward) {
-  std::uint64_t changed = 0;
+runtime::LearnResult hexapod_learn_row(const HexapodRuleParams& p, const runtime::LearnRow& row, double fired_reward,
+                                       double unfired_reward) {
+  runtime::LearnResult result;
   for (std::size_t k = 0; k < row.targets.size(); ++k) {
     const std::uint32_t local = row.targets[k];
     const bool fired = row.post_spiked[local] != 0;
@@ -73,11 +73,12 @@ std::uint64_t hexapod_learn_row(const HexapodRuleParams& p, const runtime::Learn
     if (reward == 0.0) continue;
     const double eta = hexapod_eta(row.seed, row.pre, row.local_to_global[local], row.tick);
     float w = static_cast<float>(row.weights[k] + p.learning_rate * eta * reward);
+    result.clipped += (w < p.weight_min || w > p.weight_max) ? 1 : 0;
     w = w < p.weight_min ? p.weight_min : (w > p.weight_max ? p.weight_max : w);
     row.weights[k] = w;
-    ++changed;
+    ++result.changed;
   }
-  return changed;
+  return result;
 }
 }  // namespace detail
 
@@ -85,7 +86,7 @@ struct HexapodLiteralRule {
   static constexpr const char* kName = "hexapod_literal";
   using Params = HexapodRuleParams;
   static void validate(const Params& p, std::string_view where) { kernels::validate(p, where); }
-  static std::uint64_t learn_row(const Params& p, const runtime::LearnRow& row) {
+  static runtime::LearnResult learn_row(const Params& p, const runtime::LearnRow& row) {
     return detail::hexapod_learn_row<false>(p, row, row.modulators[p.reward], 0.0);
   }
 };
@@ -94,7 +95,7 @@ struct HexapodPaperRule {
   static constexpr const char* kName = "hexapod_paper";
   using Params = HexapodRuleParams;
   static void validate(const Params& p, std::string_view where) { kernels::validate(p, where); }
-  static std::uint64_t learn_row(const Params& p, const runtime::LearnRow& row) {
+  static runtime::LearnResult learn_row(const Params& p, const runtime::LearnRow& row) {
     return detail::hexapod_learn_row<true>(p, row, row.modulators[p.reward], row.modulators[p.reward_unfired]);
   }
 };
@@ -103,7 +104,7 @@ struct HexapodImprovedRule {
   static constexpr const char* kName = "hexapod_improved";
   using Params = HexapodRuleParams;
   static void validate(const Params& p, std::string_view where) { kernels::validate(p, where); }
-  static std::uint64_t learn_row(const Params& p, const runtime::LearnRow& row) {
+  static runtime::LearnResult learn_row(const Params& p, const runtime::LearnRow& row) {
     const double lost_legs = row.modulators[p.lost_legs];
     const double fired = row.modulators[p.reward] + (lost_legs == 3.0 ? p.lost_three_legs_fired : 0.0);
     double unfired = row.modulators[p.reward_unfired];

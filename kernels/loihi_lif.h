@@ -18,6 +18,9 @@
 // Parameters (Lava's names and ranges): du, dv in [0, 4095]; vth in [0, 131071]; bias_mantissa in
 // [−4096, 4095]; bias_exponent in [−7, 7]; u0, v0 the initial state (24-bit).
 // Active/inactive: a neuron with u = v = 0, no bias and no input is at rest.
+// Numerical warnings: an update whose input was clipped to ±2^40 (which keeps the shifts inside int64)
+// or whose v was clipped is reported as saturated; a non-finite input is reported as non-finite, and a
+// NaN input adds nothing (an infinite one is clipped).
 #pragma once
 
 #include <cmath>
@@ -81,17 +84,21 @@ struct LoihiLif {
                                       const runtime::UpdateContext&) {
     constexpr double kInputBound = 1099511627776.0;  // 2^40: keeps the shifts inside int64
     double in = std::floor(static_cast<double>(input[0]));
+    const bool non_finite = !std::isfinite(in);
+    if (std::isnan(in)) in = 0.0;  // NaN has no integer value: it is counted, and adds nothing
+    const bool input_clipped = in > kInputBound || in < -kInputBound;
     in = in > kInputBound ? kInputBound : (in < -kInputBound ? -kInputBound : in);
     const auto a_in = static_cast<std::int64_t>(in);
     const std::int64_t b = bias(p);
     const bool active = s.u[i] != 0 || s.v[i] != 0 || a_in != 0 || b != 0;
     const std::int64_t u = wrap24(decay(s.u[i], 4096 - p.du - 1) + a_in * 64);
     std::int64_t v = decay(s.v[i], 4096 - p.dv) + u + b;
+    const bool v_clipped = v < -kHalfRange + 1 || v > kHalfRange - 1;
     v = v < -kHalfRange + 1 ? -kHalfRange + 1 : (v > kHalfRange - 1 ? kHalfRange - 1 : v);
     const bool spiked = v > (static_cast<std::int64_t>(p.vth) << 6);
     s.u[i] = static_cast<std::int32_t>(u);
     s.v[i] = spiked ? 0 : static_cast<std::int32_t>(v);
-    return {spiked, active};
+    return {spiked, active, non_finite, input_clipped || v_clipped};
   }
 };
 

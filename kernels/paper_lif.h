@@ -9,6 +9,8 @@
 // neuron ignores input, holds V at reset and cannot fire. A tripod gait needs each neuron to fire
 // every second tick, which this allows and a longer refractory would not.
 // Active/inactive: a neuron with V == 0, no input and no refractory countdown is at rest (inactive).
+// A NaN V (from a NaN input) never exceeds the threshold, so it never spikes and stays NaN; each such
+// update is reported as non-finite (runtime/numerical_warnings.h).
 #pragma once
 
 #include <cmath>
@@ -62,7 +64,7 @@ struct PaperLif {
       s.refractory[i] = p.refractory;
       return {true, true};
     }
-    return {false, active};
+    return {false, active, !std::isfinite(s.v[i])};
   }
 };
 

@@ -63,8 +63,10 @@ inline double stdp_pairings(const StdpParams& p, const runtime::LearnRow& row, d
   return change;
 }
 
-inline float clip(double w, float low, float high) {
+// w rounded to float and clipped to [low, high]; `clipped` counts the values the bounds changed.
+inline float clip(double w, float low, float high, std::uint64_t& clipped) {
   const auto f = static_cast<float>(w);
+  clipped += (f < low || f > high) ? 1 : 0;
   return f < low ? low : (f > high ? high : f);
 }
 }  // namespace detail
@@ -75,18 +77,18 @@ struct PairStdp {
   using Params = StdpParams;
   static void validate(const Params& p, std::string_view where) { kernels::validate(p, where); }
   static bool learn_every_row(const Params&, std::span<const double>, bool any_post_spiked) { return any_post_spiked; }
-  static std::uint64_t learn_row(const Params& p, const runtime::LearnRow& row) {
-    std::uint64_t changed = 0;
+  static runtime::LearnResult learn_row(const Params& p, const runtime::LearnRow& row) {
+    runtime::LearnResult result;
     for (std::size_t k = 0; k < row.targets.size(); ++k) {
       const bool post = row.post_spiked[row.targets[k]] != 0;
       if (!row.pre_spiked && !post) continue;
       double* s = row.synapse_state.data() + k * row.state_stride;
       const double change = detail::stdp_pairings(p, row, s, post);
       if (change == 0.0) continue;
-      row.weights[k] = detail::clip(static_cast<double>(row.weights[k]) + change, p.w_min, p.w_max);
-      ++changed;
+      row.weights[k] = detail::clip(static_cast<double>(row.weights[k]) + change, p.w_min, p.w_max, result.clipped);
+      ++result.changed;
     }
-    return changed;
+    return result;
   }
 };
 
@@ -107,10 +109,10 @@ struct RewardStdp {
   static bool learn_every_row(const Params& p, std::span<const double> modulators, bool any_post_spiked) {
     return any_post_spiked || modulators[p.reward] != 0.0;
   }
-  static std::uint64_t learn_row(const Params& p, const runtime::LearnRow& row) {
+  static runtime::LearnResult learn_row(const Params& p, const runtime::LearnRow& row) {
     const double reward = row.modulators[p.reward];
     const double t = static_cast<double>(row.tick);
-    std::uint64_t changed = 0;
+    runtime::LearnResult result;
     for (std::size_t k = 0; k < row.targets.size(); ++k) {
       const bool post = row.post_spiked[row.targets[k]] != 0;
       if (!row.pre_spiked && !post && reward == 0.0) continue;
@@ -120,10 +122,10 @@ struct RewardStdp {
       s[5] = t;
       if (reward == 0.0 || s[4] == 0.0) continue;
       row.weights[k] = detail::clip(static_cast<double>(row.weights[k]) + p.learning_rate * reward * s[4],
-                                    p.stdp.w_min, p.stdp.w_max);
-      ++changed;
+                                    p.stdp.w_min, p.stdp.w_max, result.clipped);
+      ++result.changed;
     }
-    return changed;
+    return result;
   }
 };
 

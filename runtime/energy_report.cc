@@ -204,4 +204,14 @@ nlohmann::json energy_report_json(const Counts& counts, std::span<const EnergyRe
   return out;
 }
 
+nlohmann::json energy_report_json(const Counts& counts, std::span<const EnergyReport> reports,
+                                  const NumericalWarnings& warnings) {
+  nlohmann::json out = energy_report_json(counts, reports);
+  nlohmann::json& trouble = out["numerical_warnings"];
+  trouble["non_finite_state"] = warnings.non_finite_state;
+  trouble["clipped_weights"] = warnings.clipped_weights;
+  trouble["saturated_updates"] = warnings.saturated_updates;
+  return out;
+}
+
 }  // namespace ganglion::runtime

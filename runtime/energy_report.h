@@ -20,6 +20,9 @@
 //                                        "joules_per_tick" } ] }      (ratios null when n/a)
 //                      "hops" is hops_east_west + hops_north_south; its energy is the sum of the
 //                      modelled parts, null when neither is modelled.
+//   energy_report_json(counts, reports, warnings)  the same, plus
+//                      "numerical_warnings": { non_finite_state, clipped_weights, saturated_updates }
+//                      (runtime/numerical_warnings.h), so a report says when its run had NaNs or clipping.
 //   format_si(value, unit)  4 significant digits, trailing zeros dropped, SI prefix chosen so the
 //                      mantissa is in [1, 1000): format_si(8.551e-7, "J") == "855.1 nJ",
 //                      format_si(0, "J") == "0 J"; non-finite values give "n/a".
@@ -34,6 +37,7 @@
 
 #include "runtime/energy_ledger.h"
 #include "runtime/energy_profile.h"
+#include "runtime/numerical_warnings.h"
 
 namespace ganglion::runtime {
 
@@ -57,5 +61,7 @@ EnergyReport price_counts(const Counts& counts, const EnergyProfile& profile);
 std::string format_si(double value, std::string_view unit);
 std::string format_energy_report(const Counts& counts, std::span<const EnergyReport> reports);
 nlohmann::json energy_report_json(const Counts& counts, std::span<const EnergyReport> reports);
+nlohmann::json energy_report_json(const Counts& counts, std::span<const EnergyReport> reports,
+                                  const NumericalWarnings& warnings);
 
 }  // namespace ganglion::runtime

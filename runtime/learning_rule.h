@@ -4,7 +4,10 @@
 //   R::kName                 rule name
 //   R::Params                parameters; R::validate(params, where) throws ConfigError naming the field
 //   R::learn_row(params, row) updates the weights of one synaptic row (one presynaptic neuron's
-//                            synapses into one core) and returns how many weights it changed.
+//                            synapses into one core) and returns how many weights it changed, either
+//                            as a number or as a LearnResult, which also says how many of those
+//                            changes it clipped to the rule's bounds (counted as numerical warnings,
+//                            runtime/numerical_warnings.h).
 // The learn phase of tick t hands a rule every row of its projection that carried a spike emitted at
 // t−1, together with which postsynaptic neurons spiked at t and the modulators (reward, dopamine)
 // set by the io phase of tick t. That is the shape of the paper's eq. 3 and of three-factor rules;
@@ -30,6 +33,7 @@
 #include <span>
 #include <string_view>
 
+#include "runtime/numerical_warnings.h"
 #include "runtime/types.h"
 
 namespace ganglion::runtime {
@@ -49,11 +53,20 @@ struct LearnRow {
   std::uint32_t state_stride = 0;              // doubles per synapse in synapse_state
 };
 
+// What learn_row did to one row.
+struct LearnResult {
+  std::uint64_t changed = 0;  // weights changed
+  std::uint64_t clipped = 0;  // of those, changes the rule clipped to its bounds
+};
+
+template <class T>
+concept LearnRowResult = std::convertible_to<T, std::uint64_t> || std::same_as<T, LearnResult>;
+
 template <class R>
 concept LearningRule = requires(const typename R::Params& params, const LearnRow& row) {
   { R::kName } -> std::convertible_to<std::string_view>;
   R::validate(params, std::string_view{});
-  { R::learn_row(params, row) } -> std::convertible_to<std::uint64_t>;
+  { R::learn_row(params, row) } -> LearnRowResult;
 };
 
 template <class R>
@@ -68,8 +81,9 @@ class LearningRuleBase {
  public:
   virtual ~LearningRuleBase() = default;
   virtual std::string_view name() const = 0;
-  // Applies the rule to rows [rows.begin, rows.end) prepared by the core; returns weights changed.
-  virtual std::uint64_t learn_rows(std::span<LearnRow> rows) const = 0;
+  // Applies the rule to rows [rows.begin, rows.end) prepared by the core; returns weights changed and
+  // adds the clipped ones to `warnings`.
+  virtual std::uint64_t learn_rows(std::span<LearnRow> rows, NumericalWarnings& warnings) const = 0;
   // R::kSynapseState, 0 when the rule keeps no per-synapse state.
   virtual std::size_t synapse_state_size() const { return 0; }
   // Whether the rule may ever ask for every row (R::learn_every_row exists), and whether it does now.
@@ -82,9 +96,19 @@ class LearningRuleHolder final : public LearningRuleBase {
  public:
   explicit LearningRuleHolder(typename R::Params params) : params_(std::move(params)) {}
   std::string_view name() const override { return R::kName; }
-  std::uint64_t learn_rows(std::span<LearnRow> rows) const override {
+  std::uint64_t learn_rows(std::span<LearnRow> rows, NumericalWarnings& warnings) const override {
     std::uint64_t changed = 0;
-    for (const LearnRow& row : rows) changed += R::learn_row(params_, row);
+    std::uint64_t clipped = 0;
+    for (const LearnRow& row : rows) {
+      if constexpr (std::same_as<decltype(R::learn_row(params_, row)), LearnResult>) {
+        const LearnResult result = R::learn_row(params_, row);
+        changed += result.changed;
+        clipped += result.clipped;
+      } else {
+        changed += R::learn_row(params_, row);
+      }
+    }
+    warnings.clipped_weights += clipped;
     return changed;
   }
   std::size_t synapse_state_size() const override {

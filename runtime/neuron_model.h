@@ -10,13 +10,16 @@
 //                     probes)
 //   M::update(params, state, i, input, context) -> UpdateResult
 //                     the update handler: integrates neuron i of the group with `input`, the kReceptors
-//                     values accumulated for it this tick, and decides whether it spikes.
+//                     values accumulated for it this tick, and decides whether it spikes. It may report
+//                     numerical trouble (runtime/numerical_warnings.h) in UpdateResult::non_finite and
+//                     ::saturated; the group counts them per update range.
 // Optionally, a model may also give a batch form of the update handler, so it can vectorise:
 //   M::update_batch(params, state, begin, end, input, input_stride, context, spiked) -> BatchUpdateResult
 //                     does exactly what M::update does for i = begin, ..., end−1 in that order (`input`
 //                     points at neuron `begin`'s accumulator, `input_stride` floats per neuron), sets
-//                     spiked[i − begin] to 1 or 0, and returns the numbers of active updates and of
-//                     spikes. Its results must be bit-identical to M::update's. The group calls it on
+//                     spiked[i − begin] to 1 or 0, and returns the numbers of active updates, of
+//                     spikes and of the updates M::update would have reported as non-finite or
+//                     saturated. Its results must be bit-identical to M::update's. The group calls it on
 //                     chunks of at most kUpdateBatch neurons, and zeroes each chunk's input after the
 //                     call (the slot's next use starts from zero), unless the model declares
 //   M::kConsumesInput = true: then update_batch takes `float* input` and leaves every input value
@@ -39,6 +42,7 @@
 #include <vector>
 
 #include "runtime/energy_ledger.h"
+#include "runtime/numerical_warnings.h"
 #include "runtime/types.h"
 
 namespace ganglion::runtime {
@@ -48,6 +52,8 @@ namespace ganglion::runtime {
 struct UpdateResult {
   bool spiked = false;
   bool active = true;
+  bool non_finite = false;  // the neuron's state is NaN or infinite after the update
+  bool saturated = false;   // a fixed-point model clipped its input or state to its register range
 };
 
 struct UpdateContext {
@@ -100,8 +106,10 @@ concept NeuronModel =
 inline constexpr std::uint32_t kUpdateBatch = 1024;
 
 struct BatchUpdateResult {
-  std::uint64_t active = 0;  // updates that count as active
-  std::uint32_t spikes = 0;  // flags set to 1; when 0, the flags need not have been written
+  std::uint64_t active = 0;      // updates that count as active
+  std::uint32_t spikes = 0;      // flags set to 1; when 0, the flags need not have been written
+  std::uint32_t non_finite = 0;  // updates that left a non-finite state (UpdateResult::non_finite)
+  std::uint32_t saturated = 0;   // updates that saturated (UpdateResult::saturated)
 };
 
 template <class M>
@@ -139,10 +147,10 @@ class GroupBase {
   // Updates neurons [begin, end) of this group. `input` points at neuron `begin`'s accumulator, with
   // `input_stride` floats per neuron (the core's receptor count); the update consumes it, leaving it
   // zeroed for the slot's next use. Local spike indices, offset by `local_offset`, are appended to
-  // `spiked`; the ledger counts active and inactive updates.
+  // `spiked`; the ledger counts active and inactive updates, `warnings` what the model reported.
   virtual void update_range(std::uint32_t begin, std::uint32_t end, float* input, std::size_t input_stride,
                             Tick tick, std::uint64_t seed, std::uint32_t local_offset,
-                            std::vector<std::uint32_t>& spiked, Counts& counts) = 0;
+                            std::vector<std::uint32_t>& spiked, Counts& counts, NumericalWarnings& warnings) = 0;
   virtual void visit_state(FieldVisitor& visitor) = 0;
   // Read-only visit of the same fields, in the same order.
   void visit_state(ConstFieldVisitor& visitor) const;
@@ -197,9 +205,11 @@ class NeuronGroup final : public GroupBase {
 
   void update_range(std::uint32_t begin, std::uint32_t end, float* input, std::size_t input_stride, Tick tick,
                     std::uint64_t seed, std::uint32_t local_offset, std::vector<std::uint32_t>& spiked,
-                    Counts& counts) override {
+                    Counts& counts, NumericalWarnings& warnings) override {
     const UpdateContext context{tick, seed, first_id()};
     std::uint64_t active = 0;
+    std::uint64_t non_finite = 0;
+    std::uint64_t saturated = 0;
     if constexpr (BatchNeuronModel<M>) {
       // The batch writes flags [0, n) when it reports spikes; the eight after n are zeroed before the
       // scan reads them. Nothing else is read, so the array needs no initialising.
@@ -211,6 +221,8 @@ class NeuronGroup final : public GroupBase {
             M::update_batch(params_, state_, first, first + n, chunk, input_stride, context, flags);
         if constexpr (!consumes_input<M>()) clear_input(chunk, n * input_stride);
         active += result.active;
+        non_finite += result.non_finite;
+        saturated += result.saturated;
         if (result.spikes == 0) continue;
         // Spikes are sparse: read the flags eight at a time, find the set ones by bit scan, and stop
         // once all of them are found.
@@ -233,12 +245,16 @@ class NeuronGroup final : public GroupBase {
       for (std::uint32_t i = begin; i < end; ++i, input += input_stride) {
         const UpdateResult result = M::update(params_, state_, i, input, context);
         active += result.active ? 1 : 0;
+        non_finite += result.non_finite ? 1 : 0;
+        saturated += result.saturated ? 1 : 0;
         if (result.spiked) spiked.push_back(local_offset + (i - begin));
       }
       clear_input(range, (end - begin) * input_stride);
     }
     counts.neuron_updates_active += active;
     counts.neuron_updates_inactive += (end - begin) - active;
+    warnings.non_finite_state += non_finite;
+    warnings.saturated_updates += saturated;
   }
 
   using GroupBase::visit_state;

@@ -19,7 +19,9 @@
 
 namespace ganglion::runtime {
 class Registry;
-inline constexpr std::uint32_t kPluginApiVersion = 2;  // 2: GroupBase::update_range consumes its input
+// 2: GroupBase::update_range consumes its input. 3: update_range and learn_rows take the core's
+// NumericalWarnings; UpdateResult, BatchUpdateResult and LearnResult report numerical trouble.
+inline constexpr std::uint32_t kPluginApiVersion = 3;
 inline constexpr const char* kPluginEntrySymbol = "ganglion_plugin_v1";
 }  // namespace ganglion::runtime
 

@@ -98,6 +98,12 @@ void Simulator::inject(NeuronId neuron, float value, std::uint32_t receptor) {
   core_state_[c].accumulators[(slot * core.local_count + local) * core.receptors + receptor] += value;
 }
 
+NumericalWarnings Simulator::numerical_warnings() const {
+  NumericalWarnings total;
+  for (const auto& s : core_state_) total += s.warnings;
+  return total;
+}
+
 Counts Simulator::counts() const {
   Counts total;
   for (const auto& s : core_state_) total += s.counts;
@@ -164,7 +170,9 @@ void Simulator::learn(CoreId c) {
         if (core.row_projection[r] == p) state.learn_rows.push_back(make_row(r, true));
       }
     }
-    if (!state.learn_rows.empty()) state.counts.learning_updates += projections[p].rule->learn_rows(state.learn_rows);
+    if (!state.learn_rows.empty()) {
+      state.counts.learning_updates += projections[p].rule->learn_rows(state.learn_rows, state.warnings);
+    }
   }
   for (std::uint32_t r : state.arrived_rows) {
     if (!state.row_arrived.empty()) state.row_arrived[r] = 0;
@@ -246,7 +254,7 @@ void Simulator::update(CoreId c) {
   for (const auto& segment : core.segments) {
     segment.group->update_range(segment.begin, segment.end, acc + segment.local_offset * core.receptors,
                                 core.receptors, tick_, network_.config().seed, segment.local_offset, state.spiked,
-                                state.counts);
+                                state.counts, state.warnings);
   }
   GANGLION_CHECK(state.spiked.size() <= core.local_count, "a core reported more spikes than it has neurons");
   state.counts.spikes += state.spiked.size();

@@ -33,7 +33,7 @@
 // Who owns which state. The Network owns structure, weights and neuron state; the Simulator is their
 // only writer while it exists (runtime/network.h). The Simulator owns everything else that changes
 // per tick: per core (CoreState) the accumulator ring, spike flags, delivered rows, rule state per
-// synapse and the ledger, each written only by the core's worker thread; the outboxes, written by
+// synapse, the ledger and the numerical warnings, each written only by the core's worker thread; the outboxes, written by
 // their source core in routing and read by their destination core after the barrier; and, written
 // only in the io phase or between runs, the tick, the pending learn step, modulators, spikes(t),
 // monitors, probes and the ingress. Hooks run in the io phase on one thread and may call
@@ -59,6 +59,7 @@
 #include "runtime/energy_ledger.h"
 #include "runtime/ingress.h"
 #include "runtime/network.h"
+#include "runtime/numerical_warnings.h"
 #include "runtime/recording.h"
 #include "runtime/tick_source.h"
 
@@ -137,6 +138,8 @@ class Simulator {
 
   // Totals over cores, including barriers.
   Counts counts() const;
+  // Numerical trouble the models and rules reported, summed over cores (runtime/numerical_warnings.h).
+  NumericalWarnings numerical_warnings() const;
   const Counts& core_counts(CoreId core) const { return core_state_.at(core).counts; }
   std::span<const NeuronId> last_spikes() const { return spikes_; }
 
@@ -162,6 +165,7 @@ class Simulator {
     std::vector<std::vector<std::uint32_t>> projection_rows;  // per projection: its rows here (every-row rules)
     std::uint8_t uniform_delay = 0;             // the delay of every synapse here, or 0 if they differ
     Counts counts;
+    NumericalWarnings warnings;                 // not checkpointed
   };
   struct Completion {
     Simulator* simulator;

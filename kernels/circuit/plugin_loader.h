@@ -5,7 +5,7 @@
 // register_into(registry) with the plug-in's path as the origin of what it registers. Every failure is
 // a ConfigError naming the path: the library cannot be opened (dlerror's reason), has no entry point,
 // returns null, or was built for another API version ("plug-in 'P' was built for plug-in API version 7;
-// this ganglion expects version 2", the number being kPluginApiVersion). Libraries are never unloaded
+// this ganglion expects version 3", the number being kPluginApiVersion). Libraries are never unloaded
 // (what they registered lives on).
 #pragma once
 

@@ -126,7 +126,9 @@ TEST(HexapodRules, LiteralUpdateIsThetaEtaRewardAndClips) {
   row.post_spiked = spiked;
   row.local_to_global = globals;
   row.modulators = modulators;
-  EXPECT_EQ(HexapodLiteralRule::learn_row(p, row), 2u);
+  const runtime::LearnResult result = HexapodLiteralRule::learn_row(p, row);
+  EXPECT_EQ(result.changed, 2u);
+  EXPECT_EQ(result.clipped, 1u);  // 1.99 went past weight_max
   EXPECT_EQ(weights[0], static_cast<float>(0.5f + 0.1 * hexapod_eta(9, 3, 10, 42) * 5.0));
   EXPECT_EQ(weights[1], 2.0f);
 }
