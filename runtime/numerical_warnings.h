@@ -9,7 +9,7 @@
 //                      its state to the register range (LoihiLif: input to ±2^40, v to ±(2^23 − 1)).
 //
 // Each core keeps one NumericalWarnings and adds to it from its own worker thread, once per update
-// range or learned row, never per synapse; the Simulator sums them over cores. Models and rules
+// range or rule call; the Simulator sums them over cores. Models and rules
 // report what they can see (runtime/neuron_model.h, runtime/learning_rule.h): a plug-in model that
 // reports nothing counts nothing. They are not saved in checkpoints: a resumed run counts from zero.
 #pragma once
