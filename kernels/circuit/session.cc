@@ -8,6 +8,27 @@
 
 namespace ganglion::circuit {
 namespace fs = std::filesystem;
+namespace {
+
+// Writes what recorders[i] asked for from outputs[i] (a spike monitor or state probe), as .npy or
+// .csv, into its file under `dir`, and appends the file to `written`.
+template <class Recorder, class Output>
+void write_recorded(const fs::path& dir, const std::vector<Recorder>& recorders, const std::vector<Output*>& outputs,
+                    std::vector<std::string>& written) {
+  for (std::size_t i = 0; i < outputs.size(); ++i) {
+    const Recorder& rec = recorders[i];
+    const fs::path path = dir / rec.file;
+    if (path.has_parent_path()) fs::create_directories(path.parent_path());
+    if (rec.npy) {
+      outputs[i]->write_npy(path);
+    } else {
+      outputs[i]->write_csv(path);
+    }
+    written.push_back(rec.file);
+  }
+}
+
+}  // namespace
 
 CircuitSession::CircuitSession(Circuit& circuit, runtime::Simulator& simulator)
     : circuit_(circuit), simulator_(simulator) {
@@ -85,28 +106,8 @@ CircuitSession::CircuitSession(Circuit& circuit, runtime::Simulator& simulator)
 std::vector<std::string> CircuitSession::write_outputs(const fs::path& dir) const {
   std::vector<std::string> written;
   fs::create_directories(dir);
-  for (std::size_t i = 0; i < spike_monitors_.size(); ++i) {
-    const auto& rec = circuit_.spike_recorders[i];
-    const fs::path path = dir / rec.file;
-    if (path.has_parent_path()) fs::create_directories(path.parent_path());
-    if (rec.npy) {
-      spike_monitors_[i]->write_npy(path);
-    } else {
-      spike_monitors_[i]->write_csv(path);
-    }
-    written.push_back(rec.file);
-  }
-  for (std::size_t i = 0; i < state_probes_.size(); ++i) {
-    const auto& rec = circuit_.state_recorders[i];
-    const fs::path path = dir / rec.file;
-    if (path.has_parent_path()) fs::create_directories(path.parent_path());
-    if (rec.npy) {
-      state_probes_[i]->write_npy(path);
-    } else {
-      state_probes_[i]->write_csv(path);
-    }
-    written.push_back(rec.file);
-  }
+  write_recorded(dir, circuit_.spike_recorders, spike_monitors_, written);
+  write_recorded(dir, circuit_.state_recorders, state_probes_, written);
   if (!circuit_.actuators.empty()) {
     std::ofstream out(dir / "actuators.csv");
     out << "tick,binding,channel\n";

@@ -127,9 +127,15 @@ kernels::PaperLif::Params parse_paper_lif(const ParamMap& p) {
   return out;
 }
 
-TEST(Registry, AddModelBuildsTheGroupWithTheParsedParameters) {
+// A registry that knows paper_lif, parsed by parse_paper_lif.
+Registry paper_lif_registry() {
   Registry registry;
   registry.add_model<kernels::PaperLif>(parse_paper_lif, "test LIF");
+  return registry;
+}
+
+TEST(Registry, AddModelBuildsTheGroupWithTheParsedParameters) {
+  const Registry registry = paper_lif_registry();
   const runtime::ModelEntry* entry = registry.find_model("paper_lif");
   ASSERT_NE(entry, nullptr);
   EXPECT_EQ(entry->origin, "builtin");
@@ -144,16 +150,14 @@ TEST(Registry, AddModelBuildsTheGroupWithTheParsedParameters) {
 }
 
 TEST(Registry, AModelsOwnValidationErrorPointsAtTheParameterInTheFile) {
-  Registry registry;
-  registry.add_model<kernels::PaperLif>(parse_paper_lif, "test LIF");
+  const Registry registry = paper_lif_registry();
   runtime::NetworkBuilder builder;
   EXPECT_EQ(error_of([&] { registry.find_model("paper_lif")->add(builder, "cpg", 6, params({{"alpha", "0.5"}})); }),
             "net.yaml:5:13: field 'groups[0].params.alpha': leak divisor must be finite and > 1, got 0.500000");
 }
 
 TEST(Registry, AnUnknownParameterOfAModelIsRejectedBeforeTheGroupIsAdded) {
-  Registry registry;
-  registry.add_model<kernels::PaperLif>(parse_paper_lif, "test LIF");
+  const Registry registry = paper_lif_registry();
   runtime::NetworkBuilder builder;
   EXPECT_EQ(error_of([&] { registry.find_model("paper_lif")->add(builder, "cpg", 6, params({{"tau", "3"}})); }),
             "net.yaml:5:7: field 'groups[0].params.tau': unknown parameter 'tau'; expected one of: alpha, threshold");
@@ -161,8 +165,7 @@ TEST(Registry, AnUnknownParameterOfAModelIsRejectedBeforeTheGroupIsAdded) {
 }
 
 TEST(Registry, RegisteringANameTwiceNamesBothOrigins) {
-  Registry registry;
-  registry.add_model<kernels::PaperLif>(parse_paper_lif, "test LIF");
+  Registry registry = paper_lif_registry();
   EXPECT_EQ(error_of([&] {
               registry.add_model<kernels::PaperLif>(parse_paper_lif, "again", "/opt/plugins/libmine.so");
             }),

@@ -38,20 +38,29 @@ runtime::Network one_neuron_network() {
   return std::move(b).build();
 }
 
-TEST(RealTimeTickSource, OverrunsSkipWholePeriodsAndKeepThePhase) {
-  auto net = one_neuron_network();
-  runtime::Simulator sim(net);
+// A one-neuron run paced by a fake clock, whose io work per tick `work(tick)` advances the clock.
+class RealTimeTickSourceOnAFakeClock : public ::testing::Test {
+ protected:
+  template <class Work>
+  runtime::RealTimeTickSource::Stats run(std::chrono::nanoseconds period, Tick ticks, Work work) {
+    runtime::RealTimeTickSource source(clock, period);
+    sim.add_output_hook([this, work](runtime::IoPhase& io) { clock.advance(work(io.tick())); });
+    sim.run(ticks, source);
+    return source.stats();
+  }
+
+  runtime::Network net = one_neuron_network();
+  runtime::Simulator sim{net};
   FakeClock clock;
-  runtime::RealTimeTickSource source(clock, milliseconds(20));
+};
+
+TEST_F(RealTimeTickSourceOnAFakeClock, OverrunsSkipWholePeriodsAndKeepThePhase) {
   // Ticks 2 and 4 take 70 ms of io work, the others none.
-  sim.add_output_hook([&clock](runtime::IoPhase& io) {
-    if (io.tick() == 2 || io.tick() == 4) clock.advance(milliseconds(70));
-  });
-  sim.run(7, source);
-  EXPECT_EQ(source.stats().ticks, 7u);
-  EXPECT_EQ(source.stats().overruns, 2u);
+  const auto stats = run(milliseconds(20), 7, [](Tick t) { return milliseconds(t == 2 || t == 4 ? 70 : 0); });
+  EXPECT_EQ(stats.ticks, 7u);
+  EXPECT_EQ(stats.overruns, 2u);
   // Tick 2 ends at 110 ms, past its 60 ms deadline: 80 and 100 are skipped. Tick 4 ends at 190 ms: 160, 180.
-  EXPECT_EQ(source.stats().missed_periods, 4u);
+  EXPECT_EQ(stats.missed_periods, 4u);
   const std::vector<std::chrono::nanoseconds> expected = {milliseconds(20),  milliseconds(40),  milliseconds(100),
                                                           milliseconds(120), milliseconds(180), milliseconds(200),
                                                           milliseconds(220)};
@@ -59,33 +68,21 @@ TEST(RealTimeTickSource, OverrunsSkipWholePeriodsAndKeepThePhase) {
   EXPECT_EQ(clock.elapsed(), milliseconds(220));
 }
 
-TEST(RealTimeTickSource, WorkWithinThePeriodNeitherOverrunsNorDrifts) {
-  auto net = one_neuron_network();
-  runtime::Simulator sim(net);
-  FakeClock clock;
-  runtime::RealTimeTickSource source(clock, milliseconds(10));
-  sim.add_output_hook([&clock](runtime::IoPhase&) { clock.advance(milliseconds(7)); });
-  sim.run(100, source);
-  EXPECT_EQ(source.stats().ticks, 100u);
-  EXPECT_EQ(source.stats().overruns, 0u);
-  EXPECT_EQ(source.stats().missed_periods, 0u);
+TEST_F(RealTimeTickSourceOnAFakeClock, WorkWithinThePeriodNeitherOverrunsNorDrifts) {
+  const auto stats = run(milliseconds(10), 100, [](Tick) { return milliseconds(7); });
+  EXPECT_EQ(stats.ticks, 100u);
+  EXPECT_EQ(stats.overruns, 0u);
+  EXPECT_EQ(stats.missed_periods, 0u);
   // The first deadline is one period after the first pace (which follows tick 0's 7 ms of work).
   EXPECT_EQ(clock.deadlines.front(), milliseconds(17));
   EXPECT_EQ(clock.deadlines.back(), milliseconds(17 + 99 * 10));
   EXPECT_EQ(clock.elapsed(), milliseconds(17 + 99 * 10));
 }
 
-TEST(RealTimeTickSource, WorkOfExactlyOnePeriodIsNotAnOverrun) {
-  auto net = one_neuron_network();
-  runtime::Simulator sim(net);
-  FakeClock clock;
-  runtime::RealTimeTickSource source(clock, milliseconds(5));
-  sim.add_output_hook([&clock](runtime::IoPhase& io) {
-    if (io.tick() > 0) clock.advance(milliseconds(5));
-  });
-  sim.run(4, source);
-  EXPECT_EQ(source.stats().overruns, 0u);
-  EXPECT_EQ(source.stats().missed_periods, 0u);
+TEST_F(RealTimeTickSourceOnAFakeClock, WorkOfExactlyOnePeriodIsNotAnOverrun) {
+  const auto stats = run(milliseconds(5), 4, [](Tick t) { return milliseconds(t > 0 ? 5 : 0); });
+  EXPECT_EQ(stats.overruns, 0u);
+  EXPECT_EQ(stats.missed_periods, 0u);
   EXPECT_EQ(clock.elapsed(), milliseconds(20));
 }
 
