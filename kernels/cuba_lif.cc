@@ -11,6 +11,11 @@
 namespace ganglion::kernels {
 namespace {
 
+struct ChunkResult {
+  std::uint32_t spikes = 0;
+  std::uint32_t non_finite = 0;  // neurons left with a NaN or infinite v, ge or gi
+};
+
 // CubaLif::update over n <= kUpdateBatch neurons, as simple loops the compiler vectorises well:
 // update branch-free (reading the interleaved (ge, gi) input pairs directly, and zeroing them as
 // they are consumed), then narrow the spike
@@ -22,13 +27,14 @@ namespace {
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_THREAD__)
 __attribute__((target_clones("arch=x86-64-v4", "avx2", "default")))
 #endif
-std::uint32_t update_cuba_contiguous(const CubaLif::Derived& d, std::uint32_t n, float* __restrict v,
-                                     float* __restrict ge, float* __restrict gi, std::int32_t* __restrict refractory,
-                                     float* __restrict input, std::uint8_t* __restrict spiked) {
+ChunkResult update_cuba_contiguous(const CubaLif::Derived& d, std::uint32_t n, float* __restrict v,
+                                   float* __restrict ge, float* __restrict gi, std::int32_t* __restrict refractory,
+                                   float* __restrict input, std::uint8_t* __restrict spiked) {
   std::int32_t spike_mask[runtime::kUpdateBatch];
   const float pm = d.pm, pe = d.pe, pi = d.pi, ae = d.ae, ai = d.ai, el = d.el, vt = d.vt, vr = d.vr;
   const std::int32_t steps = d.refractory_steps;
   std::uint32_t spikes = 0;
+  std::uint32_t non_finite = 0;
   for (std::uint32_t i = 0; i < n; ++i) {
     const float e = ge[i] + input[2 * i];
     const float g = gi[i] + input[2 * i + 1];
@@ -40,31 +46,21 @@ std::uint32_t update_cuba_contiguous(const CubaLif::Derived& d, std::uint32_t n,
     const float integrated = el + (held - el) * pm + e * ae + g * ai;
     const float u = r == 0 ? integrated : held;
     const bool spike = (r == 0) & (u > vt);
-    v[i] = spike ? vr : u;
+    const float next_v = spike ? vr : u;
+    v[i] = next_v;
     refractory[i] = spike ? steps : r;
     ge[i] = e * pe;
     gi[i] = g * pi;
     spike_mask[i] = spike ? 1 : 0;
     spikes += static_cast<std::uint32_t>(spike);
+    // x − x is 0 for a finite x and NaN otherwise; ge and gi are non-finite exactly when e and g are.
+    non_finite += static_cast<std::uint32_t>((next_v - next_v) + (e - e) + (g - g) != 0.0f);
   }
   // Spikes are sparse: most chunks have none, and then the flags are not read (BatchUpdateResult).
   if (spikes != 0) {
     for (std::uint32_t i = 0; i < n; ++i) spiked[i] = static_cast<std::uint8_t>(spike_mask[i]);
   }
-  return spikes;
-}
-
-// Neurons of [0, n) whose v, ge or gi is NaN or infinite (all exponent bits set), read as integers
-// so the loop vectorises. Runs right after the update, while the chunk is in L1.
-std::uint32_t count_non_finite_cuba(std::uint32_t n, const float* __restrict v, const float* __restrict ge,
-                                    const float* __restrict gi) {
-  constexpr std::uint32_t kExponent = 0x7F800000u;
-  std::uint32_t count = 0;
-  for (std::uint32_t i = 0; i < n; ++i) {
-    const auto bad = [&](const float* x) { return (std::bit_cast<std::uint32_t>(x[i]) & kExponent) == kExponent; };
-    count += static_cast<std::uint32_t>(bad(v) | bad(ge) | bad(gi));
-  }
-  return count;
+  return {spikes, non_finite};
 }
 
 bool non_finite(float x) { return (std::bit_cast<std::uint32_t>(x) & 0x7F800000u) == 0x7F800000u; }
@@ -132,11 +128,10 @@ runtime::BatchUpdateResult CubaLif::update_batch(const Params& p, State& s, std:
   // Every update integrates: a CUBA neuron is never at rest (El > Vt), so all count as active.
   runtime::BatchUpdateResult result{end - begin, 0};
   if (input_stride == kReceptors) {
-    result.spikes = update_cuba_contiguous(s.d, end - begin, s.v.data() + begin,
-                                           s.ge.data() + begin, s.gi.data() + begin, s.refractory.data() + begin,
-                                           input, spiked);
-    result.non_finite = count_non_finite_cuba(end - begin, s.v.data() + begin, s.ge.data() + begin,
-                                              s.gi.data() + begin);
+    const ChunkResult chunk = update_cuba_contiguous(s.d, end - begin, s.v.data() + begin, s.ge.data() + begin,
+                                                     s.gi.data() + begin, s.refractory.data() + begin, input, spiked);
+    result.spikes = chunk.spikes;
+    result.non_finite = chunk.non_finite;
   } else {
     for (std::uint32_t i = begin; i < end; ++i, input += input_stride) {
       const runtime::UpdateResult one = update(p, s, i, input, c);

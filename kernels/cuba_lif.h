@@ -25,7 +25,7 @@
 // x86-64, also built for AVX2 and AVX-512, chosen at load time). It gives bit-identical results:
 // the same IEEE operations in the same order per neuron, compiled with -ffp-contract=off.
 // Numerical warnings: an update that leaves v, ge or gi NaN or infinite is reported as non-finite
-// (the batch counts them in a second pass over the chunk while it is in L1). A NaN v never spikes
+// (the batch counts them in its vectorised loop, from x − x, which is 0 only for a finite x). A NaN v never spikes
 // (v > Vt is false) and stays NaN; an infinite ge or gi makes the neuron spike whenever it is not
 // refractory, which the count makes visible.
 // Units: mV and ms. Defaults are the benchmark's: tau_m 20, tau_e 5, tau_i 10, El −49, Vt −50, Vr −60,
