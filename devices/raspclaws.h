@@ -1,7 +1,7 @@
 // ganglion/devices/raspclaws.h — the Adeept RaspClaws hexapod: which PCA9685 channel moves what, and how
 // the app numbers the legs.
 //
-// Contract (sources: adeept/Adeept_RaspClaws Server/Move.py and RPIservo.py; DESIGN.md §5–6)
+// Contract (sources: adeept/Adeept_RaspClaws Server/Move.py and RPIservo.py; docs/hardware.md)
 //   Channels: each leg has two servos, the even channel swings it horizontally, the odd one lifts it.
 //     left_I 0/1, left_II 2/3, left_III 4/5, right_I 6/7, right_II 8/9, right_III 10/11 (I is the front
 //     pair, III the rear); camera pan 12, tilt 13. The servo at channel c is servo c: 14 servos.

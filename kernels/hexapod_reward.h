@@ -20,8 +20,8 @@
 //   however far it lurched. This is what separates the tripod from balanced 1- and 2-leg gaits, which advance 1/3 to 2/3 of a
 //   stride, and from 4-leg lifts that happen to balance on a diagonal pair of feet. balance_lost then says what the reward table used; tipped says what the gyro saw.
 //   Forward movement is visual_motion > visual_threshold: R_visual = visual_forward (+2), else visual_none (−1).
-//   Eq. 2 is read as R_total = R_gyro + R_visual · min(1, tick / ramp_ticks) (DESIGN.md §4), ramp_ticks = T1 200.
-//   R_unfired is the leg-count part of the gyro reward that the `paper` reading (DESIGN.md §5) also applies to
+//   Eq. 2 is read as R_total = R_gyro + R_visual · min(1, tick / ramp_ticks), ramp_ticks = T1 200.
+//   R_unfired is the leg-count part of the gyro reward that the `paper` rule (kernels/hexapod_rules.h) also applies to
 //   neurons that did not fire: unfired_few_legs (+2) when balance was lost with fewer than 3 legs,
 //   unfired_many_legs (−2) when more than 3 moved, unfired_tripod (−2, to the idle tripod) when 3 legs moved
 //   with balance kept, unfired_empty (0) when no leg moved, unfired_three_legs (0) when balance was lost with exactly 3 legs,

@@ -8,7 +8,8 @@
 //
 //   HexapodLiteralRule  eq. 3 as written: for post i spiked at t and pre j spiked at t−1,
 //                       W_ij += θ·η·R_total[t]. Nothing else changes.
-//   HexapodPaperRule    eq. 3, plus the reading of DESIGN.md §5 that reproduces the paper's figures: for post
+//   HexapodPaperRule    eq. 3, plus the reading that reproduces the paper's figures (docs/paper-reproduction.md,
+//                       "literal and paper"; eq. 3 alone converges in about 20% of runs): for post
 //                       i that did NOT spike at t, and pre j that spiked at t−1, W_ij += θ·η·R_unfired[t]
 //                       (the leg-count part of the gyro reward: +2 if balance was lost with fewer than 3
 //                       legs, −2 with more than 3, −2 to the idle tripod when a tripod moved).
@@ -62,9 +63,9 @@ void validate(const HexapodRuleParams& params, std::string_view where);
 namespace detail {
 // The shared row kernel: fired posts move by θ·η·fired_reward, unfired ones by θ·η·unfired_reward.
 template <bool kUpdateUnfired>
-std::uint64_t hexapod_learn_row(const HexapodRuleParams& p, const runtime::LearnRow& row, double fired_reward,
-                                double unfired_reward) {
-  std::uint64_t changed = 0;
+runtime::LearnResult hexapod_learn_row(const HexapodRuleParams& p, const runtime::LearnRow& row, double fired_reward,
+                                       double unfired_reward) {
+  runtime::LearnResult result;
   for (std::size_t k = 0; k < row.targets.size(); ++k) {
     const std::uint32_t local = row.targets[k];
     const bool fired = row.post_spiked[local] != 0;
@@ -73,11 +74,12 @@ std::uint64_t hexapod_learn_row(const HexapodRuleParams& p, const runtime::Learn
     if (reward == 0.0) continue;
     const double eta = hexapod_eta(row.seed, row.pre, row.local_to_global[local], row.tick);
     float w = static_cast<float>(row.weights[k] + p.learning_rate * eta * reward);
+    result.clipped += (w < p.weight_min || w > p.weight_max) ? 1 : 0;
     w = w < p.weight_min ? p.weight_min : (w > p.weight_max ? p.weight_max : w);
     row.weights[k] = w;
-    ++changed;
+    ++result.changed;
   }
-  return changed;
+  return result;
 }
 }  // namespace detail
 
@@ -85,7 +87,7 @@ struct HexapodLiteralRule {
   static constexpr const char* kName = "hexapod_literal";
   using Params = HexapodRuleParams;
   static void validate(const Params& p, std::string_view where) { kernels::validate(p, where); }
-  static std::uint64_t learn_row(const Params& p, const runtime::LearnRow& row) {
+  static runtime::LearnResult learn_row(const Params& p, const runtime::LearnRow& row) {
     return detail::hexapod_learn_row<false>(p, row, row.modulators[p.reward], 0.0);
   }
 };
@@ -94,7 +96,7 @@ struct HexapodPaperRule {
   static constexpr const char* kName = "hexapod_paper";
   using Params = HexapodRuleParams;
   static void validate(const Params& p, std::string_view where) { kernels::validate(p, where); }
-  static std::uint64_t learn_row(const Params& p, const runtime::LearnRow& row) {
+  static runtime::LearnResult learn_row(const Params& p, const runtime::LearnRow& row) {
     return detail::hexapod_learn_row<true>(p, row, row.modulators[p.reward], row.modulators[p.reward_unfired]);
   }
 };
@@ -103,7 +105,7 @@ struct HexapodImprovedRule {
   static constexpr const char* kName = "hexapod_improved";
   using Params = HexapodRuleParams;
   static void validate(const Params& p, std::string_view where) { kernels::validate(p, where); }
-  static std::uint64_t learn_row(const Params& p, const runtime::LearnRow& row) {
+  static runtime::LearnResult learn_row(const Params& p, const runtime::LearnRow& row) {
     const double lost_legs = row.modulators[p.lost_legs];
     const double fired = row.modulators[p.reward] + (lost_legs == 3.0 ? p.lost_three_legs_fired : 0.0);
     double unfired = row.modulators[p.reward_unfired];

@@ -25,6 +25,9 @@
 // [−4096, 4095]; bias_exponent in [−7, 7]; u0, v0 the initial state (24-bit); shifted_receptors in
 // [0, 15] with receptor_shift[r − 1] in [1, 8] for receptor r (set by add_shifted_receptor).
 // Active/inactive: a neuron with u = v = 0, no bias and no input is at rest.
+// Numerical warnings: an update whose input was clipped to ±2^40 (which keeps the shifts inside int64)
+// or whose v was clipped is reported as saturated; a non-finite input is reported as non-finite, and a
+// NaN input adds nothing (an infinite one is clipped).
 #pragma once
 
 #include <array>
@@ -114,9 +117,14 @@ struct LoihiLif {
   }
 
   // A receptor's sum as an integer: floored, and bounded so that the shifts stay inside int64.
-  static std::int64_t integer_input(float value) {
+  // A receptor's sum as an integer, floored and clipped to ±2^40 (which keeps the shifts inside int64). NaN has
+  // no integer value: it is flagged, and adds nothing; an infinity is flagged and clipped.
+  static std::int64_t integer_input(float value, bool& non_finite, bool& clipped) {
     constexpr double kInputBound = 1099511627776.0;  // 2^40
     double in = std::floor(static_cast<double>(value));
+    non_finite |= !std::isfinite(in);
+    if (std::isnan(in)) in = 0.0;
+    clipped |= in > kInputBound || in < -kInputBound;
     in = in > kInputBound ? kInputBound : (in < -kInputBound ? -kInputBound : in);
     return static_cast<std::int64_t>(in);
   }
@@ -124,18 +132,23 @@ struct LoihiLif {
   static runtime::UpdateResult update(const Params& p, State& s, std::uint32_t i, const float* input,
                                       const runtime::UpdateContext&) {
     constexpr std::int64_t kInputBound = std::int64_t{1} << 40;
-    std::int64_t a_in = integer_input(input[0]);
-    for (std::uint32_t r = 0; r < p.shifted_receptors; ++r) a_in += integer_input(input[1 + r]) >> p.receptor_shift[r];
+    bool non_finite = false;
+    bool input_clipped = false;
+    std::int64_t a_in = integer_input(input[0], non_finite, input_clipped);
+    for (std::uint32_t r = 0; r < p.shifted_receptors; ++r) {
+      a_in += integer_input(input[1 + r], non_finite, input_clipped) >> p.receptor_shift[r];
+    }
     a_in = a_in > kInputBound ? kInputBound : (a_in < -kInputBound ? -kInputBound : a_in);
     const std::int64_t b = bias(p);
     const bool active = s.u[i] != 0 || s.v[i] != 0 || a_in != 0 || b != 0;
     const std::int64_t u = wrap24(decay(s.u[i], 4096 - p.du - 1) + a_in * 64);
     std::int64_t v = decay(s.v[i], 4096 - p.dv) + u + b;
+    const bool v_clipped = v < -kHalfRange + 1 || v > kHalfRange - 1;
     v = v < -kHalfRange + 1 ? -kHalfRange + 1 : (v > kHalfRange - 1 ? kHalfRange - 1 : v);
     const bool spiked = v > (static_cast<std::int64_t>(p.vth) << 6);
     s.u[i] = static_cast<std::int32_t>(u);
     s.v[i] = spiked ? 0 : static_cast<std::int32_t>(v);
-    return {spiked, active};
+    return {spiked, active, non_finite, input_clipped || v_clipped};
   }
 };
 

@@ -12,19 +12,22 @@
 //                     probes)
 //   M::update(params, state, i, input, context) -> UpdateResult
 //                     the update handler: integrates neuron i of the group with `input`, the kReceptors
-//                     values accumulated for it this tick, and decides whether it spikes.
+//                     values accumulated for it this tick, and decides whether it spikes. It may report
+//                     numerical trouble (runtime/numerical_warnings.h) in UpdateResult::non_finite and
+//                     ::saturated; the group counts them per update range.
 // Optionally, a model may also give a batch form of the update handler, so it can vectorise:
 //   M::update_batch(params, state, begin, end, input, input_stride, context, spiked) -> BatchUpdateResult
 //                     does exactly what M::update does for i = begin, ..., end−1 in that order (`input`
 //                     points at neuron `begin`'s accumulator, `input_stride` floats per neuron), sets
-//                     spiked[i − begin] to 1 or 0, and returns the numbers of active updates and of
-//                     spikes. Its results must be bit-identical to M::update's. The group calls it on
+//                     spiked[i − begin] to 1 or 0, and returns the numbers of active updates, of
+//                     spikes and of the updates M::update would have reported as non-finite or
+//                     saturated. Its results must be bit-identical to M::update's. The group calls it on
 //                     chunks of at most kUpdateBatch neurons, and zeroes each chunk's input after the
 //                     call (the slot's next use starts from zero), unless the model declares
 //   M::kConsumesInput = true: then update_batch takes `float* input` and leaves every input value
 //                     it was given zeroed itself, so the zeroing costs no second pass over the chunk.
 // The synaptic handler is the runtime's: a delivered spike only adds its weight into the target's
-// accumulator slot for its arrival tick (DESIGN.md §2). A group's update loop is a template over M,
+// accumulator slot for its arrival tick (docs/runtime.md, "A tick"). A group's update loop is a template over M,
 // so the per-neuron call is direct and inlinable; the only virtual call is one per group slice per tick.
 #pragma once
 
@@ -37,9 +40,11 @@
 #include <span>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "runtime/energy_ledger.h"
+#include "runtime/numerical_warnings.h"
 #include "runtime/types.h"
 
 namespace ganglion::runtime {
@@ -49,6 +54,8 @@ namespace ganglion::runtime {
 struct UpdateResult {
   bool spiked = false;
   bool active = true;
+  bool non_finite = false;  // the neuron's state is NaN or infinite after the update
+  bool saturated = false;   // a fixed-point model clipped its input or state to its register range
 };
 
 struct UpdateContext {
@@ -63,7 +70,7 @@ struct StateInit {
   NeuronId first_id = 0;
 };
 
-// Visitor over typed state fields; the checkpoint and probes use it.
+// Visitor over typed state fields; checkpoint restore and probes use it.
 class FieldVisitor {
  public:
   virtual ~FieldVisitor() = default;
@@ -71,6 +78,16 @@ class FieldVisitor {
   virtual void field(std::string_view name, std::vector<double>& values) = 0;
   virtual void field(std::string_view name, std::vector<std::int32_t>& values) = 0;
   virtual void field(std::string_view name, std::vector<std::uint8_t>& values) = 0;
+};
+
+// The same fields, read-only; checkpoint saving uses it.
+class ConstFieldVisitor {
+ public:
+  virtual ~ConstFieldVisitor() = default;
+  virtual void field(std::string_view name, const std::vector<float>& values) = 0;
+  virtual void field(std::string_view name, const std::vector<double>& values) = 0;
+  virtual void field(std::string_view name, const std::vector<std::int32_t>& values) = 0;
+  virtual void field(std::string_view name, const std::vector<std::uint8_t>& values) = 0;
 };
 
 template <class M>
@@ -91,8 +108,10 @@ concept NeuronModel =
 inline constexpr std::uint32_t kUpdateBatch = 1024;
 
 struct BatchUpdateResult {
-  std::uint64_t active = 0;  // updates that count as active
-  std::uint32_t spikes = 0;  // flags set to 1; when 0, the flags need not have been written
+  std::uint64_t active = 0;      // updates that count as active
+  std::uint32_t spikes = 0;      // flags set to 1; when 0, the flags need not have been written
+  std::uint32_t non_finite = 0;  // updates that left a non-finite state (UpdateResult::non_finite)
+  std::uint32_t saturated = 0;   // updates that saturated (UpdateResult::saturated)
 };
 
 template <class M>
@@ -130,11 +149,13 @@ class GroupBase {
   // Updates neurons [begin, end) of this group. `input` points at neuron `begin`'s accumulator, with
   // `input_stride` floats per neuron (the core's receptor count); the update consumes it, leaving it
   // zeroed for the slot's next use. Local spike indices, offset by `local_offset`, are appended to
-  // `spiked`; the ledger counts active and inactive updates.
+  // `spiked`; the ledger counts active and inactive updates, `warnings` what the model reported.
   virtual void update_range(std::uint32_t begin, std::uint32_t end, float* input, std::size_t input_stride,
                             Tick tick, std::uint64_t seed, std::uint32_t local_offset,
-                            std::vector<std::uint32_t>& spiked, Counts& counts) = 0;
+                            std::vector<std::uint32_t>& spiked, Counts& counts, NumericalWarnings& warnings) = 0;
   virtual void visit_state(FieldVisitor& visitor) = 0;
+  // Read-only visit of the same fields, in the same order.
+  void visit_state(ConstFieldVisitor& visitor) const;
 
  private:
   friend class NetworkBuilder;
@@ -142,6 +163,33 @@ class GroupBase {
   std::size_t size_;
   NeuronId first_id_ = 0;
 };
+
+namespace detail {
+// Hands each field a model's for_each_field visits on to a ConstFieldVisitor, as const.
+class ReadOnlyFields final : public FieldVisitor {
+ public:
+  explicit ReadOnlyFields(ConstFieldVisitor& visitor) : visitor_(visitor) {}
+  void field(std::string_view name, std::vector<float>& values) override { visitor_.field(name, std::as_const(values)); }
+  void field(std::string_view name, std::vector<double>& values) override { visitor_.field(name, std::as_const(values)); }
+  void field(std::string_view name, std::vector<std::int32_t>& values) override {
+    visitor_.field(name, std::as_const(values));
+  }
+  void field(std::string_view name, std::vector<std::uint8_t>& values) override {
+    visitor_.field(name, std::as_const(values));
+  }
+
+ private:
+  ConstFieldVisitor& visitor_;
+};
+}  // namespace detail
+
+// A model declares for_each_field once, over its mutable fields (the NeuronModel contract), so the
+// read-only visit goes through it: sound, because no group is ever created const and ReadOnlyFields
+// passes every field on as const.
+inline void GroupBase::visit_state(ConstFieldVisitor& visitor) const {
+  detail::ReadOnlyFields fields(visitor);
+  const_cast<GroupBase&>(*this).visit_state(fields);
+}
 
 template <NeuronModel M>
 class NeuronGroup final : public GroupBase {
@@ -168,9 +216,11 @@ class NeuronGroup final : public GroupBase {
 
   void update_range(std::uint32_t begin, std::uint32_t end, float* input, std::size_t input_stride, Tick tick,
                     std::uint64_t seed, std::uint32_t local_offset, std::vector<std::uint32_t>& spiked,
-                    Counts& counts) override {
+                    Counts& counts, NumericalWarnings& warnings) override {
     const UpdateContext context{tick, seed, first_id()};
     std::uint64_t active = 0;
+    std::uint64_t non_finite = 0;
+    std::uint64_t saturated = 0;
     if constexpr (BatchNeuronModel<M>) {
       // The batch writes flags [0, n) when it reports spikes; the eight after n are zeroed before the
       // scan reads them. Nothing else is read, so the array needs no initialising.
@@ -182,6 +232,8 @@ class NeuronGroup final : public GroupBase {
             M::update_batch(params_, state_, first, first + n, chunk, input_stride, context, flags);
         if constexpr (!consumes_input<M>()) clear_input(chunk, n * input_stride);
         active += result.active;
+        non_finite += result.non_finite;
+        saturated += result.saturated;
         if (result.spikes == 0) continue;
         // Spikes are sparse: read the flags eight at a time, find the set ones by bit scan, and stop
         // once all of them are found.
@@ -204,14 +256,19 @@ class NeuronGroup final : public GroupBase {
       for (std::uint32_t i = begin; i < end; ++i, input += input_stride) {
         const UpdateResult result = M::update(params_, state_, i, input, context);
         active += result.active ? 1 : 0;
+        non_finite += result.non_finite ? 1 : 0;
+        saturated += result.saturated ? 1 : 0;
         if (result.spiked) spiked.push_back(local_offset + (i - begin));
       }
       clear_input(range, (end - begin) * input_stride);
     }
     counts.neuron_updates_active += active;
     counts.neuron_updates_inactive += (end - begin) - active;
+    warnings.non_finite_state += non_finite;
+    warnings.saturated_updates += saturated;
   }
 
+  using GroupBase::visit_state;
   void visit_state(FieldVisitor& visitor) override { state_.for_each_field(visitor); }
 
  private:

@@ -23,6 +23,25 @@
 // Checkpoints capture the whole state between ticks (weights, neuron state, accumulators, in-flight
 // messages, the pending learn step, modulators, ledgers, ingress sequence numbers) and are written
 // atomically; a resumed run continues bit-identically.
+//
+// Cost of the outboxes. There is one outbox per ordered pair of cores and tick parity: 2·C² vectors
+// for C cores, each reserved at construction to the routes between its pair (16 bytes a route). The
+// vector headers alone take 48·C² bytes (48 MB at 1024 cores, 3 KB at 8), and each core's deliver
+// looks at C outboxes a tick, so a tick reads C² outbox sizes even when nothing spiked. That is why
+// circuit files limit the core count (CircuitLimits::max_cores, 1024).
+//
+// Who owns which state. The Network owns structure, weights and neuron state; the Simulator is their
+// only writer while it exists (runtime/network.h). The Simulator owns everything else that changes
+// per tick: per core (CoreState) the accumulator ring, spike flags, delivered rows, rule state per
+// synapse, the ledger and the numerical warnings, each written only by the core's worker thread; the outboxes, written by
+// their source core in routing and read by their destination core after the barrier; and, written
+// only in the io phase or between runs, the tick, the pending learn step, modulators, spikes(t),
+// monitors, probes and the ingress. Hooks run in the io phase on one thread and may call
+// set_modulator, inject and the read-only accessors.
+//
+// Misuse aborts (runtime/check.h): a Simulator over a Network that NetworkBuilder::build() did not
+// make, and, from a hook during a run, run(), finish(), load_checkpoint() or adding a hook, monitor or
+// probe. Wrong values (an unknown modulator or neuron, a bad checkpoint file) are ConfigErrors.
 #pragma once
 
 #include <barrier>
@@ -40,6 +59,7 @@
 #include "runtime/energy_ledger.h"
 #include "runtime/ingress.h"
 #include "runtime/network.h"
+#include "runtime/numerical_warnings.h"
 #include "runtime/recording.h"
 #include "runtime/tick_source.h"
 
@@ -98,8 +118,9 @@ class Simulator {
   // The next tick to run.
   Tick tick() const { return tick_; }
 
-  void add_output_hook(IoHook hook) { output_hooks_.push_back(std::move(hook)); }
-  void add_input_hook(IoHook hook) { input_hooks_.push_back(std::move(hook)); }
+  // Hooks, monitors and probes are added between runs; adding one from a hook aborts (runtime/check.h).
+  void add_output_hook(IoHook hook);
+  void add_input_hook(IoHook hook);
 
   // Runs up to `ticks` ticks, paced by `source` (free-running when omitted). Stops early when a hook
   // asks or the source ends the run. An exception from a hook ends the run and is rethrown here.
@@ -117,6 +138,8 @@ class Simulator {
 
   // Totals over cores, including barriers.
   Counts counts() const;
+  // Numerical trouble the models and rules reported, summed over cores (runtime/numerical_warnings.h).
+  NumericalWarnings numerical_warnings() const;
   const Counts& core_counts(CoreId core) const { return core_state_.at(core).counts; }
   std::span<const NeuronId> last_spikes() const { return spikes_; }
 
@@ -142,6 +165,7 @@ class Simulator {
     std::vector<std::vector<std::uint32_t>> projection_rows;  // per projection: its rows here (every-row rules)
     std::uint8_t uniform_delay = 0;             // the delay of every synapse here, or 0 if they differ
     Counts counts;
+    NumericalWarnings warnings;                 // not checkpointed
   };
   struct Completion {
     Simulator* simulator;
@@ -182,6 +206,7 @@ class Simulator {
 
   Tick tick_ = 0;
   bool learn_pending_ = false;
+  bool running_ = false;  // inside run(): hooks may not start another run or change the hook lists
   std::uint64_t barriers_ = 0;
 
   // Run control, written only in the io phase (ordered by the barrier).

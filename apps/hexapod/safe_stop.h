@@ -1,5 +1,5 @@
 // ganglion/apps/hexapod/safe_stop.h — the robot body under supervision: every fault, a movement that never
-// finishes, a lost camera, a signal or the stop button ends in the same orderly stop (DESIGN.md §6).
+// finishes, a lost camera, a signal or the stop button ends in the same orderly stop (docs/hardware.md, "Faults and the safe stop").
 //
 // Contract
 //   SupervisedRobotBody(bus, frames, parameters, delay, movement_timeout)

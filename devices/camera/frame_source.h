@@ -28,7 +28,7 @@
 //   make_frame_source(source)  the implementation a parsed spec selects (fake or VideoCapture).
 //
 // On Raspberry Pi OS bookworm the camera is driven by libcamera, which V4L2 index 0 does not reach: use
-// kPiCameraPipeline (DESIGN.md §6, docs/camera.md), or run the program under `libcamerify` with "0".
+// kPiCameraPipeline (docs/camera.md), or run the program under `libcamerify` with "0".
 #pragma once
 
 #include <chrono>

@@ -1,4 +1,4 @@
-// ganglion/devices/sim/paper_body.h — the rule-table body: exactly the paper's assumptions (DESIGN.md §5).
+// ganglion/devices/sim/paper_body.h — the rule-table body: exactly the paper's assumptions (docs/hexapod.md).
 //
 // Contract
 //   An empty leg set or a tripod ({1,3,5}, {2,4,6}) keeps balance; any other non-empty set loses it.

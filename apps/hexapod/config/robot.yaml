@@ -22,7 +22,7 @@ gpio:
 
 camera:
   # A V4L2 index ("0"), /dev/videoN, a video file, a GStreamer pipeline ending in appsink, or fake:...
-  # The default is the Pi camera through libcamera on Pi OS bookworm (DESIGN.md §6).
+  # The default is the Pi camera through libcamera on Pi OS bookworm (docs/camera.md).
   source: "libcamerasrc ! video/x-raw,width=640,height=480 ! videoconvert ! appsink drop=1 max-buffers=1"
   open_timeout_ms: 10000
 

@@ -5,7 +5,7 @@
 //     PCA9685 → servos  the PCA9685 model's channel observer gives each leg channel's pulse width. A servo
 //                turns it into an angle: (pulse_us − centre_us) / us_per_degree, clamped to ±max_angle
 //                (defaults: 300 counts at 50 Hz = 1464.8 µs centre, 2.33 counts per degree = 11.38 µs per
-//                degree: devices/servo_calibration.h, DESIGN.md §6). No pulse (full off, asleep, halted
+//                degree: devices/servo_calibration.h, docs/hardware.md). No pulse (full off, asleep, halted
 //                for RESTART) means a limp servo: the actuator gives no torque.
 //                The servo moves its set point toward that angle at most speed_rad_s (SG90: 0.1 s per 60° =
 //                10.47 rad/s); the position actuator (kp, forcerange in the MJCF) follows it with the stall
