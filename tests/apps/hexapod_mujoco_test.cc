@@ -13,6 +13,7 @@
 #include <string>
 
 #include "apps/hexapod/hexapod_bodies.h"
+#include "apps/hexapod/hexapod_loop.h"
 #include "apps/hexapod/hexapod_sweep.h"
 #include "app_test_support.h"
 
@@ -133,6 +134,41 @@ TEST(HexapodMujocoCli, FramesAndRecordWriteTheSameNonBlankChaseCameraFrames) {
   fs::remove_all(dir);
 }
 #endif
+
+TEST(HexapodMujocoLearning, ASmallPhysicsRunConvergesToTheTripodAndWalksAtItsSpeed) {
+  REQUIRE_MUJOCO();
+  HexapodRunConfig config;
+  config.body = "mujoco-fast";
+  config.rule = kernels::HexapodRuleKind::kImproved;
+  config.seed = 2;
+  config.ticks = 80;
+  HexapodLoop loop(config);
+  ASSERT_FALSE(loop.calibration().is_null());
+  EXPECT_EQ(loop.config().reward.gyro_threshold, loop.calibration()["gyro_threshold"].get<double>());
+  EXPECT_EQ(loop.config().reward.progress_target, kProgressTarget);
+  EXPECT_EQ(loop.config().reward.free_fall_accel, kFreeFallAccel);
+  const double start = body_seconds(loop.body());
+  loop.run(config.ticks);
+  const RunOutcome outcome = loop.finish();
+  ASSERT_TRUE(outcome.converged);
+  EXPECT_EQ(outcome.convergence_tick, 21);
+  const auto physics = physics_summary(loop.body(), start);
+  ASSERT_TRUE(physics.has_value());
+  EXPECT_EQ((*physics)["falls"].get<std::int64_t>(), 0);
+  EXPECT_GT((*physics)["forward_m"].get<double>(), 1.0);
+}
+
+TEST(HexapodMujocoLearning, ThePaperBodyKeepsAlgorithm2WithoutTheRobotCues) {
+  HexapodRunConfig config;
+  HexapodLoop loop(config);
+  EXPECT_TRUE(loop.calibration().is_null());
+  EXPECT_EQ(loop.config().reward.progress_target, 0.0);
+  EXPECT_EQ(loop.config().reward.free_fall_accel, 0.0);
+  config.body = "quasistatic";
+  HexapodLoop quasistatic(config);
+  EXPECT_EQ(quasistatic.config().reward.progress_target, kProgressTarget);
+  EXPECT_EQ(quasistatic.config().reward.free_fall_accel, 0.0);
+}
 
 TEST(HexapodMujocoSweep, ResultsAreIdenticalAtOneAndTwoThreads) {
   REQUIRE_MUJOCO();

@@ -62,7 +62,7 @@ TEST(AttitudeEstimatorTest, LinearAccelerationDoesNotTiltTheEstimate) {
   // A brisk forward jerk of 0.8 g with no rotation: the raw accelerometer direction swings by 38.7 degrees,
   // but |a| is 1.28 g, outside the ±0.25 g gate, so the estimate does not move.
   for (int i = 0; i < 20; ++i) estimator.update(kStill, {0.8 * kGravity, 0.0, kGravity}, kPeriod);
-  EXPECT_NEAR(estimator.tilt_deg({0.0, 0.0, 1.0}), 0.0, 1e-12);
+  EXPECT_NEAR(estimator.tilt_deg({0.0, 0.0, 1.0}), 0.0, 1e-6);
 }
 
 TEST(AttitudeEstimatorTest, ConvergesToAStaticTiltAtTheAccelerometerGain) {
@@ -83,7 +83,7 @@ TEST(AttitudeEstimatorTest, YawRateIsNotATippingRate) {
   ASSERT_TRUE(estimator.reset(tilted(0)));
   estimator.update({0.0, 0.0, 1.5}, tilted(0), kPeriod);
   EXPECT_NEAR(estimator.rate_rad_s(), 0.0, 1e-12);
-  EXPECT_NEAR(estimator.tilt_deg({0.0, 0.0, 1.0}), 0.0, 1e-9);
+  EXPECT_NEAR(estimator.tilt_deg({0.0, 0.0, 1.0}), 0.0, 1e-6);  // acos near 1 turns rounding into 1e-7 degrees
 }
 
 TEST(AttitudeEstimatorTest, IgnoresAndCountsNonFiniteSamples) {
@@ -171,7 +171,7 @@ TEST(BalanceDetectorTest, AJerkOfTheBodyIsNotALossOfBalance) {
   feed(detector, {0.8 * kGravity, 0.0, kGravity}, 20);
   feed(detector, tilted(0), 10);
   const BalanceVerdict verdict = detector.end_movement();
-  EXPECT_NEAR(verdict.peak_deg, 0.0, 1e-9);
+  EXPECT_NEAR(verdict.peak_deg, 0.0, 1e-6);
   EXPECT_FALSE(verdict.balance_lost);
   EXPECT_NEAR(verdict.max_accel_m_s2, kGravity * std::sqrt(1.64), 1e-9);
 }
@@ -213,7 +213,7 @@ TEST(BalanceDetectorTest, YawingDoesNotChangeTilt) {
   detector.begin_movement();
   for (int i = 0; i < 100; ++i) detector.add_sample({0.0, 0.0, 1.57}, tilted(0));  // a quarter turn in 1 s
   const BalanceVerdict verdict = detector.end_movement();
-  EXPECT_NEAR(verdict.peak_deg, 0.0, 1e-9);
+  EXPECT_NEAR(verdict.peak_deg, 0.0, 1e-6);
   EXPECT_NEAR(verdict.peak_rate_rad_s, 0.0, 1e-12);
   EXPECT_FALSE(verdict.balance_lost);
 }

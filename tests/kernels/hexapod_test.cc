@@ -265,5 +265,51 @@ TEST(HexapodCpg, LegMaskFollowsCpgSpikes) {
   EXPECT_EQ(leg_mask_from_spikes(spikes, 2), 0b010101);
 }
 
+TEST(HexapodRewardCues, ABalancedShortStepIsRewardedAsALossWithItsLegCount) {
+  HexapodRewardParams p;
+  p.progress_target = 0.8;
+  const auto pair = hexapod_reward(p, 0b001001, 0.0, 0.1, 0.6, 400);  // legs 1, 4: balanced, 0.6 strides
+  EXPECT_FALSE(pair.tipped);
+  EXPECT_TRUE(pair.short_step);
+  EXPECT_TRUE(pair.balance_lost);
+  EXPECT_FALSE(pair.forward);
+  EXPECT_EQ(pair.gyro, p.lost_few_legs);
+  EXPECT_EQ(pair.unfired, p.unfired_few_legs);
+  EXPECT_EQ(pair.total, p.lost_few_legs + p.visual_none);
+  const auto four = hexapod_reward(p, 0b101101, 0.0, 0.1, 0.5, 400);  // 4 legs balanced on a diagonal pair
+  EXPECT_EQ(four.gyro, p.lost_many_legs);
+  const auto tripod = hexapod_reward(p, 0b010101, 0.0, 0.1, 1.0, 400);
+  EXPECT_FALSE(tripod.balance_lost);
+  EXPECT_TRUE(tripod.forward);
+  EXPECT_EQ(tripod.total, p.balance_kept + p.visual_forward);
+  const auto none = hexapod_reward(p, 0, 0.0, 0.0, 0.0, 400);  // standing still is not a step
+  EXPECT_FALSE(none.short_step);
+}
+
+TEST(HexapodRewardCues, ALurchWhileTippingIsNotForwardWithTheProgressTarget) {
+  HexapodRewardParams p;
+  const auto off = hexapod_reward(p, 0b001101, 0.0, 1.4, 1.3, 400);
+  EXPECT_TRUE(off.forward);  // Algorithm 2 as written
+  p.progress_target = 0.8;
+  const auto on = hexapod_reward(p, 0b001101, 0.0, 1.4, 1.3, 400);
+  EXPECT_TRUE(on.tipped);
+  EXPECT_FALSE(on.forward);
+  EXPECT_EQ(on.total, p.lost_three_legs + p.visual_none);
+}
+
+TEST(HexapodRewardCues, AFreeFallLosesBalanceWhateverTheTilt) {
+  HexapodRewardParams p;
+  p.free_fall_accel = 2.94;
+  const auto drop = hexapod_reward(p, 0b111111, 0.0, 0.05, 0.0, 400, 0.3);
+  EXPECT_TRUE(drop.dropped);
+  EXPECT_FALSE(drop.tipped);
+  EXPECT_TRUE(drop.balance_lost);
+  EXPECT_EQ(drop.gyro, p.lost_many_legs);
+  const auto step = hexapod_reward(p, 0b010101, 0.0, 0.05, 1.0, 400, 7.1);
+  EXPECT_FALSE(step.dropped);
+  EXPECT_THROW(validate(HexapodRewardParams{.free_fall_accel = -1.0}, "r"), ConfigError);
+  EXPECT_THROW(validate(HexapodRewardParams{.progress_target = 3.0}, "r"), ConfigError);
+}
+
 }  // namespace
 }  // namespace ganglion::kernels

@@ -5,6 +5,8 @@
 #include <filesystem>
 #include <fstream>
 #include <numbers>
+#include <string>
+#include <vector>
 
 #include <opencv2/core.hpp>
 
@@ -13,6 +15,7 @@
 #include "devices/pca9685.h"
 #include "devices/sim/mujoco/mujoco_body.h"
 #include "devices/sim/mujoco/reference_gaits.h"
+#include "devices/sim/mujoco/sim_clock.h"
 #include "runtime/ingress.h"
 
 namespace ganglion::devices::sim::mujoco {
@@ -154,6 +157,124 @@ TEST(MujocoBody, FourLegStepReportsBalanceLostToTheReward) {
   EXPECT_EQ(four.legs, 0b110011);
   EXPECT_GT(four.gyro_final - four.gyro_initial, 0.5);  // the reward's G_thresh: balance lost
   EXPECT_GT(body.stats().last_movement_max_tilt_deg, 10.0);
+}
+
+// Largest true and estimated tilt excursions of a reference gait after its first movement (the first starts from
+// the centred stance), and the estimator's error against the truth.
+struct GaitTilt {
+  double true_excursion = 0.0;
+  double estimated_excursion = 0.0;
+  PhysicsStats stats;
+};
+GaitTilt walk_and_measure(const char* gait, double seconds) {
+  MujocoBody body(fast_body());
+  body.set_tracing(true);
+  runtime::Ingress ingress;
+  body.activate(ingress);
+  walk_reference_gait(body, gait, seconds, ingress);
+  GaitTilt out;
+  for (std::size_t i = 1; i < body.trace().size(); ++i) {
+    out.true_excursion = std::max(out.true_excursion, body.trace()[i].true_excursion_deg);
+    out.estimated_excursion = std::max(out.estimated_excursion, body.trace()[i].estimated_excursion_deg);
+  }
+  out.stats = body.stats();
+  return out;
+}
+
+TEST(MujocoBody, ScriptedTripodKeepsTheTorsoLevelAndAFourLegLiftTipsIt) {
+  const GaitTilt tripod = walk_and_measure("tripod", 6.0);
+  const GaitTilt four = walk_and_measure("four", 6.0);
+  EXPECT_LT(tripod.true_excursion, 4.0);
+  EXPECT_LT(tripod.stats.max_tilt_deg, 4.0);
+  EXPECT_GT(four.true_excursion, 15.0);
+  // The estimate tells them apart as the truth does.
+  EXPECT_LT(tripod.estimated_excursion, 4.0);
+  EXPECT_GT(four.estimated_excursion, 15.0);
+}
+
+TEST(MujocoBody, AttitudeEstimateFollowsTheTrueAttitudeDuringATripodGait) {
+  const GaitTilt tripod = walk_and_measure("tripod", 6.0);
+  EXPECT_GT(tripod.stats.attitude_error_rms_deg, 0.0);
+  EXPECT_LT(tripod.stats.attitude_error_rms_deg, 1.0);
+  EXPECT_LT(tripod.stats.attitude_error_peak_deg, 3.0);
+}
+
+TEST(MujocoBody, DroppingOnAllSixLegsIsAFreeFallNotATilt) {
+  MujocoBody body(fast_body());
+  runtime::Ingress ingress;
+  body.activate(ingress);
+  body.command(0b111111, 0);
+  auto events = ingress.drain(0);
+  ASSERT_EQ(events.size(), 1u);
+  const MovementReport drop = decode_report(events[0]);
+  EXPECT_LT(drop.gyro_final - drop.gyro_initial, 0.5);  // level: the tilt says nothing
+  EXPECT_LT(drop.accel, 0.3 * 9.80665);                 // the smallest |a| does
+}
+
+TEST(MujocoBody, CalibrationPutsTheThresholdBetweenTheTripodAndTheLiftAndIsDeterministic) {
+  CalibrationParameters parameters;
+  BodyCalibration first, second;
+  {
+    MujocoBody body(fast_body());
+    ASSERT_TRUE(body.calibrate(parameters, first).ok());
+    EXPECT_EQ(body.balance().parameters().threshold_deg, first.threshold_deg);
+    EXPECT_EQ(body.parameters().stride_px, first.stride_px);
+    EXPECT_EQ(body.movements(), 0);  // scripted moves are not movements of the run
+  }
+  {
+    MujocoBody body(fast_body());
+    ASSERT_TRUE(body.calibrate(parameters, second).ok());
+  }
+  ASSERT_EQ(first.tripod_excursion_deg.size(), 4u);
+  double tripod_max = 0.0;
+  for (std::size_t i = 1; i < first.tripod_excursion_deg.size(); ++i) {
+    tripod_max = std::max(tripod_max, first.tripod_excursion_deg[i]);
+  }
+  EXPECT_EQ(first.threshold_deg, tripod_max + 0.5 * (first.lift_excursion_deg - tripod_max));
+  EXPECT_GT(first.lift_excursion_deg, 15.0);
+  EXPECT_LT(tripod_max, 4.0);
+  EXPECT_GT(first.stride_px, 5.0);
+  EXPECT_EQ(first.gyro_threshold_report, first.threshold_deg * 0.05);
+  EXPECT_EQ(first.threshold_deg, second.threshold_deg);
+  EXPECT_EQ(first.stride_px, second.stride_px);
+  EXPECT_EQ(first.tripod_progress_px, second.tripod_progress_px);
+}
+
+TEST(MujocoBody, AfterCalibrationATripodStepReportsAbout1Stride) {
+  MujocoBody body(fast_body());
+  BodyCalibration calibration;
+  ASSERT_TRUE(body.calibrate(CalibrationParameters{}, calibration).ok());
+  runtime::Ingress ingress;
+  body.activate(ingress);
+  body.command(0b101010, 0);  // the calibration ended on {1,3,5}: this is the next step of the alternation
+  const auto events = ingress.drain(0);
+  ASSERT_EQ(events.size(), 1u);
+  const MovementReport step = decode_report(events[0]);
+  EXPECT_NEAR(step.visual_motion, 1.0, 0.1);
+  EXPECT_LT(step.gyro_final - step.gyro_initial, calibration.gyro_threshold_report);
+}
+
+TEST(SimTimer, WaitsRunInExpiryOrderThenArmOrderAndCancelPostsAborted) {
+  boost::asio::io_context io;
+  SimTime time;
+  SimClock::Binding binding(time);
+  SimTimerService& service = boost::asio::use_service<SimTimerService>(io);
+  SimTimer a(io.get_executor()), b(io.get_executor()), c(io.get_executor());
+  std::vector<std::string> order;
+  a.expires_at(SimClock::time_point(std::chrono::milliseconds(20)));
+  b.expires_at(SimClock::time_point(std::chrono::milliseconds(10)));
+  c.expires_at(SimClock::time_point(std::chrono::milliseconds(20)));
+  a.async_wait([&](const boost::system::error_code& e) { order.push_back(e ? "a aborted" : "a"); });
+  b.async_wait([&](const boost::system::error_code& e) { order.push_back(e ? "b aborted" : "b"); });
+  c.async_wait([&](const boost::system::error_code& e) { order.push_back(e ? "c aborted" : "c"); });
+  EXPECT_EQ(service.run_due(SimClock::time_point(std::chrono::milliseconds(9))), 0u);
+  EXPECT_EQ(service.run_due(SimClock::time_point(std::chrono::milliseconds(10))), 1u);
+  EXPECT_EQ(c.cancel(), 1u);
+  EXPECT_EQ(c.cancel(), 0u);
+  EXPECT_EQ(service.run_due(SimClock::time_point(std::chrono::milliseconds(30))), 1u);
+  io.poll();
+  EXPECT_EQ(order, (std::vector<std::string>{"b", "a", "c aborted"}));
+  EXPECT_EQ(service.pending(), 0u);
 }
 
 TEST(MujocoBody, StandingStillKeepsBalanceAndSeesNoForwardMotion) {
