@@ -336,7 +336,7 @@ class RobotBody : public Body {
   }
 
   // Standing still for `duration`, watched as a movement of no legs: its tilt and rate are the noise.
-  DeviceStatus observe_rest(std::chrono::nanoseconds duration, BalanceVerdict& verdict) {
+  DeviceStatus observe_rest(std::chrono::nanoseconds duration, BalanceVerdict& verdict, double& accel) {
     std::atomic<bool> begun{false};
     boost::asio::post(executor_, [this, &begun] {
       if (!reference_set_) reference_set_ = balance_.set_reference_from_window();
@@ -348,8 +348,9 @@ class RobotBody : public Body {
     }
     delay_(duration);
     std::atomic<bool> ended{false};
-    boost::asio::post(executor_, [this, &verdict, &ended] {
+    boost::asio::post(executor_, [this, &verdict, &accel, &ended] {
       verdict = balance_.end_movement();
+      accel = last_accel_;  // read on the executor, which writes it
       ended = true;
     });
     if (!wait_for([&] { return ended.load(); }, std::chrono::seconds(5))) {
@@ -367,13 +368,13 @@ class RobotBody : public Body {
     out.gyro_bias_rad_s = imu_.gyro_bias();
     const std::uint64_t samples_before = samples_seen_.load();
     BalanceVerdict rest;
-    DeviceStatus status = observe_rest(std::chrono::nanoseconds(static_cast<std::int64_t>(p.rest_seconds * 1e9)), rest);
+    DeviceStatus status = observe_rest(std::chrono::nanoseconds(static_cast<std::int64_t>(p.rest_seconds * 1e9)), rest,
+                                       out.rest_accel_m_s2);
     if (!status.ok()) return status;
     if (samples_seen_.load() == samples_before || !rest.valid) {
       return fail(DeviceStatus::failure(FaultCode::kNone, "calibration: the IMU gave no usable sample in " +
                                                               std::to_string(p.rest_seconds) + " s at rest"));
     }
-    out.rest_accel_m_s2 = last_accel_;
     const double gravity = balance_.parameters().attitude.gravity;
     if (!(std::abs(out.rest_accel_m_s2 - gravity) <= p.rest_gravity_tolerance * gravity)) {
       return fail(DeviceStatus::failure(

@@ -3,7 +3,6 @@
 #include <cmath>
 #include <string>
 
-#include "devices/body_state.h"
 #include "devices/sim/noise.h"
 
 namespace ganglion::devices::sim {
@@ -44,20 +43,6 @@ void PaperBody::command(std::uint8_t legs, Tick) {
   const MovementReport r = simulate(legs, sequence_++);
   if (r.legs == 0b010101 || r.legs == 0b101010) pose_.x += params_.stride;
   post_report(r);
-}
-
-std::vector<std::byte> PaperBody::save_state() const {
-  BodyStateBytes out;
-  out.put(sequence_);
-  out.put(pose_);
-  return std::move(out).take();
-}
-
-void PaperBody::restore_state(std::span<const std::byte> bytes) {
-  BodyStateReader in{bytes, "paper"};
-  sequence_ = in.get<std::int64_t>();
-  pose_ = in.get<BodyPose>();
-  in.finish();
 }
 
 }  // namespace ganglion::devices::sim

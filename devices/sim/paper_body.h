@@ -10,6 +10,7 @@
 #pragma once
 
 #include "devices/body.h"
+#include "devices/sim/sim_bodies.h"
 
 namespace ganglion::devices::sim {
 
@@ -26,22 +27,17 @@ struct PaperBodyParams {
 
 void validate(const PaperBodyParams& params, std::string_view where);
 
-class PaperBody final : public Body {
+class PaperBody final : public KinematicBody {
  public:
   explicit PaperBody(PaperBodyParams params);
   std::string_view name() const override { return "paper"; }
   void command(std::uint8_t legs, Tick tick) override;
-  BodyPose pose() const override { return pose_; }
-  std::vector<std::byte> save_state() const override;
-  void restore_state(std::span<const std::byte> bytes) override;
 
   // The report this body gives for `legs` with noise drawn for movement `sequence` (no state change).
   MovementReport simulate(std::uint8_t legs, std::int64_t sequence) const;
 
  private:
   PaperBodyParams params_;
-  BodyPose pose_;
-  std::int64_t sequence_ = 0;
 };
 
 }  // namespace ganglion::devices::sim

@@ -7,7 +7,6 @@
 #include <string>
 #include <vector>
 
-#include "devices/body_state.h"
 #include "devices/sim/noise.h"
 
 namespace ganglion::devices::sim {
@@ -117,20 +116,6 @@ void QuasistaticBody::command(std::uint8_t legs, Tick) {
     pose_.y += d * std::sin(pose_.heading);
   }
   post_report(r);
-}
-
-std::vector<std::byte> QuasistaticBody::save_state() const {
-  BodyStateBytes out;
-  out.put(sequence_);
-  out.put(pose_);
-  return std::move(out).take();
-}
-
-void QuasistaticBody::restore_state(std::span<const std::byte> bytes) {
-  BodyStateReader in{bytes, "quasistatic"};
-  sequence_ = in.get<std::int64_t>();
-  pose_ = in.get<BodyPose>();
-  in.finish();
 }
 
 }  // namespace ganglion::devices::sim

@@ -17,6 +17,7 @@
 #include <array>
 
 #include "devices/body.h"
+#include "devices/sim/sim_bodies.h"
 
 namespace ganglion::devices::sim {
 
@@ -46,14 +47,11 @@ void validate(const QuasistaticBodyParams& params, std::string_view where);
 // −infinity when fewer than 3 points are given.
 double support_margin(std::span<const std::array<double, 2>> points, double px, double py);
 
-class QuasistaticBody final : public Body {
+class QuasistaticBody final : public KinematicBody {
  public:
   explicit QuasistaticBody(QuasistaticBodyParams params);
   std::string_view name() const override { return "quasistatic"; }
   void command(std::uint8_t legs, Tick tick) override;
-  BodyPose pose() const override { return pose_; }
-  std::vector<std::byte> save_state() const override;
-  void restore_state(std::span<const std::byte> bytes) override;
 
   MovementReport simulate(std::uint8_t legs, std::int64_t sequence) const;
   // The stance margin for this swing set (m), without noise.
@@ -62,8 +60,6 @@ class QuasistaticBody final : public Body {
  private:
   QuasistaticBodyParams params_;
   std::array<double, 64> margins_{};  // per swing set, computed once at configure time
-  BodyPose pose_;
-  std::int64_t sequence_ = 0;
 };
 
 }  // namespace ganglion::devices::sim
