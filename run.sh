@@ -30,7 +30,8 @@ required_packages=(
   libboost-dev libeigen3-dev nlohmann-json3-dev libyaml-cpp-dev
   libgpiod-dev
   libopencv-core-dev libopencv-imgproc-dev libopencv-videoio-dev libopencv-imgcodecs-dev
-  python3 python3-numpy python3-matplotlib python3-brian
+  libhdf5-dev
+  python3 python3-numpy python3-matplotlib python3-brian python3-h5py
 )
 # Installed only where the distribution has them (MuJoCo is not built for every architecture).
 optional_packages=(libmujoco-dev libosmesa6-dev)

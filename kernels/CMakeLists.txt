@@ -10,4 +10,9 @@ set_target_properties(ganglion_kernels PROPERTIES OUTPUT_NAME ganglion-kernels E
 # aarch64 builds all round identically.
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/cuba_lif.cc PROPERTIES
   COMPILE_OPTIONS "$<$<CXX_COMPILER_ID:GNU,Clang>:-fno-trapping-math;-ffp-contract=off>")
+# nir_neuron.cc: no FMA contraction either, so its Euler steps round as NIR's numpy reference does, on
+# every target (aarch64 compilers contract by default).
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/nir_neuron.cc PROPERTIES
+  COMPILE_OPTIONS "$<$<CXX_COMPILER_ID:GNU,Clang>:-ffp-contract=off>")
 add_subdirectory(circuit)
+add_subdirectory(nir)

@@ -2,6 +2,11 @@
 add_executable(ganglion_run main.cc)
 target_link_libraries(ganglion_run PRIVATE ganglion::circuit ganglion::kernels ganglion::runtime ganglion_warnings)
 target_compile_definitions(ganglion_run PRIVATE GANGLION_VERSION="${PROJECT_VERSION}")
+# MODEL.nir runs through ganglion::nir when the build has it (kernels/nir needs HDF5).
+if(TARGET ganglion::nir)
+  target_link_libraries(ganglion_run PRIVATE ganglion::nir)
+  target_compile_definitions(ganglion_run PRIVATE GANGLION_HAVE_NIR=1)
+endif()
 # Plug-ins resolve ganglion's symbols against the executable's, so there is one copy of the runtime.
 set_target_properties(ganglion_run PROPERTIES
   OUTPUT_NAME ganglion-run

@@ -1,4 +1,5 @@
 // ganglion-run — runs a circuit file (docs/circuits.md) and reports its energy.
+// A model file ending in .nir is a NIR graph instead: kernels/nir/run_nir.h has its flags (docs/nir.md).
 //
 //   ganglion-run CIRCUIT --ticks N --out DIR [--seed S] [--threads T] [--realtime PERIOD]
 //                [--plugin PATH]... [--set NAME=VALUE]... [--quiet]
@@ -25,6 +26,9 @@
 #include "runtime/plugin_api.h"
 #include "runtime/simulator.h"
 #include "runtime/tick_source.h"
+#if GANGLION_HAVE_NIR
+#include "kernels/nir/run_nir.h"
+#endif
 
 namespace {
 
@@ -171,6 +175,18 @@ void write_json(const fs::path& path, const nlohmann::json& json) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  const std::vector<std::string> args(argv + 1, argv + argc);
+  const bool nir = std::any_of(args.begin(), args.end(), [](const std::string& a) {
+    return a.size() > 4 && a[0] != '-' && a.compare(a.size() - 4, 4, ".nir") == 0;
+  });
+  if (nir) {
+#if GANGLION_HAVE_NIR
+    return nir::run_nir_command(args, std::cout, std::cerr);
+#else
+    std::cerr << "ganglion-run: this build has no NIR support (it needs the HDF5 C library, libhdf5-dev)\n";
+    return kExitUsage;
+#endif
+  }
   std::optional<Options> options;
   try {
     options = parse(argc, argv);

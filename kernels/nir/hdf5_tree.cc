@@ -1,0 +1,383 @@
+#include "kernels/nir/hdf5_tree.h"
+
+#include <hdf5.h>
+
+#include <algorithm>
+#include <cstring>
+#include <limits>
+#include <mutex>
+
+#include "runtime/types.h"
+
+namespace ganglion::nir {
+namespace {
+
+// Owns one HDF5 identifier and closes it with the matching H5?close.
+class Handle {
+ public:
+  using Closer = herr_t (*)(hid_t);
+  Handle() = default;
+  Handle(hid_t id, Closer closer) : id_(id), closer_(closer) {}
+  Handle(const Handle&) = delete;
+  Handle& operator=(const Handle&) = delete;
+  Handle(Handle&& other) noexcept : id_(other.id_), closer_(other.closer_) { other.id_ = -1; }
+  Handle& operator=(Handle&& other) noexcept {
+    std::swap(id_, other.id_);
+    std::swap(closer_, other.closer_);
+    return *this;
+  }
+  ~Handle() {
+    if (id_ >= 0 && closer_ != nullptr) closer_(id_);
+  }
+  hid_t get() const { return id_; }
+  bool ok() const { return id_ >= 0; }
+
+ private:
+  hid_t id_ = -1;
+  Closer closer_ = nullptr;
+};
+
+// The library prints its error stack to stderr by default; errors here become ConfigErrors instead.
+void silence_hdf5() {
+  static std::once_flag once;
+  std::call_once(once, [] { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); });
+}
+
+class Reader {
+ public:
+  Reader(std::string file, const Hdf5Limits& limits) : file_(std::move(file)), limits_(limits) {}
+
+  [[noreturn]] void fail(const std::string& path, const std::string& what) const {
+    throw ConfigError(file_ + ": HDF5 path '" + path + "': " + what);
+  }
+
+  Group read_root(hid_t file) {
+    Handle root(H5Gopen2(file, "/", H5P_DEFAULT), H5Gclose);
+    if (!root.ok()) fail("/", "cannot open the root group");
+    Group g;
+    g.path.assign(1, '/');
+    read_group(root.get(), g, 0, false);
+    return g;
+  }
+
+ private:
+  static std::string join(const std::string& parent, const std::string& name) {
+    std::string path = parent == "/" ? std::string() : parent;
+    path += '/';
+    path += name;
+    return path;
+  }
+
+  void count_object(const std::string& path) {
+    if (++objects_ > limits_.max_objects) {
+      fail(path, "more than " + std::to_string(limits_.max_objects) + " objects in the file");
+    }
+  }
+
+  void read_group(hid_t id, Group& group, std::uint32_t depth, bool metadata) {
+    if (depth > limits_.max_depth) fail(group.path, "groups nest deeper than " + std::to_string(limits_.max_depth));
+    H5G_info_t info;
+    if (H5Gget_info(id, &info) < 0) fail(group.path, "cannot read the group (truncated or corrupt file?)");
+    if (info.nlinks > limits_.max_links_per_group) {
+      fail(group.path, std::to_string(info.nlinks) + " links, more than the limit of " +
+                           std::to_string(limits_.max_links_per_group));
+    }
+    for (hsize_t k = 0; k < info.nlinks; ++k) {
+      const ssize_t length = H5Lget_name_by_idx(id, ".", H5_INDEX_NAME, H5_ITER_INC, k, nullptr, 0, H5P_DEFAULT);
+      if (length < 0) fail(group.path, "cannot read link " + std::to_string(k));
+      if (length > 4096) fail(group.path, "link " + std::to_string(k) + " has a name longer than 4096 bytes");
+      std::string name(static_cast<std::size_t>(length) + 1, '\0');
+      if (H5Lget_name_by_idx(id, ".", H5_INDEX_NAME, H5_ITER_INC, k, name.data(), name.size(), H5P_DEFAULT) < 0) {
+        fail(group.path, "cannot read link " + std::to_string(k));
+      }
+      name.resize(static_cast<std::size_t>(length));
+      const std::string path = join(group.path, name);
+      count_object(path);
+      H5L_info_t link;
+      if (H5Lget_info(id, name.c_str(), &link, H5P_DEFAULT) < 0) fail(path, "cannot read the link");
+      if (link.type != H5L_TYPE_HARD) fail(path, "is a soft, external or user-defined link; expected a group or dataset");
+      Handle object(H5Oopen(id, name.c_str(), H5P_DEFAULT), H5Oclose);
+      if (!object.ok()) fail(path, "cannot open the object (truncated or corrupt file?)");
+      const H5I_type_t type = H5Iget_type(object.get());
+      if (type == H5I_GROUP) {
+        Group child;
+        child.name = name;
+        child.path = path;
+        read_group(object.get(), child, depth + 1, metadata || name == "metadata");
+        group.groups.push_back(std::move(child));
+      } else if (type == H5I_DATASET) {
+        Dataset child;
+        child.name = name;
+        child.path = path;
+        read_dataset(object.get(), child, metadata);
+        group.datasets.push_back(std::move(child));
+      } else {
+        fail(path, "is neither a group nor a dataset (a named datatype?)");
+      }
+    }
+  }
+
+  void read_dataset(hid_t id, Dataset& d, bool metadata) {
+    Handle type(H5Dget_type(id), H5Tclose);
+    Handle space(H5Dget_space(id), H5Sclose);
+    if (!type.ok() || !space.ok()) fail(d.path, "cannot read the dataset's type or shape");
+    const H5S_class_t space_class = H5Sget_simple_extent_type(space.get());
+    if (space_class == H5S_SCALAR) {
+      d.scalar = true;
+    } else if (space_class == H5S_SIMPLE) {
+      const int rank = H5Sget_simple_extent_ndims(space.get());
+      if (rank < 0 || static_cast<std::uint32_t>(rank) > limits_.max_rank) {
+        fail(d.path, "rank " + std::to_string(rank) + " is out of range [0, " + std::to_string(limits_.max_rank) + "]");
+      }
+      std::vector<hsize_t> dims(static_cast<std::size_t>(rank));
+      if (rank > 0 && H5Sget_simple_extent_dims(space.get(), dims.data(), nullptr) < 0) fail(d.path, "cannot read the shape");
+      d.shape.assign(dims.begin(), dims.end());
+    } else {
+      fail(d.path, "has a null dataspace; expected a scalar or an array");
+    }
+    std::uint64_t count = 1;
+    for (std::uint64_t extent : d.shape) {
+      if (extent != 0 && count > limits_.max_dataset_elements / extent) {
+        fail(d.path, "more than " + std::to_string(limits_.max_dataset_elements) + " elements");
+      }
+      count *= extent;
+    }
+    if (count > limits_.max_dataset_elements) {
+      fail(d.path, std::to_string(count) + " elements, more than the limit of " + std::to_string(limits_.max_dataset_elements));
+    }
+    const H5T_class_t type_class = H5Tget_class(type.get());
+    d.element_bytes = H5Tget_size(type.get());
+    if (type_class == H5T_FLOAT) {
+      d.kind = Dataset::Kind::kFloat;
+    } else if (type_class == H5T_INTEGER) {
+      d.kind = Dataset::Kind::kInteger;
+      d.is_signed = H5Tget_sign(type.get()) != H5T_SGN_NONE;
+    } else if (type_class == H5T_STRING) {
+      d.kind = Dataset::Kind::kString;
+    } else {
+      d.kind = Dataset::Kind::kOther;
+    }
+    if (metadata || d.kind == Dataset::Kind::kOther || count == 0) return;
+    total_elements_ += count;
+    if (total_elements_ > limits_.max_total_elements) {
+      fail(d.path, "the file holds more than " + std::to_string(limits_.max_total_elements) + " elements in all");
+    }
+    check_chunks(id, d);
+    const auto n = static_cast<std::size_t>(count);
+    if (d.kind == Dataset::Kind::kFloat) {
+      d.floats.resize(n);
+      if (H5Dread(id, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, d.floats.data()) < 0) {
+        fail(d.path, "cannot read the values (truncated or corrupt file?)");
+      }
+    } else if (d.kind == Dataset::Kind::kInteger) {
+      d.integers.resize(n);
+      if (H5Dread(id, H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, d.integers.data()) < 0) {
+        fail(d.path, "cannot read the values (truncated or corrupt file?)");
+      }
+    } else {
+      read_strings(id, type.get(), space.get(), d, n);
+    }
+  }
+
+  // Chunked datasets are read through chunk buffers the library allocates; bound them too.
+  void check_chunks(hid_t id, const Dataset& d) {
+    Handle plist(H5Dget_create_plist(id), H5Pclose);
+    if (!plist.ok()) fail(d.path, "cannot read the dataset's layout");
+    if (H5Pget_layout(plist.get()) != H5D_CHUNKED) return;
+    std::vector<hsize_t> chunk(std::max<std::size_t>(d.shape.size(), 1));
+    const int rank = H5Pget_chunk(plist.get(), static_cast<int>(chunk.size()), chunk.data());
+    if (rank < 0) fail(d.path, "cannot read the chunk shape");
+    std::uint64_t bytes = std::max<std::uint64_t>(d.element_bytes, 1);
+    for (int k = 0; k < rank; ++k) {
+      if (chunk[static_cast<std::size_t>(k)] != 0 && bytes > (std::uint64_t{1} << 28) / chunk[static_cast<std::size_t>(k)]) {
+        fail(d.path, "chunks larger than 256 MiB");
+      }
+      bytes *= chunk[static_cast<std::size_t>(k)];
+    }
+  }
+
+  void read_strings(hid_t id, hid_t file_type, hid_t space, Dataset& d, std::size_t n) {
+    const htri_t variable = H5Tis_variable_str(file_type);
+    if (variable < 0) fail(d.path, "cannot read the string type");
+    Handle memory(H5Tcopy(H5T_C_S1), H5Tclose);
+    if (!memory.ok()) fail(d.path, "cannot make a string type");
+    H5Tset_cset(memory.get(), H5Tget_cset(file_type));
+    d.strings.resize(n);
+    if (variable > 0) {
+      H5Tset_size(memory.get(), H5T_VARIABLE);
+      std::vector<char*> pointers(n, nullptr);
+      const herr_t status = H5Dread(id, memory.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, pointers.data());
+      if (status >= 0) {
+        for (std::size_t k = 0; k < n; ++k) {
+          if (pointers[k] == nullptr) continue;
+          const std::size_t length = strnlen(pointers[k], limits_.max_string_bytes + 1);
+          if (length > limits_.max_string_bytes) {
+            H5Dvlen_reclaim(memory.get(), space, H5P_DEFAULT, pointers.data());
+            fail(d.path, "a string longer than " + std::to_string(limits_.max_string_bytes) + " bytes");
+          }
+          d.strings[k].assign(pointers[k], length);
+        }
+        H5Dvlen_reclaim(memory.get(), space, H5P_DEFAULT, pointers.data());
+      }
+      if (status < 0) fail(d.path, "cannot read the strings (truncated or corrupt file?)");
+      return;
+    }
+    const std::size_t size = d.element_bytes;
+    if (size == 0 || size > limits_.max_string_bytes) {
+      fail(d.path, "fixed-length strings of " + std::to_string(size) + " bytes; at most " +
+                       std::to_string(limits_.max_string_bytes) + " are read");
+    }
+    if (n > (limits_.max_dataset_elements * 8) / size) fail(d.path, "too many string bytes");
+    H5Tset_size(memory.get(), size);
+    H5Tset_strpad(memory.get(), H5T_STR_NULLPAD);
+    std::vector<char> bytes(n * size);
+    if (H5Dread(id, memory.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, bytes.data()) < 0) {
+      fail(d.path, "cannot read the strings (truncated or corrupt file?)");
+    }
+    const bool space_padded = H5Tget_strpad(file_type) == H5T_STR_SPACEPAD;
+    for (std::size_t k = 0; k < n; ++k) {
+      const char* first = bytes.data() + k * size;
+      std::string text(first, strnlen(first, size));
+      if (space_padded) text.erase(text.find_last_not_of(' ') + 1);
+      d.strings[k] = std::move(text);
+    }
+  }
+
+  std::string file_;
+  Hdf5Limits limits_;
+  std::uint64_t objects_ = 0;
+  std::uint64_t total_elements_ = 0;
+};
+
+Hdf5File read_open_file(hid_t file, const std::string& name, const Hdf5Limits& limits) {
+  Handle owned(file, H5Fclose);
+  Reader reader(name, limits);
+  return Hdf5File{name, reader.read_root(owned.get())};
+}
+
+// HDF5's C library keeps global state and is not thread-safe in Debian's serial build.
+std::mutex& library_mutex() {
+  static std::mutex mutex;
+  return mutex;
+}
+
+void write_group(hid_t parent, const Group& group);
+
+void write_dataset(hid_t parent, const Dataset& d) {
+  const std::string where = "HDF5 path '" + d.path + "'";
+  std::vector<hsize_t> dims(d.shape.begin(), d.shape.end());
+  Handle space(d.scalar ? H5Screate(H5S_SCALAR) : H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr),
+               H5Sclose);
+  if (!space.ok()) throw ConfigError(where + ": cannot make the dataspace");
+  hid_t file_type = -1;
+  Handle string_type;
+  if (d.kind == Dataset::Kind::kString) {
+    string_type = Handle(H5Tcopy(H5T_C_S1), H5Tclose);
+    H5Tset_size(string_type.get(), H5T_VARIABLE);
+    H5Tset_cset(string_type.get(), H5T_CSET_UTF8);
+    file_type = string_type.get();
+  } else if (d.kind == Dataset::Kind::kFloat) {
+    file_type = d.element_bytes == 4 ? H5T_IEEE_F32LE : H5T_IEEE_F64LE;
+  } else if (d.kind == Dataset::Kind::kInteger) {
+    file_type = H5T_STD_I64LE;
+  } else {
+    throw ConfigError(where + ": only floats, integers and strings are written");
+  }
+  Handle set(H5Dcreate2(parent, d.name.c_str(), file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+             H5Dclose);
+  if (!set.ok()) throw ConfigError(where + ": cannot create the dataset");
+  herr_t status = 0;
+  if (d.element_count() == 0) return;
+  if (d.kind == Dataset::Kind::kString) {
+    std::vector<const char*> pointers;
+    for (const auto& s : d.strings) pointers.push_back(s.c_str());
+    status = H5Dwrite(set.get(), string_type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, pointers.data());
+  } else if (d.kind == Dataset::Kind::kFloat) {
+    status = H5Dwrite(set.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, d.floats.data());
+  } else {
+    status = H5Dwrite(set.get(), H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, d.integers.data());
+  }
+  if (status < 0) throw ConfigError(where + ": cannot write the values");
+}
+
+void write_group(hid_t id, const Group& group) {
+  for (const auto& d : group.datasets) write_dataset(id, d);
+  for (const auto& g : group.groups) {
+    Handle child(H5Gcreate2(id, g.name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
+    if (!child.ok()) throw ConfigError("HDF5 path '" + g.path + "': cannot create the group");
+    write_group(child.get(), g);
+  }
+}
+
+}  // namespace
+
+std::uint64_t Dataset::element_count() const {
+  std::uint64_t n = 1;
+  for (auto e : shape) n *= e;
+  return n;
+}
+
+std::string Dataset::dtype() const {
+  switch (kind) {
+    case Kind::kFloat: return "float" + std::to_string(element_bytes * 8);
+    case Kind::kInteger: return (is_signed ? "int" : "uint") + std::to_string(element_bytes * 8);
+    case Kind::kString: return "string";
+    case Kind::kOther: return "other (not a number or string)";
+  }
+  return "other";
+}
+
+const Group* Group::find_group(std::string_view child) const {
+  for (const auto& g : groups) {
+    if (g.name == child) return &g;
+  }
+  return nullptr;
+}
+
+const Dataset* Group::find_dataset(std::string_view child) const {
+  for (const auto& d : datasets) {
+    if (d.name == child) return &d;
+  }
+  return nullptr;
+}
+
+Hdf5File read_hdf5_tree(const std::filesystem::path& path, const Hdf5Limits& limits) {
+  const std::string name = path.string();
+  std::lock_guard lock(library_mutex());
+  silence_hdf5();
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) throw ConfigError(name + ": no such file");
+  const htri_t is_hdf5 = H5Fis_hdf5(name.c_str());
+  if (is_hdf5 <= 0) throw ConfigError(name + ": not an HDF5 file (no HDF5 signature); expected a NIR graph file");
+  const hid_t file = H5Fopen(name.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (file < 0) throw ConfigError(name + ": cannot open as HDF5 (truncated or corrupt file?)");
+  return read_open_file(file, name, limits);
+}
+
+Hdf5File read_hdf5_tree_image(std::span<const std::byte> bytes, const std::string& name, const Hdf5Limits& limits) {
+  std::lock_guard lock(library_mutex());
+  silence_hdf5();
+  static constexpr char kSignature[8] = {'\x89', 'H', 'D', 'F', '\r', '\n', '\x1a', '\n'};
+  if (bytes.size() < 8 || std::memcmp(bytes.data(), kSignature, 8) != 0) {
+    throw ConfigError(name + ": not an HDF5 file (no HDF5 signature); expected a NIR graph file");
+  }
+  Handle fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
+  if (!fapl.ok() || H5Pset_fapl_core(fapl.get(), 1 << 16, 0) < 0 ||
+      H5Pset_file_image(fapl.get(), const_cast<std::byte*>(bytes.data()), bytes.size()) < 0) {
+    throw ConfigError(name + ": cannot set up an in-memory HDF5 file");
+  }
+  const hid_t file = H5Fopen(name.c_str(), H5F_ACC_RDONLY, fapl.get());
+  if (file < 0) throw ConfigError(name + ": cannot open as HDF5 (truncated or corrupt file?)");
+  return read_open_file(file, name, limits);
+}
+
+void write_hdf5_tree(const std::filesystem::path& path, const Group& root) {
+  std::lock_guard lock(library_mutex());
+  silence_hdf5();
+  Handle file(H5Fcreate(path.string().c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
+  if (!file.ok()) throw ConfigError(path.string() + ": cannot create the HDF5 file");
+  write_group(file.get(), root);
+  if (H5Fflush(file.get(), H5F_SCOPE_GLOBAL) < 0) throw ConfigError(path.string() + ": cannot write the HDF5 file");
+}
+
+}  // namespace ganglion::nir

@@ -1,0 +1,288 @@
+#include "kernels/nir/run_nir.h"
+
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <stdexcept>
+
+#include "kernels/nir/importer.h"
+#include "kernels/nir/npy.h"
+#include "runtime/atomic_file.h"
+#include "runtime/energy_profile.h"
+#include "runtime/energy_report.h"
+#include "runtime/simulator.h"
+
+namespace ganglion::nir {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr int kExitOk = 0;
+constexpr int kExitRunFailed = 1;
+constexpr int kExitUsage = 2;
+constexpr int kExitRejected = 3;
+
+constexpr const char* kUsage = R"(usage: ganglion-run MODEL.nir --dt SECONDS --ticks N --out DIR [options]
+
+Runs a NIR graph file (HDF5, NIR 0.2 to 1.0.7 and later; see docs/nir.md).
+
+required:
+  MODEL.nir            the graph
+  --dt SECONDS         the time step; NIR files carry none (1e-4 for the NIR paper's graphs)
+  --ticks N            NIR steps to run (N >= 1)
+  --out DIR            run folder; created if missing
+options:
+  --input FILE.npy     the array for the graph's only Input node, shape (N, *shape), values 0/1
+  --input NAME=FILE    the array for the Input node NAME (repeatable)
+  --threads T          worker threads (default 1; results are identical at any count)
+  --seed S             network seed (default 1)
+  --reset MODE         value (default: v = v_reset, NIR >= 1.0.6) or subtract (v = v - v_threshold)
+  --current ORDER      previous (default: NIR's reference Euler) or updated (snnTorch, Norse, Lava)
+  --energy PROFILE     energy profile name or path (repeatable; default loihi)
+  --quiet              do not print the energy report
+exit codes: 0 ok, 1 run failed, 2 usage error, 3 model/input/profile rejected
+)";
+
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct Options {
+  fs::path model;
+  double dt = 0.0;
+  std::int64_t ticks = 0;
+  fs::path out;
+  std::vector<std::pair<std::string, fs::path>> inputs;  // name ("" = the only Input), file
+  unsigned threads = 1;
+  std::uint64_t seed = 1;
+  kernels::NirNeuron::Reset reset = kernels::NirNeuron::Reset::kToValue;
+  kernels::NirNeuron::Current current = kernels::NirNeuron::Current::kPrevious;
+  std::vector<std::string> energy;
+  bool quiet = false;
+};
+
+std::uint64_t parse_unsigned(const std::string& flag, const std::string& text, std::uint64_t min, std::uint64_t max) {
+  std::size_t used = 0;
+  std::uint64_t value = 0;
+  try {
+    if (text.empty() || text[0] == '-') throw std::invalid_argument(text);
+    value = std::stoull(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != text.size() || value < min || value > max) {
+    throw UsageError(flag + " expects an integer in [" + std::to_string(min) + ", " + std::to_string(max) + "], got '" + text + "'");
+  }
+  return value;
+}
+
+std::optional<Options> parse(const std::vector<std::string>& args, std::ostream& out) {
+  Options o;
+  bool have_ticks = false;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    auto value = [&]() -> const std::string& {
+      if (i + 1 >= args.size()) throw UsageError(a + " needs a value");
+      return args[++i];
+    };
+    if (a == "--help" || a == "-h") {
+      out << kUsage;
+      return std::nullopt;
+    } else if (a == "--dt") {
+      const std::string& text = value();
+      std::size_t used = 0;
+      try {
+        o.dt = std::stod(text, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used == 0 || used != text.size() || !(o.dt > 0.0) || o.dt > 1e6) {
+        throw UsageError("--dt expects a positive number of seconds, e.g. 1e-4; got '" + text + "'");
+      }
+    } else if (a == "--ticks") {
+      o.ticks = static_cast<std::int64_t>(parse_unsigned(a, value(), 1, 1ULL << 32));
+      have_ticks = true;
+    } else if (a == "--out") {
+      o.out = value();
+    } else if (a == "--input") {
+      const std::string& spec = value();
+      const auto eq = spec.find('=');
+      if (eq == 0) throw UsageError("--input expects FILE.npy or NAME=FILE.npy, got '" + spec + "'");
+      if (eq == std::string::npos) {
+        o.inputs.emplace_back("", spec);
+      } else {
+        o.inputs.emplace_back(spec.substr(0, eq), spec.substr(eq + 1));
+      }
+    } else if (a == "--threads") {
+      o.threads = static_cast<unsigned>(parse_unsigned(a, value(), 1, 256));
+    } else if (a == "--seed") {
+      o.seed = parse_unsigned(a, value(), 0, static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max()));
+    } else if (a == "--reset") {
+      const std::string& mode = value();
+      if (mode == "value") {
+        o.reset = kernels::NirNeuron::Reset::kToValue;
+      } else if (mode == "subtract") {
+        o.reset = kernels::NirNeuron::Reset::kSubtract;
+      } else {
+        throw UsageError("--reset expects value or subtract, got '" + mode + "'");
+      }
+    } else if (a == "--current") {
+      const std::string& order = value();
+      if (order == "previous") {
+        o.current = kernels::NirNeuron::Current::kPrevious;
+      } else if (order == "updated") {
+        o.current = kernels::NirNeuron::Current::kUpdated;
+      } else {
+        throw UsageError("--current expects previous or updated, got '" + order + "'");
+      }
+    } else if (a == "--energy") {
+      o.energy.push_back(value());
+    } else if (a == "--quiet") {
+      o.quiet = true;
+    } else if (!a.empty() && a[0] == '-') {
+      throw UsageError("unknown flag '" + a + "' (see --help)");
+    } else if (o.model.empty()) {
+      o.model = a;
+    } else {
+      throw UsageError("more than one model file given: '" + o.model.string() + "' and '" + a + "'");
+    }
+  }
+  if (o.model.empty()) throw UsageError("no model file given (see --help)");
+  if (!(o.dt > 0.0)) throw UsageError("--dt SECONDS is required: NIR files carry no time step");
+  if (!have_ticks) throw UsageError("--ticks N is required");
+  if (o.out.empty()) throw UsageError("--out DIR is required");
+  if (o.energy.empty()) o.energy.push_back("loihi");
+  return o;
+}
+
+std::string shape_text(const std::vector<std::uint64_t>& shape) {
+  std::string s = "(";
+  for (std::size_t k = 0; k < shape.size(); ++k) s += (k ? ", " : "") + std::to_string(shape[k]);
+  return s + (shape.size() == 1 ? ",)" : ")");
+}
+
+// The arrays for the graph's Input nodes, checked against their shapes.
+std::vector<std::vector<float>> load_inputs(const Options& o, const ImportedGraph& graph) {
+  std::vector<std::vector<float>> arrays(graph.inputs.size());
+  std::vector<bool> given(graph.inputs.size(), false);
+  for (const auto& [name, file] : o.inputs) {
+    std::size_t port = graph.inputs.size();
+    if (name.empty()) {
+      if (graph.inputs.size() != 1) {
+        throw ConfigError("--input " + file.string(), "NAME",
+                          "the graph has " + std::to_string(graph.inputs.size()) + " Input nodes; name one as NAME=FILE.npy");
+      }
+      port = 0;
+    } else {
+      for (std::size_t p = 0; p < graph.inputs.size(); ++p) {
+        if (graph.inputs[p].name == name) port = p;
+      }
+      if (port == graph.inputs.size()) throw ConfigError("--input " + name + "=" + file.string(), "NAME", "the graph has no Input node '" + name + "'");
+    }
+    if (given[port]) throw ConfigError("--input " + file.string(), "NAME", "Input '" + graph.inputs[port].name + "' is given twice");
+    given[port] = true;
+    const NpyArray array = read_npy(file);
+    std::vector<std::uint64_t> expected{static_cast<std::uint64_t>(o.ticks)};
+    for (auto e : graph.inputs[port].shape) expected.push_back(static_cast<std::uint64_t>(e));
+    if (array.shape != expected) {
+      throw ConfigError(file.string() + ": shape " + shape_text(array.shape) + "; Input '" + graph.inputs[port].name +
+                        "' needs (ticks, *shape) = " + shape_text(expected));
+    }
+    arrays[port].assign(array.values.begin(), array.values.end());
+  }
+  for (std::size_t p = 0; p < graph.inputs.size(); ++p) {
+    if (!given[p]) throw ConfigError("--input", "NAME", "no array for the Input node '" + graph.inputs[p].name + "'");
+  }
+  return arrays;
+}
+
+void write_json(const fs::path& path, const nlohmann::json& json) { runtime::write_file_atomically(path, json.dump(2) + "\n"); }
+
+}  // namespace
+
+int run_nir_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  std::optional<Options> options;
+  try {
+    options = parse(args, out);
+  } catch (const UsageError& e) {
+    err << "ganglion-run: " << e.what() << '\n';
+    return kExitUsage;
+  }
+  if (!options) return kExitOk;
+  const Options& o = *options;
+  ImportedGraph graph;
+  std::vector<std::vector<float>> inputs;
+  std::vector<runtime::EnergyProfile> profiles;
+  try {
+    ImportOptions import_options;
+    import_options.dt = o.dt;
+    import_options.reset = o.reset;
+    import_options.current = o.current;
+    import_options.seed = o.seed;
+    graph = import_nir(read_nir(o.model), import_options);
+    inputs = load_inputs(o, graph);
+    for (const auto& name : o.energy) profiles.push_back(runtime::find_energy_profile(name));
+  } catch (const ConfigError& e) {
+    err << "ganglion-run: " << e.what() << '\n';
+    return kExitRejected;
+  }
+  try {
+    fs::create_directories(o.out);
+    runtime::Simulator simulator(*graph.network, runtime::SimulatorOptions{o.threads});
+    NirSession session(graph, simulator, std::move(inputs), o.ticks);
+    const runtime::RunResult result = simulator.run(session.ticks());
+    simulator.finish();
+    std::vector<std::string> files;
+    for (std::size_t p = 0; p < graph.outputs.size(); ++p) {
+      const OutputPort& port = graph.outputs[p];
+      const std::string file = graph.outputs.size() == 1 ? "output.npy" : "output_" + port.name + ".npy";
+      std::vector<std::uint64_t> shape{static_cast<std::uint64_t>(o.ticks)};
+      for (auto e : port.shape) shape.push_back(static_cast<std::uint64_t>(e));
+      write_npy(o.out / file, shape, session.output(p));
+      files.push_back(file);
+    }
+    const runtime::Counts counts = simulator.counts();
+    std::vector<runtime::EnergyReport> reports;
+    for (const auto& profile : profiles) reports.push_back(runtime::price_counts(counts, profile));
+    write_json(o.out / "energy.json", runtime::energy_report_json(counts, reports));
+    files.push_back("energy.json");
+    files.push_back("config.json");
+    nlohmann::json groups = nlohmann::json::array();
+    for (const auto& g : graph.groups) {
+      groups.push_back({{"node", g.node}, {"type", g.type}, {"shape", g.shape}, {"depth", g.depth},
+                        {"neurons", graph.network->group(g.group).size()}, {"model", graph.network->group(g.group).model()}});
+    }
+    nlohmann::json projections = nlohmann::json::array();
+    for (const auto& p : graph.network->projections()) projections.push_back({{"name", p.spec.name}, {"synapses", p.synapse_count}});
+    nlohmann::json config = {
+        {"model_file", o.model.string()},
+        {"nir_version", graph.version},
+        {"options", {{"dt", o.dt}, {"reset", o.reset == kernels::NirNeuron::Reset::kToValue ? "value" : "subtract"},
+                     {"current", o.current == kernels::NirNeuron::Current::kPrevious ? "previous" : "updated"},
+                     {"integration", "euler"}}},
+        {"groups", groups},
+        {"projections", projections},
+        {"synapses", graph.network->synapse_count()},
+        {"run", {{"steps", o.ticks}, {"latency_ticks", graph.latency}, {"ticks_run", result.ticks_run},
+                 {"seed", o.seed}, {"threads", o.threads}}},
+        {"energy_profiles", o.energy},
+        {"files", files}};
+    write_json(o.out / "config.json", config);
+    if (!o.quiet) {
+      out << "nir " << o.model.string() << ": " << o.ticks << " steps (" << result.ticks_run << " ticks), " << counts.spikes
+          << " spikes, " << counts.synaptic_operations << " synaptic operations\n"
+          << runtime::format_energy_report(counts, reports);
+    }
+  } catch (const ConfigError& e) {
+    err << "ganglion-run: " << e.what() << '\n';
+    return kExitRejected;
+  } catch (const std::exception& e) {
+    err << "ganglion-run: run failed: " << e.what() << '\n';
+    return kExitRunFailed;
+  }
+  return kExitOk;
+}
+
+}  // namespace ganglion::nir

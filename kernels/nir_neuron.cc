@@ -1,0 +1,184 @@
+#include "kernels/nir_neuron.h"
+
+#include <cmath>
+#include <cstdlib>
+#include <iostream>
+#include <string>
+
+namespace ganglion::kernels {
+namespace {
+
+struct Uses {
+  bool tau_mem, tau_syn, r, v_leak, v_threshold, v_reset, w_in;
+};
+
+Uses uses(NirNeuron::Kind kind) {
+  using K = NirNeuron::Kind;
+  switch (kind) {
+    case K::kI: return {false, false, true, false, false, false, false};
+    case K::kIF: return {false, false, true, false, true, true, false};
+    case K::kLI: return {true, false, true, true, false, false, false};
+    case K::kLIF: return {true, false, true, true, true, true, false};
+    case K::kCubaLI: return {true, true, true, true, false, false, true};
+    case K::kCubaLIF: return {true, true, true, true, true, true, true};
+    case K::kThreshold: return {false, false, false, false, true, false, false};
+  }
+  return {};
+}
+
+// One neuron's tick, for a kind fixed at compile time, so the group loop has no branch on the kind.
+template <NirNeuron::Kind K>
+inline bool step(const NirNeuron::Params& p, NirNeuron::State& s, std::uint32_t n, double x) {
+  using Kind = NirNeuron::Kind;
+  double v = s.v[n];
+  if constexpr (K == Kind::kThreshold) {
+    s.v[n] = x;
+    return x > p.v_threshold[n];
+  } else {
+    if constexpr (K == Kind::kI || K == Kind::kIF) {
+      v += s.d.membrane[n] * p.r[n] * x;
+    } else if constexpr (K == Kind::kLI || K == Kind::kLIF) {
+      v += s.d.membrane[n] * (p.v_leak[n] - v + p.r[n] * x);
+    } else {
+      const double current = s.i[n];
+      const double updated = current + s.d.synapse[n] * (p.w_in[n] * x - current);
+      const double drive = p.current == NirNeuron::Current::kPrevious ? current : updated;
+      v += s.d.membrane[n] * (p.v_leak[n] - v + p.r[n] * drive);
+      s.i[n] = updated;
+    }
+    bool spike = false;
+    if constexpr (K == Kind::kIF || K == Kind::kLIF || K == Kind::kCubaLIF) {
+      spike = v > p.v_threshold[n];
+      if (spike) v = p.reset == NirNeuron::Reset::kToValue ? p.v_reset[n] : v - p.v_threshold[n];
+    }
+    s.v[n] = v;
+    return spike;
+  }
+}
+
+template <NirNeuron::Kind K>
+std::uint32_t run_range(const NirNeuron::Params& p, NirNeuron::State& s, std::uint32_t begin, std::uint32_t end,
+                        const float* input, std::size_t stride, std::uint8_t* spiked) {
+  std::uint32_t spikes = 0;
+  for (std::uint32_t n = begin; n < end; ++n, input += stride) {
+    const bool spike = step<K>(p, s, n, static_cast<double>(input[0]));
+    spiked[n - begin] = spike ? 1 : 0;
+    spikes += spike ? 1 : 0;
+  }
+  return spikes;
+}
+
+std::uint32_t dispatch(const NirNeuron::Params& p, NirNeuron::State& s, std::uint32_t begin, std::uint32_t end,
+                       const float* input, std::size_t stride, std::uint8_t* spiked) {
+  using K = NirNeuron::Kind;
+  switch (p.kind) {
+    case K::kI: return run_range<K::kI>(p, s, begin, end, input, stride, spiked);
+    case K::kIF: return run_range<K::kIF>(p, s, begin, end, input, stride, spiked);
+    case K::kLI: return run_range<K::kLI>(p, s, begin, end, input, stride, spiked);
+    case K::kLIF: return run_range<K::kLIF>(p, s, begin, end, input, stride, spiked);
+    case K::kCubaLI: return run_range<K::kCubaLI>(p, s, begin, end, input, stride, spiked);
+    case K::kCubaLIF: return run_range<K::kCubaLIF>(p, s, begin, end, input, stride, spiked);
+    case K::kThreshold: return run_range<K::kThreshold>(p, s, begin, end, input, stride, spiked);
+  }
+  return 0;
+}
+
+}  // namespace
+
+const char* NirNeuron::kind_name(Kind kind) {
+  switch (kind) {
+    case Kind::kI: return "I";
+    case Kind::kIF: return "IF";
+    case Kind::kLI: return "LI";
+    case Kind::kLIF: return "LIF";
+    case Kind::kCubaLI: return "CubaLI";
+    case Kind::kCubaLIF: return "CubaLIF";
+    case Kind::kThreshold: return "Threshold";
+  }
+  return "?";
+}
+
+std::size_t NirNeuron::size(const Params& p) {
+  const Uses u = uses(p.kind);
+  if (u.r) return p.r.size();
+  return p.v_threshold.size();
+}
+
+void NirNeuron::validate(const Params& p, std::string_view where_view) {
+  const std::string where(where_view);
+  if (!std::isfinite(p.dt) || p.dt <= 0.0) {
+    throw ConfigError(where, "dt", "must be finite and > 0, got " + std::to_string(p.dt));
+  }
+  if (p.start_tick < 0) throw ConfigError(where, "start_tick", "must be >= 0");
+  const Uses u = uses(p.kind);
+  const std::size_t n = size(p);
+  if (n == 0) throw ConfigError(where, "size", std::string(kind_name(p.kind)) + " needs at least one neuron");
+  auto check = [&](bool used, const std::vector<double>& values, const char* field, bool positive) {
+    if (!used) {
+      if (!values.empty()) throw ConfigError(where, field, std::string("is not a parameter of ") + kind_name(p.kind));
+      return;
+    }
+    if (values.size() != n) {
+      throw ConfigError(where, field, "has " + std::to_string(values.size()) + " values, expected " + std::to_string(n));
+    }
+    for (std::size_t k = 0; k < n; ++k) {
+      const double value = values[k];
+      if (!std::isfinite(value) || (positive && value <= 0.0)) {
+        throw ConfigError(where, std::string(field) + "[" + std::to_string(k) + "]",
+                          std::string(positive ? "must be finite and > 0" : "must be finite") + ", got " +
+                              std::to_string(value));
+      }
+    }
+  };
+  check(u.tau_mem, p.tau_mem, "tau_mem", true);
+  check(u.tau_syn, p.tau_syn, "tau_syn", true);
+  check(u.r, p.r, "r", false);
+  check(u.v_leak, p.v_leak, "v_leak", false);
+  check(u.v_threshold, p.v_threshold, "v_threshold", false);
+  check(u.v_reset, p.v_reset, "v_reset", false);
+  check(u.w_in, p.w_in, "w_in", false);
+}
+
+NirNeuron::Derived NirNeuron::derive(const Params& p) {
+  Derived d;
+  const std::size_t n = size(p);
+  const Uses u = uses(p.kind);
+  if (u.r) {
+    d.membrane.resize(n);
+    for (std::size_t k = 0; k < n; ++k) d.membrane[k] = u.tau_mem ? p.dt / p.tau_mem[k] : p.dt;
+  }
+  if (u.tau_syn) {
+    d.synapse.resize(n);
+    for (std::size_t k = 0; k < n; ++k) d.synapse[k] = p.dt / p.tau_syn[k];
+  }
+  return d;
+}
+
+void NirNeuron::State::resize(std::size_t n, const Params& p, const runtime::StateInit&) {
+  if (n != NirNeuron::size(p)) {
+    // The importer sizes groups from the same vectors; a mismatch is a broken invariant.
+    std::cerr << "nir_neuron: group of " << n << " neurons with parameters for " << NirNeuron::size(p) << '\n';
+    std::abort();
+  }
+  d = derive(p);
+  v.assign(n, 0.0);
+  i.assign(n, 0.0);
+}
+
+runtime::UpdateResult NirNeuron::update(const Params& p, State& s, std::uint32_t n, const float* input,
+                                        const runtime::UpdateContext& c) {
+  std::uint8_t spiked = 0;
+  if (c.tick < p.start_tick) return {false, false};
+  dispatch(p, s, n, n + 1, input, kReceptors, &spiked);
+  return {spiked != 0, true};
+}
+
+runtime::BatchUpdateResult NirNeuron::update_batch(const Params& p, State& s, std::uint32_t begin, std::uint32_t end,
+                                                   float* input, std::size_t input_stride,
+                                                   const runtime::UpdateContext& c, std::uint8_t* spiked) {
+  if (c.tick < p.start_tick) return {0, 0};
+  const std::uint32_t spikes = dispatch(p, s, begin, end, input, input_stride, spiked);
+  return {end - begin, spikes};
+}
+
+}  // namespace ganglion::kernels

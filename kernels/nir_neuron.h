@@ -1,0 +1,91 @@
+// ganglion/kernels/nir_neuron.h — the neuron primitives of NIR (Neuromorphic Intermediate Representation,
+// Pedersen et al., Nat. Commun. 15, 8122, 2024; equations from github neuromorphs/NIR `nir/ir/neuron.py`),
+// integrated with forward Euler as NIR's reference simulation does
+// (NIR `paper/03_rnn/extras/debug_CubaLIF/nir_reference_impl.py`).
+//
+// One model, `nir_neuron`, for the seven NIR node types that hold state or threshold; `kind` picks the
+// equations, once per group (the switch is outside the neuron loop). x is the input summed this tick
+// (receptor 0), dt the time step in the same unit as the time constants (seconds for every file in
+// NIR's paper), and every parameter is per neuron:
+//   I          v += dt·r·x                                                     outputs v
+//   IF         v += dt·r·x;                        z = v > v_threshold; reset   outputs z
+//   LI         v += (dt/tau)·(v_leak − v + r·x)                                outputs v
+//   LIF        v += (dt/tau)·(v_leak − v + r·x);   z = v > v_threshold; reset   outputs z
+//   CubaLI     I' = I + (dt/tau_syn)·(−I + w_in·x);
+//              v += (dt/tau_mem)·(v_leak − v + r·Î);  I = I'                   outputs v
+//   CubaLIF    as CubaLI, then z = v > v_threshold; reset                      outputs z
+//   Threshold  z = x > v_threshold (stateless; v holds x)                      outputs z
+// Î is the current *before* this tick's update (I[t−1]), as NIR's reference Euler uses it; with
+// `current = kUpdated` it is I' instead, as snnTorch, Norse and Lava step (NIR.md's §3 pitfall 3: this
+// one-step difference is why NIR has `paper/03_rnn/extras/debug_CubaLIF/`).
+// Reset (strict >, NIR docstrings): kToValue sets v = v_reset (NIR ≥ 1.0.6; files without v_reset read as
+// zeros, NIR PR #143); kSubtract sets v = v − v_threshold (NIR ≤ 1.0.5 docstrings, and snnTorch's
+// "subtract" graphs, which store no reset field).
+// start_tick: ticks before it are not integrated (the neuron is held at its initial state, v = I = 0,
+// and never spikes), so a group that the importer places d ticks down a pipeline sees step 0 at tick d.
+// State and arithmetic are double; the input arrives as the runtime's float accumulator.
+// Active/inactive: every update from start_tick on is active; ticks before it are inactive.
+#pragma once
+
+#include <cstdint>
+#include <string_view>
+#include <vector>
+
+#include "runtime/neuron_model.h"
+
+namespace ganglion::kernels {
+
+struct NirNeuron {
+  static constexpr const char* kName = "nir_neuron";
+  static constexpr std::size_t kReceptors = 1;
+
+  enum class Kind { kI, kIF, kLI, kLIF, kCubaLI, kCubaLIF, kThreshold };
+  enum class Reset { kToValue, kSubtract };
+  enum class Current { kPrevious, kUpdated };
+
+  // Per-neuron vectors have the group's size; those a kind does not use stay empty:
+  //   I: r · IF: r, v_threshold, v_reset · LI: tau_mem, r, v_leak · LIF: LI's and v_threshold, v_reset ·
+  //   CubaLI: tau_syn, tau_mem, r, v_leak, w_in · CubaLIF: CubaLI's and v_threshold, v_reset ·
+  //   Threshold: v_threshold.
+  struct Params {
+    Kind kind = Kind::kLIF;
+    double dt = 1e-4;  // time step, in the unit of the time constants
+    Reset reset = Reset::kToValue;
+    Current current = Current::kPrevious;
+    std::int64_t start_tick = 0;
+    std::vector<double> tau_mem, tau_syn, r, v_leak, v_threshold, v_reset, w_in;
+  };
+
+  // Per-neuron factors derived once from Params (NEST's V_): dt/tau (dt for I and IF), dt/tau_syn.
+  struct Derived {
+    std::vector<double> membrane, synapse;
+  };
+  static Derived derive(const Params& p);
+  // Throws ConfigError naming `where` and the field: time constants finite and > 0, dt finite and > 0,
+  // every other parameter finite, the vectors a kind uses non-empty and of one length.
+  static void validate(const Params& p, std::string_view where);
+  // The number of neurons the parameters describe (the length of the kind's vectors).
+  static std::size_t size(const Params& p);
+  static bool spiking(Kind kind) { return kind == Kind::kIF || kind == Kind::kLIF || kind == Kind::kCubaLIF || kind == Kind::kThreshold; }
+  static const char* kind_name(Kind kind);
+
+  struct State {
+    std::vector<double> v;  // membrane potential (Threshold: the last input)
+    std::vector<double> i;  // synaptic current (CubaLI, CubaLIF; zeros otherwise)
+    Derived d;
+
+    void resize(std::size_t n, const Params& p, const runtime::StateInit&);
+    void for_each_field(runtime::FieldVisitor& f) {
+      f.field("v", v);
+      f.field("i", i);
+    }
+  };
+
+  static runtime::UpdateResult update(const Params& p, State& s, std::uint32_t n, const float* input,
+                                      const runtime::UpdateContext& c);
+  static runtime::BatchUpdateResult update_batch(const Params& p, State& s, std::uint32_t begin, std::uint32_t end,
+                                                  float* input, std::size_t input_stride,
+                                                  const runtime::UpdateContext& c, std::uint8_t* spiked);
+};
+
+}  // namespace ganglion::kernels

@@ -1,0 +1,144 @@
+"""Writes the NIR files and .npy arrays the C++ tests read: make_test_files.py OUTDIR."""
+import os
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from nir_h5 import STRING, h5py, io_node, np, shape, write_nir  # noqa: E402
+
+out = sys.argv[1]
+os.makedirs(out, exist_ok=True)
+
+
+def path(name):
+    return os.path.join(out, name)
+
+
+f32 = np.float32
+
+# T1: NIR paper/01_lif/lif_norse.nir as it is on disk (version "0.1.1", float32, no v_reset, uncompressed).
+T1_NODES = {
+    "0": {"type": "Affine", "weight": np.array([[1.0]], dtype=f32), "bias": np.array([0.0], dtype=f32)},
+    "1": {"type": "LIF", "tau": np.array([0.0025], dtype=f32), "r": np.array([1.0], dtype=f32),
+          "v_leak": np.array([0.0], dtype=f32), "v_threshold": np.array([0.1], dtype=f32)},
+    "input": io_node("Input", 1),
+    "output": io_node("Output", 1),
+}
+T1_EDGES = [("input", "0"), ("0", "1"), ("1", "output")]
+write_nir(path("t1_lif.nir"), T1_NODES, T1_EDGES, version="0.1.1")
+# The input of lif_norse.ipynb: 100 values, each followed by 9 zeros.
+d0 = np.zeros(100)
+d0[[6, 22, 27, 31, 32, 35, 37, 40, 41] + list(range(43, 54)) + list(range(67, 79)) + [84, 85]] = 1
+x = np.zeros((1000, 1), dtype=np.float32)
+x[::10, 0] = d0
+np.save(path("t1_input.npy"), x)
+
+# Convolution footprint: Input[1,4,4] -> Conv2d(2,1,3,3; p=1) -> IF -> SumPool2d(2,2) -> Flatten -> Affine(3x8) -> IF.
+rng = np.random.default_rng(7)
+conv = {
+    "input": io_node("Input", 1, 4, 4),
+    "conv": {"type": "Conv2d", "input_shape": shape(4, 4), "weight": (rng.integers(-8, 9, (2, 1, 3, 3)) / 16).astype(f32),
+             "stride": shape(1, 1), "padding": shape(1, 1), "dilation": shape(1, 1), "groups": 1,
+             "bias": np.zeros(2, dtype=f32)},
+    "if1": {"type": "IF", "r": np.ones((2, 4, 4)), "v_threshold": np.ones((2, 4, 4)), "v_reset": np.zeros((2, 4, 4))},
+    "pool": {"type": "SumPool2d", "kernel_size": shape(2, 2), "stride": shape(2, 2), "padding": shape(0, 0)},
+    "flat": {"type": "Flatten", "start_dim": 0, "end_dim": -1, "input_type": shape(2, 2, 2)},
+    "fc": {"type": "Affine", "weight": (rng.integers(-8, 9, (3, 8)) / 16).astype(f32), "bias": np.zeros(3, dtype=f32)},
+    "if2": {"type": "IF", "r": np.ones(3), "v_threshold": np.ones(3)},
+    "output": io_node("Output", 3),
+}
+conv_edges = [("input", "conv"), ("conv", "if1"), ("if1", "pool"), ("pool", "flat"), ("flat", "fc"), ("fc", "if2"),
+              ("if2", "output")]
+write_nir(path("conv_counts.nir"), conv, conv_edges, compress=True)
+
+# snnTorch's RLeaky export: a nested graph {input, lif, w_rec, output} with the recurrence inside.
+nested = {
+    "input": io_node("Input", 2),
+    "fc": {"type": "Linear", "weight": np.array([[1.0, 0.0], [0.0, 1.0]])},
+    "rnn": {"type": "NIRGraph",
+            "nodes": {"input": io_node("Input", 2),
+                      "lif": {"type": "LIF", "tau": np.full(2, 2e-4), "r": np.full(2, 2.0), "v_leak": np.zeros(2),
+                              "v_threshold": np.full(2, 0.5), "v_reset": np.zeros(2)},
+                      "w_rec": {"type": "Linear", "weight": np.array([[0.0, 0.25], [0.25, 0.0]])},
+                      "output": io_node("Output", 2)},
+            "edges": [("input", "lif"), ("lif", "w_rec"), ("w_rec", "lif"), ("lif", "output")]},
+    "output": io_node("Output", 2),
+}
+write_nir(path("nested_rleaky.nir"), nested, [("input", "fc"), ("fc", "rnn"), ("rnn", "output")])
+
+# A NIR 0.2 file: version "0.2.0", a CubaLIF without w_in or v_reset, Conv2d without input_shape.
+old = {
+    "input": io_node("Input", 1, 3, 3),
+    "conv": {"type": "Conv2d", "weight": np.ones((1, 1, 3, 3), dtype=f32), "stride": shape(1, 1), "padding": shape(0, 0),
+             "dilation": shape(1, 1), "groups": 1, "bias": np.zeros(1, dtype=f32)},
+    "lif": {"type": "CubaLIF", "tau_syn": np.full((1, 1, 1), 2e-4), "tau_mem": np.full((1, 1, 1), 4e-4),
+            "r": np.full((1, 1, 1), 4.0), "v_leak": np.zeros((1, 1, 1)), "v_threshold": np.ones((1, 1, 1))},
+    "output": io_node("Output", 1, 1, 1),
+}
+write_nir(path("v020_conv_cubalif.nir"), old, [("input", "conv"), ("conv", "lif"), ("lif", "output")], version="0.2.0")
+
+
+def t1_variant(name, change, edges=None):
+    nodes = {k: dict(v) for k, v in T1_NODES.items()}
+    change(nodes)
+    write_nir(path(name), nodes, edges or T1_EDGES)
+
+
+t1_variant("unknown_type.nir", lambda n: n["1"].update(type="Izhikevich"))
+t1_variant("missing_node.nir", lambda n: None, T1_EDGES[:2] + [("1", "readout")])
+t1_variant("shape_mismatch.nir", lambda n: n["0"].update(weight=np.ones((1, 3), dtype=f32)))
+t1_variant("extra_dataset.nir", lambda n: n["0"].update(input_type=shape(1)))
+t1_variant("wrong_dtype.nir", lambda n: n["1"].update(tau="0.0025"))
+t1_variant("float_shape.nir", lambda n: n["input"].update(shape=np.array([1.0])))
+t1_variant("missing_field.nir", lambda n: n["1"].pop("tau"))
+t1_variant("hostile_shape.nir", lambda n: (n["input"].update(shape=shape(1 << 40)), n["output"].update(shape=shape(1 << 40))))
+t1_variant("negative_tau.nir", lambda n: n["1"].update(tau=np.array([-1.0], dtype=f32)))
+
+
+def huge_dataset(f):
+    del f["node/nodes/1/tau"]
+    f["node/nodes/1"].create_dataset("tau", shape=(1 << 31,), dtype=np.float64, chunks=(1 << 16,))
+
+
+write_nir(path("hostile_dataset.nir"), T1_NODES, T1_EDGES, extra=huge_dataset)
+
+
+def soft_link(f):
+    del f["node/nodes/1/r"]
+    f["node/nodes/1/r"] = h5py.SoftLink("/node/nodes/1/tau")
+
+
+write_nir(path("soft_link.nir"), T1_NODES, T1_EDGES, extra=soft_link)
+with open(path("t1_lif.nir"), "rb") as src:
+    data = src.read()
+with open(path("truncated.nir"), "wb") as dst:
+    dst.write(data[: len(data) // 2])
+with open(path("not_hdf5.nir"), "w") as dst:
+    dst.write("format: ganglion-circuit/1\n")
+with h5py.File(path("layout_v00.nir"), "w") as f:
+    f.create_group("nodes")
+    f.create_dataset("edges", data=np.array([], dtype=np.float64))
+
+# A non-spiking LI whose v would feed an Affine, and a recurrence across two neuron layers.
+li_feeds = {"input": io_node("Input", 1), "li": {"type": "LI", "tau": np.ones(1), "r": np.ones(1), "v_leak": np.zeros(1)},
+            "fc": {"type": "Linear", "weight": np.ones((1, 1))},
+            "lif": {"type": "LIF", "tau": np.ones(1), "r": np.ones(1), "v_leak": np.zeros(1), "v_threshold": np.ones(1)},
+            "output": io_node("Output", 1)}
+write_nir(path("li_into_linear.nir"), li_feeds, [("input", "li"), ("li", "fc"), ("fc", "lif"), ("lif", "output")])
+lif = {"type": "LIF", "tau": np.ones(1), "r": np.ones(1), "v_leak": np.zeros(1), "v_threshold": np.ones(1)}
+two_layer_loop = {"input": io_node("Input", 1), "a": dict(lif), "b": dict(lif), "output": io_node("Output", 1)}
+write_nir(path("two_layer_loop.nir"), two_layer_loop, [("input", "a"), ("a", "b"), ("b", "a"), ("b", "output")])
+
+# .npy files for the reader.
+np.save(path("f32.npy"), np.arange(6, dtype=np.float32).reshape(2, 3) / 4)
+np.save(path("f64.npy"), np.arange(4, dtype=np.float64) / 8)
+np.save(path("fortran.npy"), np.asfortranarray(np.ones((2, 3))))
+np.save(path("big_endian.npy"), np.ones(3, dtype=">f8"))
+np.save(path("int64.npy"), np.ones(3, dtype=np.int64))
+with open(path("f64.npy"), "rb") as src:
+    data = src.read()
+with open(path("truncated.npy"), "wb") as dst:
+    dst.write(data[:-3])
+header = b"{'descr': '<f8', 'fortran_order': False, 'shape': (4294967296, 4294967296), }"
+header += b" " * (118 - len(header)) + b"\n"
+with open(path("hostile.npy"), "wb") as dst:
+    dst.write(b"\x93NUMPY\x01\x00" + len(header).to_bytes(2, "little") + header)
