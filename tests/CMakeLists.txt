@@ -38,6 +38,20 @@ endif()
 if(TARGET ganglion_energy_bench)
   ganglion_test_suite(energy ganglion_energy_bench ganglion::kernels ganglion::runtime)
 endif()
+if(TARGET ganglion::nir)
+  # The NIR tests write their HDF5 files with Debian's python3-h5py (run.sh installs it): the system
+  # python, where Debian's modules are.
+  find_program(GANGLION_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+  find_program(GANGLION_PYTHON3 python3)
+  ganglion_test_suite(nir ganglion::nir ganglion::kernels ganglion::runtime)
+  target_compile_definitions(ganglion_nir_tests PRIVATE GANGLION_PYTHON3="${GANGLION_PYTHON3}")
+  if(TARGET ganglion_run)
+    add_test(NAME nir.reference_simulation
+             COMMAND ${GANGLION_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/nir/reference_test.py $<TARGET_FILE:ganglion_run>
+                     ${CMAKE_CURRENT_BINARY_DIR}/nir_reference)
+    set_tests_properties(nir.reference_simulation PROPERTIES LABELS nir TIMEOUT 600)
+  endif()
+endif()
 if(TARGET ganglion::circuit)
   ganglion_test_suite(circuit ganglion::circuit ganglion::kernels ganglion::runtime)
 endif()

@@ -142,3 +142,7 @@ header = b"{'descr': '<f8', 'fortran_order': False, 'shape': (4294967296, 429496
 header += b" " * (118 - len(header)) + b"\n"
 with open(path("hostile.npy"), "wb") as dst:
     dst.write(b"\x93NUMPY\x01\x00" + len(header).to_bytes(2, "little") + header)
+
+# Shapes within the per-extent bound whose product exceeds the neuron limit (2^24).
+t1_variant("too_many_neurons.nir", lambda n: (n["input"].update(shape=shape(1 << 13, 1 << 13)),
+                                              n["output"].update(shape=shape(1 << 13, 1 << 13))))
