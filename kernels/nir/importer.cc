@@ -102,7 +102,8 @@ class Importer {
     }
     const std::string edges_path = graph.path + "/edges";
     for (std::size_t e = 0; e < graph.edges.size(); ++e) {
-      const auto& [source, target] = graph.edges[e];
+      const std::string& source = graph.edges[e].first;
+      const std::string& target = graph.edges[e].second;
       const std::string where = edges_path + "[" + std::to_string(e) + "] ('" + source + "' -> '" + target + "')";
       auto resolve = [&](const std::string& name, bool as_source) -> std::size_t {
         if (auto it = nested.find(name); it != nested.end()) {
