@@ -1,9 +1,14 @@
 #include "kernels/nir/hdf5_tree.h"
 
+#include <fcntl.h>
 #include <hdf5.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cstring>
+#include <functional>
 #include <limits>
 #include <mutex>
 
@@ -309,6 +314,208 @@ void write_group(hid_t id, const Group& group) {
   }
 }
 
+Hdf5File read_file_in_process(const std::filesystem::path& path, const Hdf5Limits& limits) {
+  const std::string name = path.string();
+  std::lock_guard lock(library_mutex());
+  silence_hdf5();
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) throw ConfigError(name + ": no such file");
+  const htri_t is_hdf5 = H5Fis_hdf5(name.c_str());
+  if (is_hdf5 <= 0) throw ConfigError(name + ": not an HDF5 file (no HDF5 signature); expected a NIR graph file");
+  const hid_t file = H5Fopen(name.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (file < 0) throw ConfigError(name + ": cannot open as HDF5 (truncated or corrupt file?)");
+  return read_open_file(file, name, limits);
+}
+
+Hdf5File read_image_in_process(std::span<const std::byte> bytes, const std::string& name, const Hdf5Limits& limits) {
+  std::lock_guard lock(library_mutex());
+  silence_hdf5();
+  static constexpr char kSignature[8] = {'\x89', 'H', 'D', 'F', '\r', '\n', '\x1a', '\n'};
+  if (bytes.size() < 8 || std::memcmp(bytes.data(), kSignature, 8) != 0) {
+    throw ConfigError(name + ": not an HDF5 file (no HDF5 signature); expected a NIR graph file");
+  }
+  Handle fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
+  if (!fapl.ok() || H5Pset_fapl_core(fapl.get(), 1 << 16, 0) < 0 ||
+      H5Pset_file_image(fapl.get(), const_cast<std::byte*>(bytes.data()), bytes.size()) < 0) {
+    throw ConfigError(name + ": cannot set up an in-memory HDF5 file");
+  }
+  const hid_t file = H5Fopen(name.c_str(), H5F_ACC_RDONLY, fapl.get());
+  if (file < 0) throw ConfigError(name + ": cannot open as HDF5 (truncated or corrupt file?)");
+  return read_open_file(file, name, limits);
+}
+
+
+// ---- process isolation --------------------------------------------------------------------------
+// Debian's libhdf5 (1.10) is not safe on hostile files: a corrupt global-heap length makes H5HG_read
+// copy gigabytes (found by tests/fuzz/nir_import_fuzz.cc). So the library reads the file in a forked
+// child, which sends the tree back through a pipe in the encoding below; a child that dies is a
+// ConfigError, not a crash of the caller. Loading happens before any simulator thread exists.
+
+class Encoder {
+ public:
+  void u64(std::uint64_t v) { bytes_.append(reinterpret_cast<const char*>(&v), sizeof v); }
+  void text(const std::string& s) {
+    u64(s.size());
+    bytes_ += s;
+  }
+  void dataset(const Dataset& d) {
+    text(d.name);
+    text(d.path);
+    u64(static_cast<std::uint64_t>(d.kind));
+    u64(d.element_bytes);
+    u64((d.is_signed ? 1 : 0) | (d.scalar ? 2 : 0));
+    u64(d.shape.size());
+    for (auto e : d.shape) u64(e);
+    u64(d.floats.size());
+    bytes_.append(reinterpret_cast<const char*>(d.floats.data()), d.floats.size() * sizeof(double));
+    u64(d.integers.size());
+    bytes_.append(reinterpret_cast<const char*>(d.integers.data()), d.integers.size() * sizeof(std::int64_t));
+    u64(d.strings.size());
+    for (const auto& t : d.strings) text(t);
+  }
+  void group(const Group& g) {
+    text(g.name);
+    text(g.path);
+    u64(g.datasets.size());
+    for (const auto& d : g.datasets) dataset(d);
+    u64(g.groups.size());
+    for (const auto& c : g.groups) group(c);
+  }
+  std::string& bytes() { return bytes_; }
+
+ private:
+  std::string bytes_;
+};
+
+class Decoder {
+ public:
+  Decoder(const std::string& bytes, const std::string& file) : bytes_(bytes), file_(file) {}
+  [[noreturn]] void fail() const { throw ConfigError(file_ + ": the HDF5 reader returned a damaged tree (corrupt file?)"); }
+  std::uint64_t u64() {
+    if (bytes_.size() - position_ < 8) fail();
+    std::uint64_t v;
+    std::memcpy(&v, bytes_.data() + position_, 8);
+    position_ += 8;
+    return v;
+  }
+  std::uint64_t count(std::size_t element) {
+    const std::uint64_t n = u64();
+    if (n > (bytes_.size() - position_) / element) fail();
+    return n;
+  }
+  std::string text() {
+    const std::uint64_t n = count(1);
+    std::string s = bytes_.substr(position_, n);
+    position_ += n;
+    return s;
+  }
+  template <class T>
+  void values(std::vector<T>& out) {
+    out.resize(count(sizeof(T)));
+    std::memcpy(out.data(), bytes_.data() + position_, out.size() * sizeof(T));
+    position_ += out.size() * sizeof(T);
+  }
+  Dataset dataset() {
+    Dataset d;
+    d.name = text();
+    d.path = text();
+    const std::uint64_t kind = u64();
+    if (kind > static_cast<std::uint64_t>(Dataset::Kind::kOther)) fail();
+    d.kind = static_cast<Dataset::Kind>(kind);
+    d.element_bytes = u64();
+    const std::uint64_t flags = u64();
+    d.is_signed = (flags & 1) != 0;
+    d.scalar = (flags & 2) != 0;
+    values(d.shape);
+    values(d.floats);
+    values(d.integers);
+    d.strings.resize(count(8));
+    for (auto& t : d.strings) t = text();
+    return d;
+  }
+  Group group(std::uint32_t depth) {
+    if (depth > 64) fail();
+    Group g;
+    g.name = text();
+    g.path = text();
+    g.datasets.resize(count(8));
+    for (auto& d : g.datasets) d = dataset();
+    g.groups.resize(count(8));
+    for (auto& c : g.groups) c = group(depth + 1);
+    return g;
+  }
+  bool done() const { return position_ == bytes_.size(); }
+
+ private:
+  const std::string& bytes_;
+  const std::string& file_;
+  std::size_t position_ = 0;
+};
+
+// Set by sanitizer runtimes (weak: absent in ordinary builds). In the child, a sanitizer report must end
+// the child quietly instead of running the parent's death callbacks (libFuzzer would record a crash).
+extern "C" void __sanitizer_set_death_callback(void (*callback)(void)) __attribute__((weak));
+
+Hdf5File read_isolated(const std::string& name, const std::function<Hdf5File()>& read_tree) {
+  int fds[2];
+  if (pipe(fds) != 0) throw ConfigError(name + ": cannot create a pipe for the HDF5 reader");
+  const pid_t child = fork();
+  if (child < 0) {
+    close(fds[0]);
+    close(fds[1]);
+    throw ConfigError(name + ": cannot start the HDF5 reader process");
+  }
+  if (child == 0) {
+    close(fds[0]);
+    if (__sanitizer_set_death_callback != nullptr) __sanitizer_set_death_callback([] { _exit(70); });
+    const int null = open("/dev/null", O_WRONLY);
+    if (null >= 0) dup2(null, STDERR_FILENO);
+    Encoder encoder;
+    try {
+      const Hdf5File file = read_tree();
+      encoder.u64(0);
+      encoder.group(file.root);
+    } catch (const ConfigError& e) {
+      encoder.u64(1);
+      encoder.text(e.what());
+    } catch (...) {
+      encoder.u64(2);
+    }
+    const std::string& bytes = encoder.bytes();
+    for (std::size_t sent = 0; sent < bytes.size();) {
+      const ssize_t n = ::write(fds[1], bytes.data() + sent, bytes.size() - sent);
+      if (n <= 0) _exit(71);
+      sent += static_cast<std::size_t>(n);
+    }
+    _exit(0);
+  }
+  close(fds[1]);
+  std::string bytes;
+  char buffer[1 << 16];
+  for (;;) {
+    const ssize_t n = ::read(fds[0], buffer, sizeof buffer);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) break;
+    bytes.append(buffer, static_cast<std::size_t>(n));
+  }
+  close(fds[0]);
+  int status = 0;
+  while (waitpid(child, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    const std::string how = WIFSIGNALED(status) ? "signal " + std::to_string(WTERMSIG(status))
+                                                : "exit code " + std::to_string(WEXITSTATUS(status));
+    throw ConfigError(name + ": the HDF5 library failed reading this file (" + how + "); it is corrupt or hostile");
+  }
+  Decoder decoder(bytes, name);
+  const std::uint64_t outcome = decoder.u64();
+  if (outcome == 1) throw ConfigError(decoder.text());
+  if (outcome != 0) throw ConfigError(name + ": the HDF5 reader failed");
+  Hdf5File file{name, decoder.group(0)};
+  if (!decoder.done()) decoder.fail();
+  return file;
+}
+
 }  // namespace
 
 std::uint64_t Dataset::element_count() const {
@@ -342,33 +549,11 @@ const Dataset* Group::find_dataset(std::string_view child) const {
 }
 
 Hdf5File read_hdf5_tree(const std::filesystem::path& path, const Hdf5Limits& limits) {
-  const std::string name = path.string();
-  std::lock_guard lock(library_mutex());
-  silence_hdf5();
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) throw ConfigError(name + ": no such file");
-  const htri_t is_hdf5 = H5Fis_hdf5(name.c_str());
-  if (is_hdf5 <= 0) throw ConfigError(name + ": not an HDF5 file (no HDF5 signature); expected a NIR graph file");
-  const hid_t file = H5Fopen(name.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
-  if (file < 0) throw ConfigError(name + ": cannot open as HDF5 (truncated or corrupt file?)");
-  return read_open_file(file, name, limits);
+  return read_isolated(path.string(), [&] { return read_file_in_process(path, limits); });
 }
 
 Hdf5File read_hdf5_tree_image(std::span<const std::byte> bytes, const std::string& name, const Hdf5Limits& limits) {
-  std::lock_guard lock(library_mutex());
-  silence_hdf5();
-  static constexpr char kSignature[8] = {'\x89', 'H', 'D', 'F', '\r', '\n', '\x1a', '\n'};
-  if (bytes.size() < 8 || std::memcmp(bytes.data(), kSignature, 8) != 0) {
-    throw ConfigError(name + ": not an HDF5 file (no HDF5 signature); expected a NIR graph file");
-  }
-  Handle fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
-  if (!fapl.ok() || H5Pset_fapl_core(fapl.get(), 1 << 16, 0) < 0 ||
-      H5Pset_file_image(fapl.get(), const_cast<std::byte*>(bytes.data()), bytes.size()) < 0) {
-    throw ConfigError(name + ": cannot set up an in-memory HDF5 file");
-  }
-  const hid_t file = H5Fopen(name.c_str(), H5F_ACC_RDONLY, fapl.get());
-  if (file < 0) throw ConfigError(name + ": cannot open as HDF5 (truncated or corrupt file?)");
-  return read_open_file(file, name, limits);
+  return read_isolated(name, [&] { return read_image_in_process(bytes, name, limits); });
 }
 
 void write_hdf5_tree(const std::filesystem::path& path, const Group& root) {

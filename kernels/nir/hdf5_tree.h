@@ -12,6 +12,9 @@
 //   file, the rank and element count of each dataset, the total elements, the length of fixed strings.
 //   Soft, external and user-defined links, named datatypes, null dataspaces and anything the library
 //   cannot read are errors. Every error is a ConfigError "FILE: HDF5 path '/node/nodes/lif1/tau': ...".
+//   The library reads in a forked child process that sends the tree back: Debian's libhdf5 1.10 can
+//   crash on hostile files, and a child that dies is a ConfigError for the caller ("the HDF5 library
+//   failed reading this file"). Call it before starting threads (as ganglion-run does).
 //   write_hdf5_tree(path, root) writes a tree back: strings as variable-length UTF-8 (scalar or with the
 //   dataset's shape), floats as float32 or float64, integers as int64, as h5py writes them; no attributes.
 #pragma once

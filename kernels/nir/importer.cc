@@ -9,6 +9,7 @@
 #include <set>
 #include <tuple>
 
+#include "kernels/nir/recurrence.h"
 #include "kernels/sources.h"
 
 namespace ganglion::nir {
@@ -638,49 +639,48 @@ class Importer {
       });
     }
     // Recurrent edges: group links back to a group on the current path from the inputs (NIRTorch).
-    std::map<std::size_t, std::vector<std::size_t>> successors;
+    // Groups are numbered in node order, which is name order within each graph.
+    std::vector<std::vector<std::size_t>> successors(group_nodes.size());
+    std::vector<bool> is_input(group_nodes.size());
+    for (std::size_t g = 0; g < group_nodes.size(); ++g) is_input[g] = nodes_[group_nodes[g]].role == Role::kInput;
     for (auto& [key, link] : links) {
       merge(link.entries);
-      successors[key.first].push_back(key.second);
+      successors[nodes_[key.first].group].push_back(nodes_[key.second].group);
     }
-    std::vector<int> state(nodes_.size(), 0);  // 0 unseen, 1 on the path, 2 done
-    std::vector<std::size_t> finished;
-    recurrent_.clear();
-    std::function<void(std::size_t)> visit = [&](std::size_t v) {
-      state[v] = 1;
-      for (std::size_t w : successors[v]) {
-        if (state[w] == 1) {
-          recurrent_.insert({v, w});
-        } else if (state[w] == 0) {
-          visit(w);
+    for (const auto& [from, to] : recurrent_links(is_input, successors)) recurrent_.insert({group_nodes[from], group_nodes[to]});
+    // Depth: the longest chain of forward links from the inputs (forward links form a DAG).
+    std::vector<std::size_t> order;
+    {
+      std::vector<int> seen(group_nodes.size(), 0);
+      std::function<void(std::size_t)> post = [&](std::size_t g) {
+        seen[g] = 1;
+        for (std::size_t w : successors[g]) {
+          if (!seen[w] && !recurrent_.count({group_nodes[g], group_nodes[w]})) post(w);
         }
+        order.push_back(g);
+      };
+      for (std::size_t g = 0; g < group_nodes.size(); ++g) {
+        if (!seen[g]) post(g);
       }
-      state[v] = 2;
-      finished.push_back(v);
-    };
-    for (std::size_t s : group_nodes) {
-      if (nodes_[s].role == Role::kInput && state[s] == 0) visit(s);
-    }
-    for (std::size_t s : group_nodes) {
-      if (state[s] == 0) visit(s);
     }
     std::vector<std::int64_t> depth(nodes_.size(), 0);
-    for (auto it = finished.rbegin(); it != finished.rend(); ++it) {
+    for (auto it = order.rbegin(); it != order.rend(); ++it) {
+      const std::size_t v = group_nodes[*it];
       for (std::size_t w : successors[*it]) {
-        if (!recurrent_.count({*it, w})) depth[w] = std::max(depth[w], depth[*it] + 1);
+        if (!recurrent_.count({v, group_nodes[w]})) depth[group_nodes[w]] = std::max(depth[group_nodes[w]], depth[v] + 1);
       }
     }
     // The network.
     std::uint32_t max_delay = 1;
     for (auto& [key, link] : links) {
       const std::int64_t base = depth[key.second] - depth[key.first] + (recurrent_.count(key) ? 1 : 0);
-      if (base < 1) {
-        fail(link.where, "a recurrence from '" + nodes_[key.first].name + "' back to '" + nodes_[key.second].name +
-                             "' spans " + std::to_string(1 - base + 1) + " neuron layers; ganglion's pipeline carries a "
-                             "recurrence only into the same layer (through linear nodes)");
-      }
       for (auto& e : link.entries) {
         const std::int64_t d = base + e.delay;
+        if (d < 1) {
+          fail(link.where, "a recurrence from '" + nodes_[key.first].name + "' back to '" + nodes_[key.second].name +
+                               "' spans " + std::to_string(2 - base) + " neuron layers: ganglion's pipeline needs a Delay of at least " +
+                               std::to_string(1 - base) + " step(s) on it (a recurrence into the same layer needs none)");
+        }
         if (d > options_.limits.max_delay) {
           fail(link.where, "needs a synaptic delay of " + std::to_string(d) + " ticks, more than the limit of " +
                                std::to_string(options_.limits.max_delay));

@@ -19,8 +19,9 @@
 //       forward edge carries the value of the same step; an edge back to a node on the path from the
 //       inputs (a recurrence) carries the previous step's. ganglion's synapses take at least a tick, so
 //       a group at depth d (longest forward chain of groups from an Input) handles step k at tick k + d:
-//       a forward synapse's delay is d(post) − d(pre), a recurrent one's d(post) − d(pre) + 1, which
-//       must be at least 1: a recurrence through more than one group is rejected.
+//       a forward synapse's delay is d(post) − d(pre), a recurrent one's d(post) − d(pre) + 1 (recurrence.h
+//       decides which), plus the Delay nodes on the way; it must be at least 1, so a recurrence through
+//       more than one group needs Delay nodes on it (one step per extra layer), else it is rejected.
 //     * Non-spiking groups (I, LI, CubaLI) output their v; spikes are 0/1. Only Output nodes may follow
 //       a non-spiking group (ganglion's spikes carry no value). An Output is computed on the host from
 //       the recorded outputs of the groups that reach it, through its linear chain.

@@ -151,6 +151,17 @@ TEST(NirImport, RejectsSoftLink) {
 
 TEST(NirImport, RejectsTruncatedFile) { expect_rejected("truncated.nir", {"truncated.nir", "truncated or corrupt"}); }
 
+// Found by tests/fuzz/nir_import_fuzz.cc: a corrupt global-heap length on which libhdf5 1.10's H5HG_read
+// copies gigabytes. The library reads in a child process, so this is an error, not a crash.
+TEST(NirImport, RejectsFileOnWhichTheHdf5LibraryCrashes) {
+  try {
+    read_nir(std::string(GANGLION_TEST_DATA_DIR) + "/nir/hdf5_global_heap_overflow.nir");
+    ADD_FAILURE() << "accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("hdf5_global_heap_overflow.nir: the HDF5 library failed reading this file (signal"));
+  }
+}
+
 TEST(NirImport, RejectsFileThatIsNotHdf5) { expect_rejected("not_hdf5.nir", {"not an HDF5 file"}); }
 
 TEST(NirImport, RejectsPreVersion02Layout) { expect_rejected("layout_v00.nir", {"HDF5 path '/nodes'", "0.0.x layout"}); }
@@ -161,7 +172,7 @@ TEST(NirImport, RejectsNonSpikingStateFeedingSynapses) {
 }
 
 TEST(NirImport, RejectsRecurrenceAcrossTwoNeuronLayers) {
-  expect_rejected("two_layer_loop.nir", {"('b' -> 'a')", "a recurrence from 'b' back to 'a'"});
+  expect_rejected("two_layer_loop.nir", {"('b' -> 'a')", "a recurrence from 'b' back to 'a' spans 2 neuron layers: ganglion's pipeline needs a Delay of at least 1 step(s)"});
 }
 
 TEST(NirImport, RejectsMissingTimeStep) {
