@@ -7,6 +7,7 @@
 #include "kernels/cuba_lif.h"
 #include "kernels/hexapod_rules.h"
 #include "kernels/loihi_lif.h"
+#include "kernels/nir_neuron.h"
 #include "kernels/paper_lif.h"
 #include "kernels/sources.h"
 #include "kernels/stdp.h"
@@ -70,6 +71,57 @@ void register_hexapod_rule(runtime::Registry& registry, HexapodRuleKind kind) {
   }
 }
 
+// nir_neuron in a circuit: `kind` picks the NIR primitive and its parameters (NIR's field names, one
+// value for the whole group); `dt` is in the unit of the time constants.
+NirNeuron::Params parse_nir_neuron(const ParamMap& m) {
+  using K = NirNeuron::Kind;
+  NirNeuron::Params p;
+  const std::string kind = m.text("kind", "LIF");
+  const std::pair<const char*, K> kinds[] = {{"I", K::kI},         {"IF", K::kIF},           {"LI", K::kLI},
+                                             {"LIF", K::kLIF},     {"CubaLI", K::kCubaLI},   {"CubaLIF", K::kCubaLIF},
+                                             {"Threshold", K::kThreshold}};
+  bool known = false;
+  for (const auto& [name, value] : kinds) {
+    if (kind == name) {
+      p.kind = value;
+      known = true;
+    }
+  }
+  if (!known) m.fail("kind", "expected I, IF, LI, LIF, CubaLI, CubaLIF or Threshold, got '" + kind + "'");
+  p.dt = m.number("dt");
+  const bool leaky = p.kind == K::kLI || p.kind == K::kLIF;
+  const bool cuba = p.kind == K::kCubaLI || p.kind == K::kCubaLIF;
+  const bool spiking = p.kind == K::kIF || p.kind == K::kLIF || p.kind == K::kCubaLIF;
+  if (p.kind != K::kThreshold) p.r = {m.number("r", 1.0)};
+  if (leaky) p.tau_mem = {m.number("tau")};
+  if (cuba) {
+    p.tau_mem = {m.number("tau_mem")};
+    p.tau_syn = {m.number("tau_syn")};
+    p.w_in = {m.number("w_in", 1.0)};
+  }
+  if (leaky || cuba) p.v_leak = {m.number("v_leak", 0.0)};
+  if (p.kind == K::kThreshold) p.v_threshold = {m.number("threshold")};
+  if (spiking) {
+    p.v_threshold = {m.number("v_threshold")};
+    p.v_reset = {m.number("v_reset", 0.0)};
+    const std::string reset = m.text("reset", "value");
+    if (reset == "subtract") {
+      p.reset = NirNeuron::Reset::kSubtract;
+    } else if (reset != "value") {
+      m.fail("reset", "expected value or subtract, got '" + reset + "'");
+    }
+  }
+  if (cuba) {
+    const std::string current = m.text("current", "previous");
+    if (current == "updated") {
+      p.current = NirNeuron::Current::kUpdated;
+    } else if (current != "previous") {
+      m.fail("current", "expected previous or updated, got '" + current + "'");
+    }
+  }
+  return p;
+}
+
 }  // namespace
 
 void register_builtin_kernels(runtime::Registry& registry) {
@@ -123,6 +175,8 @@ void register_builtin_kernels(runtime::Registry& registry) {
         }
         return std::nullopt;
       });
+
+  registry.add_model<NirNeuron>(parse_nir_neuron, "NIR's neuron primitives (I, IF, LI, LIF, CubaLI, CubaLIF, Threshold), Euler");
 
   using Kind = runtime::Registry::Kind;
   registry.add_model<PeriodicSource>(

@@ -1,6 +1,6 @@
 // ganglion/kernels/builtin_registry.h — registers ganglion's own kernels into a Registry.
 //
-//   models      paper_lif, cuba_lif, loihi_lif
+//   models      paper_lif, cuba_lif, loihi_lif, nir_neuron
 //   generators  periodic_source, poisson_source, relay_source (also usable as a group's model)
 //   rules       pair_stdp, reward_stdp, and the hexapod rules literal, paper, improved
 // Parameter names are the Params field names of each kernel (see its header); modulator parameters

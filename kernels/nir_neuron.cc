@@ -1,5 +1,6 @@
 #include "kernels/nir_neuron.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <iostream>
@@ -30,26 +31,27 @@ Uses uses(NirNeuron::Kind kind) {
 template <NirNeuron::Kind K>
 inline bool step(const NirNeuron::Params& p, NirNeuron::State& s, std::uint32_t n, double x) {
   using Kind = NirNeuron::Kind;
+  const NirNeuron::Derived& d = s.d;
   double v = s.v[n];
   if constexpr (K == Kind::kThreshold) {
     s.v[n] = x;
-    return x > p.v_threshold[n];
+    return x > d.v_threshold[n];
   } else {
     if constexpr (K == Kind::kI || K == Kind::kIF) {
-      v += s.d.membrane[n] * p.r[n] * x;
+      v += d.membrane[n] * d.r[n] * x;
     } else if constexpr (K == Kind::kLI || K == Kind::kLIF) {
-      v += s.d.membrane[n] * (p.v_leak[n] - v + p.r[n] * x);
+      v += d.membrane[n] * (d.v_leak[n] - v + d.r[n] * x);
     } else {
       const double current = s.i[n];
-      const double updated = current + s.d.synapse[n] * (p.w_in[n] * x - current);
+      const double updated = current + d.synapse[n] * (d.w_in[n] * x - current);
       const double drive = p.current == NirNeuron::Current::kPrevious ? current : updated;
-      v += s.d.membrane[n] * (p.v_leak[n] - v + p.r[n] * drive);
+      v += d.membrane[n] * (d.v_leak[n] - v + d.r[n] * drive);
       s.i[n] = updated;
     }
     bool spike = false;
     if constexpr (K == Kind::kIF || K == Kind::kLIF || K == Kind::kCubaLIF) {
-      spike = v > p.v_threshold[n];
-      if (spike) v = p.reset == NirNeuron::Reset::kToValue ? p.v_reset[n] : v - p.v_threshold[n];
+      spike = v > d.v_threshold[n];
+      if (spike) v = p.reset == NirNeuron::Reset::kToValue ? d.v_reset[n] : v - d.v_threshold[n];
     }
     s.v[n] = v;
     return spike;
@@ -99,9 +101,11 @@ const char* NirNeuron::kind_name(Kind kind) {
 }
 
 std::size_t NirNeuron::size(const Params& p) {
-  const Uses u = uses(p.kind);
-  if (u.r) return p.r.size();
-  return p.v_threshold.size();
+  std::size_t n = 0;
+  for (const auto* values : {&p.tau_mem, &p.tau_syn, &p.r, &p.v_leak, &p.v_threshold, &p.v_reset, &p.w_in}) {
+    n = std::max(n, values->size());
+  }
+  return n;
 }
 
 void NirNeuron::validate(const Params& p, std::string_view where_view) {
@@ -118,10 +122,10 @@ void NirNeuron::validate(const Params& p, std::string_view where_view) {
       if (!values.empty()) throw ConfigError(where, field, std::string("is not a parameter of ") + kind_name(p.kind));
       return;
     }
-    if (values.size() != n) {
-      throw ConfigError(where, field, "has " + std::to_string(values.size()) + " values, expected " + std::to_string(n));
+    if (values.size() != n && values.size() != 1) {
+      throw ConfigError(where, field, "has " + std::to_string(values.size()) + " values, expected " + std::to_string(n) + " or 1");
     }
-    for (std::size_t k = 0; k < n; ++k) {
+    for (std::size_t k = 0; k < values.size(); ++k) {
       const double value = values[k];
       if (!std::isfinite(value) || (positive && value <= 0.0)) {
         throw ConfigError(where, std::string(field) + "[" + std::to_string(k) + "]",
@@ -139,28 +143,39 @@ void NirNeuron::validate(const Params& p, std::string_view where_view) {
   check(u.w_in, p.w_in, "w_in", false);
 }
 
-NirNeuron::Derived NirNeuron::derive(const Params& p) {
+NirNeuron::Derived NirNeuron::derive(const Params& p, std::size_t n) {
   Derived d;
-  const std::size_t n = size(p);
+  auto expand = [n](const std::vector<double>& values, std::vector<double>& out) {
+    out.resize(values.empty() ? 0 : n);
+    if (!values.empty()) {
+      for (std::size_t k = 0; k < n; ++k) out[k] = values[values.size() == 1 ? 0 : k];
+    }
+  };
+  expand(p.r, d.r);
+  expand(p.v_leak, d.v_leak);
+  expand(p.v_threshold, d.v_threshold);
+  expand(p.v_reset, d.v_reset);
+  expand(p.w_in, d.w_in);
   const Uses u = uses(p.kind);
   if (u.r) {
-    d.membrane.resize(n);
-    for (std::size_t k = 0; k < n; ++k) d.membrane[k] = u.tau_mem ? p.dt / p.tau_mem[k] : p.dt;
+    expand(p.tau_mem, d.membrane);
+    if (!u.tau_mem) d.membrane.assign(n, 0.0);
+    for (std::size_t k = 0; k < n; ++k) d.membrane[k] = u.tau_mem ? p.dt / d.membrane[k] : p.dt;
   }
   if (u.tau_syn) {
-    d.synapse.resize(n);
-    for (std::size_t k = 0; k < n; ++k) d.synapse[k] = p.dt / p.tau_syn[k];
+    expand(p.tau_syn, d.synapse);
+    for (std::size_t k = 0; k < n; ++k) d.synapse[k] = p.dt / d.synapse[k];
   }
   return d;
 }
 
 void NirNeuron::State::resize(std::size_t n, const Params& p, const runtime::StateInit&) {
-  if (n != NirNeuron::size(p)) {
+  if (n != NirNeuron::size(p) && NirNeuron::size(p) != 1) {
     // The importer sizes groups from the same vectors; a mismatch is a broken invariant.
     std::cerr << "nir_neuron: group of " << n << " neurons with parameters for " << NirNeuron::size(p) << '\n';
     std::abort();
   }
-  d = derive(p);
+  d = derive(p, n);
   v.assign(n, 0.0);
   i.assign(n, 0.0);
 }

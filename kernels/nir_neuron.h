@@ -43,7 +43,8 @@ struct NirNeuron {
   enum class Reset { kToValue, kSubtract };
   enum class Current { kPrevious, kUpdated };
 
-  // Per-neuron vectors have the group's size; those a kind does not use stay empty:
+  // Per-neuron vectors have the group's size, or one value that every neuron takes (how a circuit file
+  // gives them); those a kind does not use stay empty:
   //   I: r · IF: r, v_threshold, v_reset · LI: tau_mem, r, v_leak · LIF: LI's and v_threshold, v_reset ·
   //   CubaLI: tau_syn, tau_mem, r, v_leak, w_in · CubaLIF: CubaLI's and v_threshold, v_reset ·
   //   Threshold: v_threshold.
@@ -56,15 +57,16 @@ struct NirNeuron {
     std::vector<double> tau_mem, tau_syn, r, v_leak, v_threshold, v_reset, w_in;
   };
 
-  // Per-neuron factors derived once from Params (NEST's V_): dt/tau (dt for I and IF), dt/tau_syn.
+  // Per-neuron values derived once from Params (NEST's V_), each of the group's size: dt/tau (dt for I
+  // and IF), dt/tau_syn, and the parameters the update reads, one value per neuron.
   struct Derived {
-    std::vector<double> membrane, synapse;
+    std::vector<double> membrane, synapse, r, v_leak, v_threshold, v_reset, w_in;
   };
-  static Derived derive(const Params& p);
+  static Derived derive(const Params& p, std::size_t n);
   // Throws ConfigError naming `where` and the field: time constants finite and > 0, dt finite and > 0,
-  // every other parameter finite, the vectors a kind uses non-empty and of one length.
+  // every other parameter finite, the vectors a kind uses non-empty and each of one length N or 1.
   static void validate(const Params& p, std::string_view where);
-  // The number of neurons the parameters describe (the length of the kind's vectors).
+  // N, the number of neurons the parameters describe (1 when every vector has one value: any size).
   static std::size_t size(const Params& p);
   static bool spiking(Kind kind) { return kind == Kind::kIF || kind == Kind::kLIF || kind == Kind::kCubaLIF || kind == Kind::kThreshold; }
   static const char* kind_name(Kind kind);

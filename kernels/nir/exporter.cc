@@ -240,7 +240,9 @@ class Exporter {
     }
     node.datasets.push_back(string_dataset(node.path, "type", NirNeuron::kind_name(p.kind)));
     auto add = [&](const char* field, const std::vector<double>& values) {
-      node.datasets.push_back(float_dataset(node.path, field, {n}, values, 8));
+      // One value for every neuron (a circuit's scalar parameter) is written per neuron, as NIR has it.
+      std::vector<double> expanded = values.size() == 1 ? std::vector<double>(n, values[0]) : values;
+      node.datasets.push_back(float_dataset(node.path, field, {n}, std::move(expanded), 8));
     };
     switch (p.kind) {
       case NirNeuron::Kind::kI: add("r", p.r); break;

@@ -367,9 +367,11 @@ class Encoder {
     u64(d.shape.size());
     for (auto e : d.shape) u64(e);
     u64(d.floats.size());
-    bytes_.append(reinterpret_cast<const char*>(d.floats.data()), d.floats.size() * sizeof(double));
+    if (!d.floats.empty()) bytes_.append(reinterpret_cast<const char*>(d.floats.data()), d.floats.size() * sizeof(double));
     u64(d.integers.size());
-    bytes_.append(reinterpret_cast<const char*>(d.integers.data()), d.integers.size() * sizeof(std::int64_t));
+    if (!d.integers.empty()) {
+      bytes_.append(reinterpret_cast<const char*>(d.integers.data()), d.integers.size() * sizeof(std::int64_t));
+    }
     u64(d.strings.size());
     for (const auto& t : d.strings) text(t);
   }
@@ -412,6 +414,7 @@ class Decoder {
   template <class T>
   void values(std::vector<T>& out) {
     out.resize(count(sizeof(T)));
+    if (out.empty()) return;
     std::memcpy(out.data(), bytes_.data() + position_, out.size() * sizeof(T));
     position_ += out.size() * sizeof(T);
   }
