@@ -45,7 +45,7 @@ if(TARGET ganglion::nir)
   find_program(GANGLION_PYTHON3 python3)
   ganglion_test_suite(nir ganglion::nir ganglion::kernels ganglion::runtime)
   target_compile_definitions(ganglion_nir_tests PRIVATE GANGLION_PYTHON3="${GANGLION_PYTHON3}")
-  if(TARGET ganglion_run)
+  if(TARGET ganglion_run AND TARGET ganglion_nir_app)
     add_test(NAME nir.reference_simulation
              COMMAND ${GANGLION_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/nir/reference_test.py $<TARGET_FILE:ganglion_run>
                      ${CMAKE_CURRENT_BINARY_DIR}/nir_reference)

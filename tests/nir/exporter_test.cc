@@ -3,6 +3,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "kernels/builtin_registry.h"
+#include "kernels/circuit/circuit.h"
 #include "kernels/cuba_lif.h"
 #include "kernels/nir/importer.h"
 #include "kernels/sources.h"
@@ -119,6 +121,49 @@ TEST(NirExport, NetworkToNirAndBackGivesIdenticalSpikesEveryTick) {
     for (double s : expected[p]) total += s;
   }
   EXPECT_GT(total, 40.0);  // the comparison is between active networks
+}
+
+// The circuit tests/data/circuits/nir_chain.yaml (nir_neuron groups in YAML) run directly and through
+// ganglion-nir's conversion: the same spikes of its recorded group at every tick.
+TEST(NirExport, CircuitToNirAndBackGivesIdenticalSpikes) {
+  runtime::Registry registry;
+  kernels::register_builtin_kernels(registry);
+  circuit::Circuit circuit = circuit::load_circuit(std::string(GANGLION_TEST_DATA_DIR) + "/circuits/nir_chain.yaml", registry);
+  runtime::Network& network = *circuit.network;
+  const GroupId in = network.group_id("in"), out = network.group_id("out");
+  std::vector<float> x(kTicks * 3);
+  for (std::size_t k = 0; k < x.size(); ++k) x[k] = runtime::random_uniform(9, 1, k) < 0.4 ? 1.0f : 0.0f;
+  std::vector<double> expected(kTicks * 2, 0.0);
+  {
+    runtime::Simulator simulator(network);
+    auto inject = [&](std::int64_t tick) {
+      if (tick >= kTicks) return;
+      for (std::uint32_t i = 0; i < 3; ++i) {
+        if (x[tick * 3 + i] != 0.0f) simulator.inject(network.group(in).first_id() + i, 1.0f);
+      }
+    };
+    inject(0);
+    simulator.add_input_hook([&](runtime::IoPhase& phase) { inject(phase.tick() + 1); });
+    simulator.add_output_hook([&](runtime::IoPhase& phase) {
+      const NeuronId first = network.group(out).first_id();
+      for (NeuronId id : phase.spikes()) {
+        if (id >= first && id < first + 2) expected[phase.tick() * 2 + (id - first)] = 1.0;
+      }
+    });
+    simulator.run(kTicks);
+  }
+  const auto file = testing::test_files() / "nir_chain.nir";
+  write_nir_file(file, network, ExportOptions{kDt, {"out"}});
+  ImportOptions options;
+  options.dt = kDt;
+  ImportedGraph graph = import_nir(read_nir(file), options);
+  runtime::Simulator simulator(*graph.network);
+  NirSession session(graph, simulator, {x}, kTicks);
+  simulator.run(session.ticks());
+  EXPECT_EQ(session.output(0), expected);
+  double total = 0.0;
+  for (double s : expected) total += s;
+  EXPECT_GT(total, 10.0);
 }
 
 TEST(NirExport, WritesTheReferenceWritersDtypes) {

@@ -6,6 +6,7 @@ nir_h5.py, at 1 and 2 threads.   reference_test.py GANGLION_RUN WORKDIR
   t2   a spiking CNN of the paper's T2 shape (Conv2d, IF, SumPool2d, Flatten, Affine), synthetic weights.
   t3   a recurrent CubaLIF network of the paper's T3 (Braille) shape with snnTorch's parameter mapping,
        a hidden-layer Output, and an LI readout whose v is an Output; subtractive reset.
+  export  ganglion-nir convert of tests/data/circuits/nir_chain.yaml has exactly NIR's fields and dtypes.
 Weights and biases are multiples of 1/16 so every float32 sum is exact and the comparison can be exact.
 """
 import os
@@ -156,6 +157,38 @@ got, ref = compare("t3", t3_model, t3_ref, t3_edges, {"input": spikes}, 120, dt,
 check("t3.hidden_and_output_layers_spike", got["hidden"].sum() > 50 and got["output"].sum() > 5,
       f"{got['hidden'].sum()} hidden, {got['output'].sum()} output spikes")
 check("t3.readout_v_moves", np.abs(got["value"]).max() > 0.01, f"{np.abs(got['value']).max()}")
+
+# ---- export: what NIR's reader (nir/serialization.py::read → hdf2dict → from_dict) would accept -----------
+# Each node's datasets must be exactly its dataclass fields (NIR nir/ir/*.py); no attributes anywhere.
+FIELDS = {"Input": {"shape"}, "Output": {"shape"}, "Linear": {"weight"}, "Delay": {"delay"},
+          "LIF": {"tau", "r", "v_leak", "v_threshold", "v_reset"},
+          "CubaLIF": {"tau_syn", "tau_mem", "r", "v_leak", "v_threshold", "v_reset", "w_in"}}
+nir_app = os.path.join(os.path.dirname(run), "ganglion-nir")
+chain = os.path.join(work, "nir_chain.nir")
+subprocess.run([nir_app, "convert", os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "data", "circuits",
+                "nir_chain.yaml"), chain, "--dt", "1e-3"], check=True)
+import h5py  # noqa: E402
+
+with h5py.File(chain, "r") as f:
+    attributes = []
+    f.visititems(lambda name, obj: attributes.extend(obj.attrs.keys()))
+    check("export.no_attributes", not attributes and not list(f.attrs.keys()), str(attributes))
+    check("export.version_is_vlen_utf8", h5py.check_string_dtype(f["version"].dtype).encoding == "utf-8")
+    nodes = f["node/nodes"]
+    ok = True
+    for name in nodes:
+        node = nodes[name]
+        kind = node["type"][()].decode()
+        ok &= set(node.keys()) - {"type"} == FIELDS[kind]
+        for key in node:
+            if key in ("shape",):
+                ok &= node[key].dtype == np.int64
+            elif key != "type":
+                ok &= node[key].dtype in (np.float32, np.float64)
+    check("export.nodes_have_exactly_their_nir_fields", ok)
+    edges = f["node/edges"][()]
+    names = set(nodes.keys())
+    check("export.edges_name_nodes", edges.shape[1] == 2 and all(e.decode() in names for e in edges.reshape(-1)))
 
 print(f"{passed} passed, {failed} failed")
 sys.exit(1 if failed else 0)
