@@ -204,7 +204,7 @@ TEST(Registry, RejectsRegisteringANameTwice) {
 TEST(Registry, ListsTheBuiltins) {
   runtime::Registry registry;
   kernels::register_builtin_kernels(registry);
-  EXPECT_EQ(registry.model_names(), (std::vector<std::string>{"cuba_lif", "loihi_lif", "paper_lif"}));
+  EXPECT_EQ(registry.model_names(), (std::vector<std::string>{"cuba_lif", "loihi_lif", "nir_neuron", "paper_lif"}));
   EXPECT_EQ(registry.generator_names(), (std::vector<std::string>{"periodic_source", "poisson_source", "relay_source"}));
   EXPECT_EQ(registry.rule_names(),
             (std::vector<std::string>{"improved", "literal", "pair_stdp", "paper", "reward_stdp"}));

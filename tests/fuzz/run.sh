@@ -18,7 +18,7 @@ flags="-std=c++20 -O1 -g -fno-omit-frame-pointer -fsanitize=fuzzer,address,undef
 sources="$here/circuit_loader_fuzz.cc $root/kernels/circuit/circuit.cc $root/kernels/circuit/document.cc
   $root/kernels/circuit/plugin_loader.cc $root/kernels/builtin_registry.cc $root/kernels/models.cc
   $root/kernels/loihi_lif.cc $root/kernels/stdp.cc $root/kernels/hexapod_rules.cc"
-for f in "$root"/kernels/cuba_lif.cc "$root"/kernels/hexapod_cpg.cc; do
+for f in "$root"/kernels/cuba_lif.cc "$root"/kernels/hexapod_cpg.cc "$root"/kernels/nir_neuron.cc; do
   [ -f "$f" ] && sources="$sources $f"
 done
 runtime_sources=$(ls "$root"/runtime/*.cc)
