@@ -100,6 +100,9 @@ class Importer {
       }
       index[node.name] = nodes_.size();
       nodes_.push_back(std::move(f));
+      if (nodes_.size() > options_.limits.max_nodes) {
+        fail(node.path, "the graph has more than " + std::to_string(options_.limits.max_nodes) + " nodes");
+      }
     }
     const std::string edges_path = graph.path + "/edges";
     for (std::size_t e = 0; e < graph.edges.size(); ++e) {
@@ -117,7 +120,9 @@ class Importer {
         }
         return index.at(name);
       };
-      edges_.push_back({resolve(source, true), resolve(target, false), where});
+      const std::size_t from = resolve(source, true);
+      if (nodes_[from].role == Role::kOutput) fail(where, "an edge out of the Output node '" + nodes_[from].name + "'");
+      edges_.push_back({from, resolve(target, false), where});
     }
     return ports;
   }
@@ -523,6 +528,10 @@ class Importer {
         continue;
       }
       if (on_path[e.to]) fail(e.where, "a cycle through '" + v.name + "' without a neuron node on it");
+      if (++compositions_ > options_.limits.max_nodes * 16) {
+        fail(e.where, "the linear nodes between neuron groups form more than " + std::to_string(options_.limits.max_nodes * 16) +
+                          " routes; ganglion composes each route into synapses");
+      }
       on_path[e.to] = 1;
       const SparseMap composed = compose(node_map(v), map, v.node->path);
       walk(e.to, composed, on_path, reach);
@@ -649,18 +658,28 @@ class Importer {
     }
     for (const auto& [from, to] : recurrent_links(is_input, successors)) recurrent_.insert({group_nodes[from], group_nodes[to]});
     // Depth: the longest chain of forward links from the inputs (forward links form a DAG).
+    // Post-order over the forward links (an explicit stack: chains can be long).
     std::vector<std::size_t> order;
     {
-      std::vector<int> seen(group_nodes.size(), 0);
-      std::function<void(std::size_t)> post = [&](std::size_t g) {
-        seen[g] = 1;
-        for (std::size_t w : successors[g]) {
-          if (!seen[w] && !recurrent_.count({group_nodes[g], group_nodes[w]})) post(w);
+      std::vector<char> seen(group_nodes.size(), 0);
+      std::vector<std::pair<std::size_t, std::size_t>> stack;
+      for (std::size_t root = 0; root < group_nodes.size(); ++root) {
+        if (seen[root]) continue;
+        seen[root] = 1;
+        stack.push_back({root, 0});
+        while (!stack.empty()) {
+          auto& [g, next] = stack.back();
+          if (next == successors[g].size()) {
+            order.push_back(g);
+            stack.pop_back();
+            continue;
+          }
+          const std::size_t w = successors[g][next++];
+          if (!seen[w] && !recurrent_.count({group_nodes[g], group_nodes[w]})) {
+            seen[w] = 1;
+            stack.push_back({w, 0});
+          }
         }
-        order.push_back(g);
-      };
-      for (std::size_t g = 0; g < group_nodes.size(); ++g) {
-        if (!seen[g]) post(g);
       }
     }
     std::vector<std::int64_t> depth(nodes_.size(), 0);
@@ -742,6 +761,7 @@ class Importer {
   std::vector<FlatNode> nodes_;
   std::vector<FlatEdge> edges_;
   std::set<std::pair<std::size_t, std::size_t>> recurrent_;
+  std::uint64_t compositions_ = 0;
 };
 
 }  // namespace
@@ -815,10 +835,10 @@ void NirSession::inject_tick(runtime::Simulator& simulator, std::int64_t tick) {
   }
 }
 
-void NirSession::record(const runtime::IoPhase& phase) {
+void NirSession::record(runtime::IoPhase& phase) {
   const std::int64_t t = phase.tick();
   if (t >= ticks()) return;
-  const runtime::Network& network = const_cast<runtime::IoPhase&>(phase).simulator().network();
+  const runtime::Network& network = phase.simulator().network();
   for (std::size_t r = 0; r < recorded_.size(); ++r) {
     const runtime::GroupBase& group = network.group(recorded_[r]);
     double* row = history_[r].data() + static_cast<std::size_t>(t) * group.size();

@@ -47,6 +47,7 @@
 namespace ganglion::nir {
 
 struct ImportLimits {
+  std::uint64_t max_nodes = 10000;          // after flattening; linear routes between groups: 16 × this
   std::uint64_t max_neurons = 1ULL << 24;
   std::uint64_t max_synapses = 1ULL << 28;  // also bounds every composed map on the way
   std::uint32_t max_delay = 255;            // ticks (the runtime stores delays in 8 bits)
@@ -134,7 +135,7 @@ class NirSession {
 
  private:
   void inject_tick(runtime::Simulator& simulator, std::int64_t tick);
-  void record(const runtime::IoPhase& phase);
+  void record(runtime::IoPhase& phase);
 
   const ImportedGraph& graph_;
   std::vector<std::vector<float>> inputs_;

@@ -9,7 +9,6 @@
 #pragma once
 
 #include <cstddef>
-#include <functional>
 #include <set>
 #include <utility>
 #include <vector>
@@ -20,16 +19,27 @@ inline std::set<std::pair<std::size_t, std::size_t>> recurrent_links(const std::
                                                                      const std::vector<std::vector<std::size_t>>& successors) {
   std::set<std::pair<std::size_t, std::size_t>> recurrent;
   std::vector<int> state(successors.size(), 0);  // 0 unseen, 1 on the path, 2 done
-  std::function<void(std::size_t)> visit = [&](std::size_t v) {
-    state[v] = 1;
-    for (std::size_t w : successors[v]) {
+  // Depth-first with an explicit stack of (node, next successor), so a long chain cannot overflow the
+  // call stack.
+  std::vector<std::pair<std::size_t, std::size_t>> stack;
+  auto visit = [&](std::size_t root) {
+    state[root] = 1;
+    stack.push_back({root, 0});
+    while (!stack.empty()) {
+      auto& [v, next] = stack.back();
+      if (next == successors[v].size()) {
+        state[v] = 2;
+        stack.pop_back();
+        continue;
+      }
+      const std::size_t w = successors[v][next++];
       if (state[w] == 1) {
         recurrent.insert({v, w});
       } else if (state[w] == 0) {
-        visit(w);
+        state[w] = 1;
+        stack.push_back({w, 0});
       }
     }
-    state[v] = 2;
   };
   for (std::size_t v = 0; v < successors.size(); ++v) {
     if (is_input[v] && state[v] == 0) visit(v);

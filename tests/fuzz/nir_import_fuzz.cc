@@ -19,6 +19,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   hdf5.max_string_bytes = 1024;
   ganglion::nir::ImportOptions options;
   options.dt = 1e-4;
+  options.limits.max_nodes = 256;
   options.limits.max_neurons = 4096;
   options.limits.max_synapses = 100000;
   options.limits.max_delay = 32;
