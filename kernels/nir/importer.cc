@@ -222,6 +222,9 @@ class Importer {
       stride = pair_field(f, "stride", g.dims, 1);
       dilation = pair_field(f, "dilation", g.dims, 1);
       if (f.node->padding_mode.empty()) padding = pair_field(f, "padding", g.dims, 0);
+      if (f.node->padding_mode == "same" && std::any_of(stride.begin(), stride.end(), [](std::int64_t s) { return s != 1; })) {
+        fail(f.node->path, "padding 'same' with a stride other than 1 (PyTorch rejects it too)");
+      }
       const Tensor* b = f.node->field("bias");
       if (b->values.size() != static_cast<std::size_t>(g.c_out)) {
         fail(b->path, "has " + std::to_string(b->values.size()) + " values; expected C_out = " + std::to_string(g.c_out));

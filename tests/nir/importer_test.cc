@@ -75,6 +75,24 @@ TEST(NirImport, PoolFlattenAffineComposeIntoOneProjection) {
   EXPECT_EQ(graph.latency, 2);
 }
 
+// NIR tests/test_ir.py's Conv1d (input 100, kernel 3, stride 2, padding 1): output (2, 50); output 0 sees
+// 2 taps, the other 49 see 3, per channel.
+TEST(NirImport, Conv1dHasTorchsOutputShapeAndItsTapsAsSynapses) {
+  const ImportedGraph graph = import_file("conv1d.nir");
+  EXPECT_EQ(graph.groups[0].node, "if");
+  EXPECT_EQ(graph.groups[0].shape, (Shape{2, 50}));
+  EXPECT_EQ(graph.network->synapse_count(), 298u);
+}
+
+// AvgPool2d(2) weighs each input 1/4; LI (dt/tau = 0.5, r = 1) outputs v: 0.5, then 0.5 + 0.5·(1 − 0.5).
+TEST(NirImport, AveragePoolIntoLeakyIntegratorOutputsItsV) {
+  ImportedGraph graph = import_file("avgpool_li.nir");
+  runtime::Simulator simulator(*graph.network);
+  NirSession session(graph, simulator, {std::vector<float>(8, 1.0f)}, 2);
+  simulator.run(session.ticks());
+  EXPECT_EQ(session.output(0), (std::vector<double>{0.5, 0.75}));
+}
+
 TEST(NirImport, NestedGraphRecurrenceBecomesADelayOneSelfProjection) {
   const ImportedGraph graph = import_file("nested_rleaky.nir");
   const auto rec = graph.network->find_projection("rnn/lif->rnn/lif");

@@ -146,3 +146,18 @@ with open(path("hostile.npy"), "wb") as dst:
 # Shapes within the per-extent bound whose product exceeds the neuron limit (2^24).
 t1_variant("too_many_neurons.nir", lambda n: (n["input"].update(shape=shape(1 << 13, 1 << 13)),
                                               n["output"].update(shape=shape(1 << 13, 1 << 13))))
+
+# NIR tests/test_ir.py's Conv1d: input 100, weight (2, 1, 3), stride 2, padding 1 → output (2, 50).
+conv1d = {"input": io_node("Input", 1, 100),
+          "conv": {"type": "Conv1d", "input_shape": 100, "weight": np.ones((2, 1, 3), dtype=f32), "stride": 2, "padding": 1,
+                   "dilation": 1, "groups": 1, "bias": np.zeros(2, dtype=f32)},
+          "if": {"type": "IF", "r": np.ones((2, 50)), "v_threshold": np.ones((2, 50))},
+          "output": io_node("Output", 2, 50)}
+write_nir(path("conv1d.nir"), conv1d, [("input", "conv"), ("conv", "if"), ("if", "output")])
+
+# AvgPool2d into an LI readout: its v is the Output.
+avg = {"input": io_node("Input", 1, 2, 2),
+       "pool": {"type": "AvgPool2d", "kernel_size": shape(2, 2), "stride": shape(2, 2), "padding": shape(0, 0)},
+       "li": {"type": "LI", "tau": np.full((1, 1, 1), 2e-4), "r": np.ones((1, 1, 1)), "v_leak": np.zeros((1, 1, 1))},
+       "output": io_node("Output", 1, 1, 1)}
+write_nir(path("avgpool_li.nir"), avg, [("input", "pool"), ("pool", "li"), ("li", "output")])
