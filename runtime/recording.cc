@@ -13,11 +13,17 @@ namespace {
 // NPY format 1.0: magic, version, little-endian header length, a Python dict literal padded with
 // spaces to a multiple of 64 bytes and ended by '\n', then the raw data in C order.
 template <class T>
-void write_npy_array(const std::filesystem::path& path, std::span<const T> data, std::size_t rows,
-                     std::size_t columns, const char* descr) {
-  if (data.size() != rows * columns) throw std::logic_error("write_npy: data size does not match its shape");
-  std::string header = "{'descr': '" + std::string(descr) + "', 'fortran_order': False, 'shape': (" +
-                       std::to_string(rows) + ", " + std::to_string(columns) + "), }";
+void write_npy_array(const std::filesystem::path& path, std::span<const T> data, std::span<const std::uint64_t> shape,
+                     const char* descr) {
+  std::uint64_t count = 1;
+  std::string dims;  // a Python tuple: "", "5,", "2, 3"
+  for (std::size_t k = 0; k < shape.size(); ++k) {
+    count *= shape[k];
+    dims += (k ? ", " : "") + std::to_string(shape[k]);
+  }
+  if (shape.size() == 1) dims += ",";
+  if (data.size() != count) throw std::logic_error("write_npy: data size does not match its shape");
+  std::string header = "{'descr': '" + std::string(descr) + "', 'fortran_order': False, 'shape': (" + dims + "), }";
   const std::size_t preamble = 10;
   const std::size_t total = ((preamble + header.size() + 1 + 63) / 64) * 64;
   header.append(total - preamble - header.size() - 1, ' ');
@@ -40,12 +46,18 @@ void write_sidecar(const std::filesystem::path& path, const nlohmann::json& meta
 
 void write_npy(const std::filesystem::path& path, std::span<const std::int64_t> data, std::size_t rows,
                std::size_t columns) {
-  write_npy_array(path, data, rows, columns, "<i8");
+  const std::uint64_t shape[] = {rows, columns};
+  write_npy_array(path, data, std::span<const std::uint64_t>(shape), "<i8");
 }
 
 void write_npy(const std::filesystem::path& path, std::span<const double> data, std::size_t rows,
                std::size_t columns) {
-  write_npy_array(path, data, rows, columns, "<f8");
+  const std::uint64_t shape[] = {rows, columns};
+  write_npy_array(path, data, std::span<const std::uint64_t>(shape), "<f8");
+}
+
+void write_npy(const std::filesystem::path& path, std::span<const double> data, std::span<const std::uint64_t> shape) {
+  write_npy_array(path, data, shape, "<f8");
 }
 
 void SpikeMonitor::record(Tick tick, std::span<const NeuronId> spikes) {

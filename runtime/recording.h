@@ -79,5 +79,7 @@ void write_npy(const std::filesystem::path& path, std::span<const std::int64_t> 
                std::size_t columns);
 void write_npy(const std::filesystem::path& path, std::span<const double> data, std::size_t rows,
                std::size_t columns);
+// Any shape (C order), e.g. (ticks, *output shape) for a NIR run's outputs.
+void write_npy(const std::filesystem::path& path, std::span<const double> data, std::span<const std::uint64_t> shape);
 
 }  // namespace ganglion::runtime

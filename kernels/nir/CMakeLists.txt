@@ -13,4 +13,6 @@ add_library(ganglion_nir hdf5_tree.cc graph.cc importer.cc exporter.cc npy.cc ru
 add_library(ganglion::nir ALIAS ganglion_nir)
 target_link_libraries(ganglion_nir PUBLIC ganglion::circuit ganglion::kernels ganglion::runtime
                       PRIVATE PkgConfig::GANGLION_HDF5 ganglion_warnings)
+# run_nir.cc writes the version into config.json, as ganglion-run does for circuits.
+set_source_files_properties(run_nir.cc PROPERTIES COMPILE_DEFINITIONS GANGLION_VERSION="${PROJECT_VERSION}")
 set_target_properties(ganglion_nir PROPERTIES OUTPUT_NAME ganglion-nir EXPORT_NAME nir)

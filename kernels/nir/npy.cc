@@ -4,7 +4,7 @@
 #include <cstring>
 #include <fstream>
 
-#include "runtime/atomic_file.h"
+#include "runtime/recording.h"
 #include "runtime/types.h"
 
 namespace ganglion::nir {
@@ -174,21 +174,7 @@ NpyArray read_npy(const std::filesystem::path& path, const NpyLimits& limits) {
 }
 
 void write_npy(const std::filesystem::path& path, std::span<const std::uint64_t> shape, std::span<const double> values) {
-  std::string dims;  // a Python tuple: "", "5,", "2, 3"
-  for (std::size_t k = 0; k < shape.size(); ++k) dims += (k ? ", " : "") + std::to_string(shape[k]);
-  if (shape.size() == 1) dims += ",";
-  std::string header = "{'descr': '<f8', 'fortran_order': False, 'shape': (" + dims + "), }";
-  const std::size_t total = ((10 + header.size() + 1 + 63) / 64) * 64;
-  header.append(total - 10 - header.size() - 1, ' ');
-  header.push_back('\n');
-  std::string bytes = "\x93NUMPY";
-  bytes.push_back('\x01');
-  bytes.push_back('\x00');
-  bytes.push_back(static_cast<char>(header.size() & 0xff));
-  bytes.push_back(static_cast<char>(header.size() >> 8));
-  bytes += header;
-  bytes.append(reinterpret_cast<const char*>(values.data()), values.size() * sizeof(double));
-  runtime::write_file_atomically(path, bytes);
+  runtime::write_npy(path, values, shape);
 }
 
 }  // namespace ganglion::nir

@@ -7,7 +7,8 @@
 //   'descr' '<f4' or '<f8' ('<' or '=' on this little-endian host), 'fortran_order' False and a 'shape'
 //   tuple of non-negative integers; the data must be exactly shape × item size bytes. Anything else is a
 //   ConfigError "FILE: what was expected".
-//   write_npy(path, shape, values) writes float64 ('<f8'), format 1.0, header padded to 64 bytes, atomically.
+//   write_npy(path, shape, values) writes float64 ('<f8') with runtime/recording.h's writer (format 1.0,
+//   atomically).
 #pragma once
 
 #include <cstdint>

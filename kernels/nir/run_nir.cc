@@ -257,6 +257,7 @@ int run_nir_command(const std::vector<std::string>& args, std::ostream& out, std
     nlohmann::json projections = nlohmann::json::array();
     for (const auto& p : graph.network->projections()) projections.push_back({{"name", p.spec.name}, {"synapses", p.synapse_count}});
     nlohmann::json config = {
+        {"ganglion_version", GANGLION_VERSION},
         {"model_file", o.model.string()},
         {"nir_version", graph.version},
         {"options", {{"dt", o.dt}, {"reset", o.reset == kernels::NirNeuron::Reset::kToValue ? "value" : "subtract"},
