@@ -1,5 +1,6 @@
 #include "kernels/nir/run_nir.h"
 
+#include <charconv>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -64,15 +65,10 @@ struct Options {
 };
 
 std::uint64_t parse_unsigned(const std::string& flag, const std::string& text, std::uint64_t min, std::uint64_t max) {
-  std::size_t used = 0;
   std::uint64_t value = 0;
-  try {
-    if (text.empty() || text[0] == '-') throw std::invalid_argument(text);
-    value = std::stoull(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != text.size() || value < min || value > max) {
+  const char* last = text.data() + text.size();
+  const auto [end, error] = std::from_chars(text.data(), last, value);  // digits only: no sign, no spaces
+  if (text.empty() || error != std::errc() || end != last || value < min || value > max) {
     throw UsageError(flag + " expects an integer in [" + std::to_string(min) + ", " + std::to_string(max) + "], got '" + text + "'");
   }
   return value;
