@@ -170,13 +170,15 @@ TEST(NirImport, RejectsSoftLink) {
 TEST(NirImport, RejectsTruncatedFile) { expect_rejected("truncated.nir", {"truncated.nir", "truncated or corrupt"}); }
 
 // Found by tests/fuzz/nir_import_fuzz.cc: a corrupt global-heap length on which libhdf5 1.10's H5HG_read
-// copies gigabytes. The library reads in a child process, so this is an error, not a crash.
+// copies gigabytes. The library reads in a child process, so this is an error, not a crash (the child
+// dies by SIGSEGV, or under AddressSanitizer by its report).
 TEST(NirImport, RejectsFileOnWhichTheHdf5LibraryCrashes) {
   try {
     read_nir(std::string(GANGLION_TEST_DATA_DIR) + "/nir/hdf5_global_heap_overflow.nir");
     ADD_FAILURE() << "accepted";
   } catch (const ConfigError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("hdf5_global_heap_overflow.nir: the HDF5 library failed reading this file (signal"));
+    EXPECT_THAT(e.what(), HasSubstr("hdf5_global_heap_overflow.nir: the HDF5 library failed reading this file ("));
+    EXPECT_THAT(e.what(), HasSubstr("); it is corrupt or hostile"));
   }
 }
 
