@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "kernels/nir/npy.h"
+#include "runtime/energy_report.h"
 #include "nir_test_support.h"
 
 namespace ganglion::nir {
@@ -62,6 +63,27 @@ TEST(NirImport, ConvolutionConnectsOnlyKernelTapsInsideTheInput) {
   const auto conv = graph.network->find_projection("input->if1");
   ASSERT_TRUE(conv.has_value());
   EXPECT_EQ(graph.network->projections()[*conv].synapse_count, 200u);
+}
+
+// All 16 inputs spike once; with a dt so small that no IF neuron fires, the run's synaptic operations are
+// exactly the convolution's 200 synapses, and the Loihi profile prices each one.
+TEST(NirImport, EnergyReportPricesEveryConvolutionSynapseOnce) {
+  ImportedGraph graph = import_file("conv_counts.nir", 1e-9);
+  runtime::Simulator simulator(*graph.network);
+  std::vector<float> input(2 * 16, 0.0f);
+  std::fill(input.begin(), input.begin() + 16, 1.0f);
+  NirSession session(graph, simulator, {input}, 2);
+  simulator.run(session.ticks());
+  const runtime::Counts counts = simulator.counts();
+  EXPECT_EQ(counts.synaptic_operations, 200u);
+  EXPECT_EQ(counts.spikes, 16u);
+  const runtime::EnergyProfile loihi = runtime::find_energy_profile("loihi");
+  runtime::Counts one;
+  one.synaptic_operations = 1;
+  const auto per_operation = runtime::price_counts(one, loihi).joules(runtime::CountKind::kSynapticOperations);
+  ASSERT_TRUE(per_operation.has_value());
+  EXPECT_GT(*per_operation, 0.0);
+  EXPECT_DOUBLE_EQ(*runtime::price_counts(counts, loihi).joules(runtime::CountKind::kSynapticOperations), 200 * *per_operation);
 }
 
 // SumPool2d(2) → Flatten → Affine(3×8) compose into one projection from the 32 IF neurons: every one of
