@@ -268,6 +268,11 @@ model flags (learn, walk, sweep): --alpha X (1.1) --threshold X (1) --refractory
   --weight-high X (1) --window K (10) --ramp-ticks T1 (200) --gyro-threshold G (0.5)
   learn/sweep only: --clip C (2: weights in [-C, C])
 
+physics and robot-like bodies (learn, walk, sweep; docs/hexapod.md "Bodies that behave like a robot"):
+  --no-calibrate           skip the self-calibration of a MuJoCo body (calibration.json; sets --gyro-threshold)
+  --progress-target X      strides a balanced step must advance (0.8 off the paper body; 0 = off)
+  --free-fall A            m/s²: a movement whose smallest |accel| is below A dropped (2.94 on MuJoCo; 0 = off)
+
   --help      this text        --version   the version
 exit codes: 0 ok, 1 run failed, 2 usage error, 3 replay could not make plots
 )";

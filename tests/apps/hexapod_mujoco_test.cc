@@ -70,6 +70,26 @@ TEST(HexapodMujocoCli, LearnOnTheFastBodyWritesTheRunFolderWithPhysics) {
   EXPECT_EQ(summary["ticks"].get<std::int64_t>(), 30);
   EXPECT_EQ(summary["movements"].get<std::int64_t>(), 30);
   EXPECT_TRUE(summary.contains("converged"));
+  // The self-calibration's result, and the threshold the run used.
+  const auto calibration = read_json(dir / "calibration.json");
+  const auto config = read_json(dir / "config.json");
+  EXPECT_EQ(config["reward"]["gyro_threshold"].get<double>(), calibration["gyro_threshold"].get<double>());
+  EXPECT_GT(calibration["lift_excursion_deg"].get<double>(), calibration["threshold_deg"].get<double>());
+  EXPECT_EQ(config["reward"]["progress_target"].get<double>(), kProgressTarget);
+}
+
+TEST(HexapodMujocoCli, NoCalibrateAndTheCueFlagsAreHonoured) {
+  REQUIRE_MUJOCO();
+  const fs::path dir = fresh_dir("learn-flags");
+  ASSERT_EQ(run_binary("learn --body mujoco-fast --ticks 5 --quiet --no-calibrate --progress-target 0.5 "
+                       "--free-fall 1 --gyro-threshold 0.7 --out " + dir.string()),
+            0);
+  EXPECT_FALSE(fs::exists(dir / "calibration.json"));
+  const auto config = read_json(dir / "config.json");
+  EXPECT_EQ(config["reward"]["gyro_threshold"].get<double>(), 0.7);
+  EXPECT_EQ(config["reward"]["progress_target"].get<double>(), 0.5);
+  EXPECT_EQ(config["reward"]["free_fall_accel"].get<double>(), 1.0);
+  EXPECT_EQ(run_binary("learn --body paper --progress-target 5 --ticks 5 --quiet --out " + (dir / "bad").string()), 2);
 }
 
 TEST(HexapodMujocoCli, LearnResumedAfterAKillWritesTheSameRunFolder) {
