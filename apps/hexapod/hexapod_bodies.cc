@@ -1,7 +1,10 @@
 #include "apps/hexapod/hexapod_bodies.h"
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <map>
+#include <mutex>
 
 #include "devices/sim/sim_bodies.h"
 #include "runtime/types.h"
@@ -133,6 +136,7 @@ PreparedBody prepare_body(std::string_view name, std::uint64_t seed, bool calibr
       prepared.gyro_threshold = calibration.gyro_threshold_report;
     }
   }
+  if (auto* m = dynamic_cast<sim::mujoco::MujocoBody*>(prepared.body.get())) m->set_tracing(true);
 #else
   (void)calibrate;
 #endif
@@ -196,6 +200,40 @@ void set_tracing(Body& body) {
 #else
   no_mujoco(body.name());
 #endif
+}
+
+std::optional<double> speed_since_movement(const Body& body, std::int64_t movement) {
+#if GANGLION_HAVE_MUJOCO
+  const auto* m = dynamic_cast<const sim::mujoco::MujocoBody*>(&body);
+  if (m == nullptr || movement < 1 || movement >= static_cast<std::int64_t>(m->trace().size())) return std::nullopt;
+  const auto& from = m->trace()[static_cast<std::size_t>(movement - 1)];
+  const auto& to = m->trace().back();
+  if (!(to.seconds > from.seconds)) return std::nullopt;
+  return std::hypot(to.x_m - from.x_m, to.y_m - from.y_m) / (to.seconds - from.seconds);
+#else
+  (void)body;
+  (void)movement;
+  return std::nullopt;
+#endif
+}
+
+double scripted_tripod_speed(std::string_view name) {
+  static std::mutex mutex;
+  static std::map<std::string, double, std::less<>> cache;
+  {
+    std::lock_guard lock(mutex);
+    if (const auto it = cache.find(name); it != cache.end()) return it->second;
+  }
+  std::unique_ptr<Body> body = make_body(name, 1);
+  const double start = body_seconds(*body);
+  runtime::Ingress ingress(64);
+  body->activate(ingress);
+  walk_gait(*body, "tripod", 10.0, ingress);
+  const double speed = physics_summary(*body, start).value()["mean_speed_mps"].get<double>();
+  body->deactivate();
+  std::lock_guard lock(mutex);
+  cache.emplace(std::string(name), speed);
+  return speed;
 }
 
 void write_trace_csv(const Body& body, const std::filesystem::path& path) {

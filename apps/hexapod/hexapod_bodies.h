@@ -74,5 +74,12 @@ std::vector<std::string> gait_names();
 // MuJoCo bodies: keep a trace of every movement (true and sensed tilt, progress), and write it as CSV.
 void set_tracing(devices::Body& body);
 void write_trace_csv(const devices::Body& body, const std::filesystem::path& path);
+// The torso's mean speed (m/s, straight-line displacement over simulated time) from the end of movement
+// `movement` − 1 to the end of the trace: the speed of a gait that converged at that tick, whatever its heading.
+// std::nullopt without a trace that long. prepare_body() turns tracing on for the MuJoCo bodies (about 100 bytes
+// a movement).
+std::optional<double> speed_since_movement(const devices::Body& body, std::int64_t movement);
+// The scripted tripod's mean speed on a fresh body of this name (10 simulated seconds; cached per name).
+double scripted_tripod_speed(std::string_view body);
 
 }  // namespace ganglion::apps::hexapod

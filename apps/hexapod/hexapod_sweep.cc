@@ -71,6 +71,11 @@ std::vector<SweepRun> run_sweep(const SweepSpec& spec, const std::function<void(
           runs[i].outcome.ticks = loop.tick();
         }
         if (auto physics = physics_summary(loop.body(), start_seconds)) runs[i].physics = std::move(*physics);
+        if (runs[i].outcome.converged) {
+          if (auto speed = speed_since_movement(loop.body(), runs[i].outcome.convergence_tick)) {
+            runs[i].speed_after_convergence = *speed;
+          }
+        }
       } catch (...) {
         std::lock_guard lock(error_mutex);
         if (!error) error = std::current_exception();
@@ -121,18 +126,28 @@ nlohmann::json summarise(std::span<const SweepRun> runs, std::span<const runtime
     energy[profile.name] = number_or_null(median(joules));
   }
   j["energy_joules"] = energy;
-  std::vector<double> forward, tilt;
+  std::vector<double> forward, tilt, speed;
   std::size_t with_falls = 0, faulted = 0;
   for (const auto& r : runs) {
     faulted += r.fault.empty() ? 0 : 1;
     if (r.physics.is_null()) continue;
+    if (std::isfinite(r.speed_after_convergence)) speed.push_back(r.speed_after_convergence);
     forward.push_back(r.physics["forward_m"].get<double>());
     tilt.push_back(r.physics["max_tilt_deg"].get<double>());
     with_falls += r.physics["falls"].get<std::int64_t>() > 0 ? 1 : 0;
   }
   if (!forward.empty()) {
     j["physics"] = {{"median_forward_m", median(forward)}, {"median_max_tilt_deg", median(tilt)},
-                    {"runs_with_falls", with_falls}, {"runs_with_device_faults", faulted}};
+                    {"runs_with_falls", with_falls}, {"runs_with_device_faults", faulted},
+                    {"median_speed_after_convergence_mps", number_or_null(median(speed))}};
+    // The scripted tripod on the same body, as the yardstick (one body name per summary; mixed: none).
+    const std::string& body = runs.front().body;
+    const bool one_body = std::all_of(runs.begin(), runs.end(), [&](const SweepRun& r) { return r.body == body; });
+    if (one_body && !speed.empty()) {
+      const double scripted = scripted_tripod_speed(body);
+      j["physics"]["scripted_tripod_speed_mps"] = scripted;
+      j["physics"]["speed_ratio_to_scripted_tripod"] = number_or_null(median(speed) / scripted);
+    }
   }
   return j;
 }

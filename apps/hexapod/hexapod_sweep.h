@@ -14,6 +14,7 @@
 //   the convergence window priced with that profile).
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <functional>
 #include <nlohmann/json.hpp>
@@ -44,6 +45,7 @@ struct SweepRun {
   RunOutcome outcome{};
   nlohmann::json physics;  // a MuJoCo body's physics summary (hexapod_bodies.h), null for other bodies
   std::string fault;       // physics bodies: the device fault that ended the run early ("" = none)
+  double speed_after_convergence = std::nan("");  // m/s, physics bodies, converged runs
 };
 
 std::vector<SweepRun> run_sweep(const SweepSpec& spec,

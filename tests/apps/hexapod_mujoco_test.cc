@@ -176,6 +176,10 @@ TEST(HexapodMujocoLearning, ASmallPhysicsRunConvergesToTheTripodAndWalksAtItsSpe
   ASSERT_TRUE(physics.has_value());
   EXPECT_EQ((*physics)["falls"].get<std::int64_t>(), 0);
   EXPECT_GT((*physics)["forward_m"].get<double>(), 1.0);
+  // The learned gait walks as fast as the scripted tripod.
+  const auto speed = speed_since_movement(loop.body(), outcome.convergence_tick);
+  ASSERT_TRUE(speed.has_value());
+  EXPECT_GT(*speed, 0.8 * scripted_tripod_speed("mujoco-fast"));
 }
 
 TEST(HexapodMujocoLearning, ThePaperBodyKeepsAlgorithm2WithoutTheRobotCues) {

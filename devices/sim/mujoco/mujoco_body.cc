@@ -243,7 +243,11 @@ void MujocoBody::on_movement_finished(const MovementReport& report) {
   t.max_accel_m_s2 = verdict.max_accel_m_s2;
   t.progress_px = last_decision().progress_px;
   t.visual_motion = report.visual_motion;
-  t.forward_m = pose().x - movement_start_forward_;
+  const BodyPose end = pose();
+  t.forward_m = end.x - movement_start_forward_;
+  t.x_m = end.x;
+  t.y_m = end.y;
+  t.seconds = hw_world.time();
   trace_.push_back(t);
 }
 

@@ -99,6 +99,9 @@ struct MovementTrace {
   int progress_px = 0;                   // the camera's ground shift
   double visual_motion = 0.0;            // what the report said, strides
   double forward_m = 0.0;                // true torso displacement along the starting heading in the movement
+  double x_m = 0.0;                      // the torso's position (pose(), start-heading frame) at its end
+  double y_m = 0.0;
+  double seconds = 0.0;                  // simulated time at its end
 };
 
 struct RecordOptions {
