@@ -191,9 +191,22 @@ class RobotBody : public Body {
   }
 
   // Applies a recorded calibration: the detector's threshold and the stride (ConfigError when out of range).
+  // Both are read on the executor, so they are written there (the robot's executor runs on its own thread).
   void set_calibration(const BodyCalibration& calibration) {
-    balance_.set_threshold_deg(calibration.threshold_deg);
-    parameters_.stride_px = calibration.stride_px;
+    BalanceParameters checked = balance_.parameters();
+    checked.threshold_deg = calibration.threshold_deg;
+    checked.validate();
+    if (!std::isfinite(calibration.stride_px)) throw ConfigError("calibration", "stride_px", "must be finite");
+    // Shared, not on this stack: a handler that runs after a timeout must not write into a finished frame.
+    auto applied = std::make_shared<std::atomic<bool>>(false);
+    boost::asio::post(executor_, [this, threshold = calibration.threshold_deg, stride = calibration.stride_px, applied] {
+      balance_.set_threshold_deg(threshold);
+      parameters_.stride_px = stride;
+      *applied = true;
+    });
+    if (!wait_for([&] { return applied->load(); }, std::chrono::seconds(5)) || !applied->load()) {
+      throw ConfigError("calibration", "apply", "the device executor does not run");
+    }
     on_calibrated();
   }
 
@@ -337,25 +350,34 @@ class RobotBody : public Body {
 
   // Standing still for `duration`, watched as a movement of no legs: its tilt and rate are the noise.
   DeviceStatus observe_rest(std::chrono::nanoseconds duration, BalanceVerdict& verdict, double& accel) {
-    std::atomic<bool> begun{false};
-    boost::asio::post(executor_, [this, &begun] {
+    // Shared with the handlers, not on this stack: a handler that runs after a timeout or a fault must not write
+    // into a finished frame.
+    struct Observation {
+      std::atomic<bool> begun{false};
+      std::atomic<bool> ended{false};
+      BalanceVerdict verdict;
+      double accel = 0.0;
+    };
+    auto observation = std::make_shared<Observation>();
+    boost::asio::post(executor_, [this, observation] {
       if (!reference_set_) reference_set_ = balance_.set_reference_from_window();
       balance_.begin_movement();
-      begun = true;
+      observation->begun = true;
     });
-    if (!wait_for([&] { return begun.load(); }, std::chrono::seconds(5))) {
+    if (!wait_for([&] { return observation->begun.load(); }, std::chrono::seconds(5)) || !observation->begun) {
       return fail(DeviceStatus::failure(FaultCode::kNone, "calibration: the device executor does not run"));
     }
     delay_(duration);
-    std::atomic<bool> ended{false};
-    boost::asio::post(executor_, [this, &verdict, &accel, &ended] {
-      verdict = balance_.end_movement();
-      accel = last_accel_;  // read on the executor, which writes it
-      ended = true;
+    boost::asio::post(executor_, [this, observation] {
+      observation->verdict = balance_.end_movement();
+      observation->accel = last_accel_;  // read on the executor, which writes it
+      observation->ended = true;
     });
-    if (!wait_for([&] { return ended.load(); }, std::chrono::seconds(5))) {
+    if (!wait_for([&] { return observation->ended.load(); }, std::chrono::seconds(5)) || !observation->ended) {
       return fail(DeviceStatus::failure(FaultCode::kNone, "calibration: the device executor does not run"));
     }
+    verdict = observation->verdict;
+    accel = observation->accel;
     return status_now();
   }
 
