@@ -310,9 +310,20 @@ ProjectionId NetworkBuilder::connect(ProjectionSpec spec) {
         if (!std::isfinite(s.weight)) throw ConfigError(where, at + ".weight", "must be finite");
         check_delay(s.delay, at + ".delay");
       }
-      // Synapse ids follow (pre, post) order, whatever order the list came in.
-      std::stable_sort(list.begin(), list.end(),
-                       [](const auto& a, const auto& b) { return std::tie(a.pre, a.post) < std::tie(b.pre, b.post); });
+      // Synapse ids follow (pre, post) order, whatever order the list came in; equal pairs keep their order.
+      // (A sort of indices, not std::stable_sort: GCC 12's stable_sort frees its temporary buffer in a way that
+      // AddressSanitizer reports as an operator new / free mismatch.)
+      {
+        std::vector<std::size_t> order(list.size());
+        for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+        std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+          return std::tie(list[a].pre, list[a].post, a) < std::tie(list[b].pre, list[b].post, b);
+        });
+        std::vector<Connectivity::Synapse> sorted;
+        sorted.reserve(list.size());
+        for (std::size_t k : order) sorted.push_back(list[k]);
+        list = std::move(sorted);
+      }
       expected = static_cast<double>(list.size());
       break;
     }
