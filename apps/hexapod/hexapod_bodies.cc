@@ -3,8 +3,6 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
-#include <map>
-#include <mutex>
 
 #include "devices/sim/sim_bodies.h"
 #include "runtime/types.h"
@@ -218,12 +216,6 @@ std::optional<double> speed_since_movement(const Body& body, std::int64_t moveme
 }
 
 double scripted_tripod_speed(std::string_view name) {
-  static std::mutex mutex;
-  static std::map<std::string, double, std::less<>> cache;
-  {
-    std::lock_guard lock(mutex);
-    if (const auto it = cache.find(name); it != cache.end()) return it->second;
-  }
   std::unique_ptr<Body> body = make_body(name, 1);
   const double start = body_seconds(*body);
   runtime::Ingress ingress(64);
@@ -231,8 +223,6 @@ double scripted_tripod_speed(std::string_view name) {
   walk_gait(*body, "tripod", 10.0, ingress);
   const double speed = physics_summary(*body, start).value()["mean_speed_mps"].get<double>();
   body->deactivate();
-  std::lock_guard lock(mutex);
-  cache.emplace(std::string(name), speed);
   return speed;
 }
 

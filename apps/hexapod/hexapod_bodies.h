@@ -79,7 +79,8 @@ void write_trace_csv(const devices::Body& body, const std::filesystem::path& pat
 // std::nullopt without a trace that long. prepare_body() turns tracing on for the MuJoCo bodies (about 100 bytes
 // a movement).
 std::optional<double> speed_since_movement(const devices::Body& body, std::int64_t movement);
-// The scripted tripod's mean speed on a fresh body of this name (10 simulated seconds; cached per name).
+// The scripted tripod's mean speed on a fresh body of this name, seed 1, over 10 simulated seconds (about 0.1 s of
+// CPU; deterministic).
 double scripted_tripod_speed(std::string_view body);
 
 }  // namespace ganglion::apps::hexapod
