@@ -41,6 +41,14 @@ std::vector<SweepRun> run_sweep(const SweepSpec& spec, const std::function<void(
       }
     }
   }
+  // The yardstick for the learned gaits' speed: the scripted tripod, once per physics body.
+  for (const auto& body : spec.bodies) {
+    if (!is_physics_body_name(body)) continue;
+    const double speed = scripted_tripod_speed(body);
+    for (auto& r : runs) {
+      if (r.body == body) r.scripted_tripod_speed = speed;
+    }
+  }
   unsigned threads = spec.threads != 0 ? spec.threads : std::max(1u, std::thread::hardware_concurrency());
   threads = static_cast<unsigned>(std::min<std::size_t>(threads, std::max<std::size_t>(1, runs.size())));
   std::atomic<std::size_t> next{0};
@@ -143,8 +151,8 @@ nlohmann::json summarise(std::span<const SweepRun> runs, std::span<const runtime
     // The scripted tripod on the same body, as the yardstick (one body name per summary; mixed: none).
     const std::string& body = runs.front().body;
     const bool one_body = std::all_of(runs.begin(), runs.end(), [&](const SweepRun& r) { return r.body == body; });
-    if (one_body && !speed.empty()) {
-      const double scripted = scripted_tripod_speed(body);
+    const double scripted = runs.front().scripted_tripod_speed;
+    if (one_body && !speed.empty() && std::isfinite(scripted)) {
       j["physics"]["scripted_tripod_speed_mps"] = scripted;
       j["physics"]["speed_ratio_to_scripted_tripod"] = number_or_null(median(speed) / scripted);
     }

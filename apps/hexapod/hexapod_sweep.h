@@ -46,6 +46,7 @@ struct SweepRun {
   nlohmann::json physics;  // a MuJoCo body's physics summary (hexapod_bodies.h), null for other bodies
   std::string fault;       // physics bodies: the device fault that ended the run early ("" = none)
   double speed_after_convergence = std::nan("");  // m/s, physics bodies, converged runs
+  double scripted_tripod_speed = std::nan("");    // m/s, the scripted tripod on this body (physics bodies)
 };
 
 std::vector<SweepRun> run_sweep(const SweepSpec& spec,
