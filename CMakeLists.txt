@@ -15,6 +15,7 @@ option(GANGLION_WITH_GPIOD "GPIO through libgpiod 1.6" ON)
 option(GANGLION_WITH_MUJOCO "MuJoCo physics body" ON)
 option(GANGLION_BUILD_TESTS "GoogleTest suites" ON)
 option(GANGLION_BUILD_BENCH "Google Benchmark suites" ON)
+option(GANGLION_BUILD_FUZZ "libFuzzer targets (clang; the fuzz preset)" OFF)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(GanglionWarnings)
@@ -39,6 +40,9 @@ endif()
 if(GANGLION_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(GANGLION_BUILD_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 # What optional parts this build left out, said once at configure time.

@@ -2,6 +2,14 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# Death tests re-execute the test binary ("threadsafe"), except in cross builds: qemu-user cannot
+# exec an aarch64 binary without binfmt_misc, so there they only fork ("fast").
+if(CMAKE_CROSSCOMPILING)
+  set(ganglion_death_test_style fast)
+else()
+  set(ganglion_death_test_style threadsafe)
+endif()
+
 function(ganglion_test_suite folder)
   file(GLOB suite_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*_test.cc
        ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*_support.cc)
@@ -14,7 +22,8 @@ function(ganglion_test_suite folder)
   target_compile_definitions(${target} PRIVATE
     GANGLION_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
     GANGLION_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    GANGLION_BINARY_DIR="${PROJECT_BINARY_DIR}")
+    GANGLION_BINARY_DIR="${PROJECT_BINARY_DIR}"
+    GANGLION_DEATH_TEST_STYLE="${ganglion_death_test_style}")
   gtest_discover_tests(${target} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 120
                        PROPERTIES LABELS ${folder})
 endfunction()

@@ -11,7 +11,7 @@ namespace {
 
 class CheckDeathTest : public ::testing::Test {
  protected:
-  void SetUp() override { GTEST_FLAG_SET(death_test_style, "threadsafe"); }
+  void SetUp() override { GTEST_FLAG_SET(death_test_style, GANGLION_DEATH_TEST_STYLE); }
 };
 
 TEST_F(CheckDeathTest, FailedCheckAbortsWithFileLineConditionAndMessage) {

@@ -154,7 +154,7 @@ TEST(Network, ADefaultNetworkIsNotBuiltAndABuiltOneIs) {
 
 class NetworkDeathTest : public ::testing::Test {
  protected:
-  void SetUp() override { GTEST_FLAG_SET(death_test_style, "threadsafe"); }
+  void SetUp() override { GTEST_FLAG_SET(death_test_style, GANGLION_DEATH_TEST_STYLE); }
 };
 
 TEST_F(NetworkDeathTest, BuildingTwiceAborts) {

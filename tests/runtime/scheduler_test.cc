@@ -327,7 +327,7 @@ TEST(Scheduler, HookExceptionEndsRunAndIsRethrown) {
 
 class SchedulerDeathTest : public ::testing::Test {
  protected:
-  void SetUp() override { GTEST_FLAG_SET(death_test_style, "threadsafe"); }
+  void SetUp() override { GTEST_FLAG_SET(death_test_style, GANGLION_DEATH_TEST_STYLE); }
 };
 
 TEST_F(SchedulerDeathTest, RunningFromAHookAborts) {

@@ -1,0 +1,15 @@
+# libFuzzer targets (clang only): the `fuzz` preset builds the libraries with -fsanitize=fuzzer-no-link
+# and ASan + UBSan, and these executables link the fuzzer's main. tests/fuzz/run.sh builds and runs them.
+if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  message(FATAL_ERROR "GANGLION_BUILD_FUZZ needs clang (libFuzzer): use the fuzz preset")
+endif()
+
+add_executable(circuit_loader_fuzz circuit_loader_fuzz.cc)
+target_link_libraries(circuit_loader_fuzz PRIVATE ganglion::circuit ganglion::kernels ganglion::runtime)
+target_link_options(circuit_loader_fuzz PRIVATE -fsanitize=fuzzer)
+
+if(TARGET ganglion::nir)
+  add_executable(nir_import_fuzz nir_import_fuzz.cc)
+  target_link_libraries(nir_import_fuzz PRIVATE ganglion::nir ganglion::kernels ganglion::runtime)
+  target_link_options(nir_import_fuzz PRIVATE -fsanitize=fuzzer)
+endif()
