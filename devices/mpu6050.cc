@@ -23,6 +23,7 @@ void Mpu6050Parameters::validate() const {
     throw ConfigError("MPU-6050", "stuck_bursts", "must be 0 (off) or at least 2");
   }
   if (reset_delay.count() < 0) throw ConfigError("MPU-6050", "reset_delay", "must not be negative");
+  if (start_delay.count() < 0) throw ConfigError("MPU-6050", "start_delay", "must not be negative");
   if (!(rest_tolerance_rad_s > 0)) throw ConfigError("MPU-6050", "rest_tolerance_rad_s", "must be positive");
 }
 
@@ -78,6 +79,7 @@ DeviceStatus Mpu6050::configure() {
   const std::array<std::uint8_t, 2> interrupt{kIntEnable,
                                               parameters_.data_ready_interrupt ? kDataReady : std::uint8_t{0}};
   if (DeviceStatus status = write(interrupt, "configure interrupt"); !status.ok()) return status;
+  delay_(parameters_.start_delay);
 
   identical_bursts_ = 0;
   return DeviceStatus::success();

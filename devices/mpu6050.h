@@ -10,6 +10,8 @@
 //                   write [SMPLRT_DIV, divider, CONFIG dlpf, GYRO_CONFIG fs<<3, ACCEL_CONFIG afs<<3]
 //                                                  (one auto-increment write of 0x19..0x1C)
 //                   write [INT_ENABLE, 0x01 or 0x00] data-ready interrupt on INT when it is wired
+//                 then delay(start_delay): until the gyro has started (datasheet: 30 ms from sleep), the data
+//                 registers still hold the reset's zeros, which a calibration would average in.
 //   read_sample(out)  one combined transaction write_read(a, [0x3B], 14 bytes), so every value is from
 //                 one sample; big-endian int16 scaled to SI: gyro rad/s (gyro bias removed), accel m/s²
 //                 (1 g = 9.80665 m/s²), temperature °C = raw/340 + 36.53. The raw words are kept.
@@ -46,6 +48,7 @@ struct Mpu6050Parameters {
   bool data_ready_interrupt = false;       // enable DATA_RDY on the INT pin (wired to a GPIO)
   int stuck_bursts = 50;                   // identical bursts in a row that mean a stuck sensor; 0 turns it off
   std::chrono::milliseconds reset_delay{100};  // after DEVICE_RESET, before the next write
+  std::chrono::milliseconds start_delay{50};   // after configuration, before the first sample
   double rest_tolerance_rad_s = 0.05;      // calibration: largest deviation from the mean that is "at rest"
 
   void validate() const;  // throws ConfigError("MPU-6050", field, ...)

@@ -78,14 +78,59 @@ void check_body_name(std::string_view name) {
   throw ConfigError("body", "name", "unknown body '" + std::string(name) + "' (known: " + joined(body_names()) + ")");
 }
 
-std::unique_ptr<Body> make_body(std::string_view name, std::uint64_t seed) {
+std::unique_ptr<Body> make_body(std::string_view name, std::uint64_t seed, std::uint32_t randomize) {
   check_body_name(name);
 #if GANGLION_HAVE_MUJOCO
-  if (auto body = sim::mujoco::make_mujoco_body(name, seed)) return body;
+  if (auto body = sim::mujoco::make_mujoco_body(name, seed, randomize)) return body;
 #endif
+  if (randomize != 0) {
+    throw ConfigError("body '" + std::string(name) + "'", "randomize", "only the MuJoCo bodies (mujoco, mujoco-fast) are randomised");
+  }
   // The robot body is built from its --config file by the CLI (RobotSession, apps/hexapod/robot_commands.h).
   if (name == "robot") throw ConfigError("body", "name", "'robot' is built by RobotSession from its --config file");
   return sim::make_sim_body(name, seed);
+}
+
+std::uint32_t parse_randomize(std::string_view text) {
+#if GANGLION_HAVE_MUJOCO
+  return sim::mujoco::parse_randomize_factors(text);
+#else
+  if (text == "none") return 0;
+  throw ConfigError("--randomize", std::string(text), "randomises the MuJoCo bodies, and this build has no MuJoCo");
+#endif
+}
+
+std::string randomize_text(std::uint32_t randomize) {
+#if GANGLION_HAVE_MUJOCO
+  return sim::mujoco::randomize_factors_text(randomize);
+#else
+  return randomize == 0 ? "none" : "0x" + std::to_string(randomize);
+#endif
+}
+
+nlohmann::json randomization_json(const Body& body) {
+#if GANGLION_HAVE_MUJOCO
+  const auto* m = dynamic_cast<const sim::mujoco::MujocoBody*>(&body);
+  if (m == nullptr || m->draws().factors == 0) return nullptr;
+  const sim::mujoco::BodyDraws& d = m->draws();
+  return {{"factors", sim::mujoco::randomize_factors_text(d.factors)},
+          {"torso_mass_scale", d.torso_mass_scale},
+          {"leg_mass_scale", d.leg_mass_scale},
+          {"friction", d.friction == 0.0 ? nlohmann::json(nullptr) : nlohmann::json(d.friction)},
+          {"servo_torque_scale", d.servo_torque_scale},
+          {"servo_speed_scale", d.servo_speed_scale},
+          {"imu_noise_scale", d.imu_noise_scale},
+          {"gyro_bias_rad_s", d.gyro_bias_rad_s},
+          {"accel_bias_m_s2", d.accel_bias_m_s2},
+          {"camera_noise_sigma", d.camera_noise_sigma},
+          {"camera_blur_sigma_px", d.camera_blur_sigma_px},
+          {"floor_tilt_deg", d.floor_tilt_deg},
+          {"floor_tilt_azimuth_deg", d.floor_tilt_azimuth_deg},
+          {"battery_sag", d.battery_sag}};
+#else
+  (void)body;
+  return nullptr;
+#endif
 }
 
 #if GANGLION_HAVE_MUJOCO
@@ -120,9 +165,9 @@ double default_free_fall_accel(std::string_view body) {
   return is_physics_body_name(body) || body == "robot" ? kFreeFallAccel : 0.0;
 }
 
-PreparedBody prepare_body(std::string_view name, std::uint64_t seed, bool calibrate) {
+PreparedBody prepare_body(std::string_view name, std::uint64_t seed, bool calibrate, std::uint32_t randomize) {
   PreparedBody prepared;
-  prepared.body = make_body(name, seed);
+  prepared.body = make_body(name, seed, randomize);
 #if GANGLION_HAVE_MUJOCO
   if (calibrate) {
     if (auto* m = dynamic_cast<sim::mujoco::MujocoBody*>(prepared.body.get())) {

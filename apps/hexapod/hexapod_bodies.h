@@ -1,12 +1,17 @@
 // ganglion/apps/hexapod/hexapod_bodies.h — which bodies the app can run, and what the physics bodies add.
 //
 // Contract
-//   make_body(name, seed)  the one place the app turns a --body name into a Body: the MuJoCo bodies
+//   make_body(name, seed, randomize)  the one place the app turns a --body name into a Body: the MuJoCo bodies
 //                  ("mujoco": rendered front camera, "mujoco-fast": pose camera, no GL) when this build has
 //                  MuJoCo, then the simulated bodies ("paper", "quasistatic"). The robot body joins here.
 //                  ConfigError("body", "name", ...) for any other name, listing body_names(); a MuJoCo name
-//                  in a build without MuJoCo says so.
-//   prepare_body(name, seed, calibrate)  make_body(), then the self-calibration of a physics body (below).
+//                  in a build without MuJoCo says so. `randomize` (RandomFactor bits of
+//                  devices/sim/mujoco/randomization.h) draws a randomised MuJoCo body from the seed; non-zero on
+//                  any other body is ConfigError("body '<name>'", "randomize", ...).
+//   parse_randomize(text) / randomize_text(bits)  --randomize's value ("all", "none", or factor names) and back;
+//                  ConfigError naming the unknown factor, or saying the build has no MuJoCo.
+//   randomization_json(body)  a randomised MuJoCo body's draws (summary.json "randomization"); null otherwise.
+//   prepare_body(name, seed, calibrate, randomize)  make_body(), then the self-calibration of a physics body.
 //   check_body_name(name)  the same verdict without building the body (a MuJoCo body costs about a second):
 //                  what flag parsing, validate() and the sweep use.
 //   Physics (MuJoCo bodies only; every function throws ConfigError naming the body otherwise):
@@ -38,7 +43,10 @@
 
 namespace ganglion::apps::hexapod {
 
-std::unique_ptr<devices::Body> make_body(std::string_view name, std::uint64_t seed);
+std::unique_ptr<devices::Body> make_body(std::string_view name, std::uint64_t seed, std::uint32_t randomize = 0);
+std::uint32_t parse_randomize(std::string_view text);
+std::string randomize_text(std::uint32_t randomize);
+nlohmann::json randomization_json(const devices::Body& body);
 
 // A body ready for a run: made by make_body(), then, for a physics body with `calibrate` set, self-calibrated
 // (devices/robot_body.h, RobotBody::calibrate). `calibration` is what it measured and chose, as
@@ -49,7 +57,7 @@ struct PreparedBody {
   nlohmann::json calibration;  // null when not calibrated
   double gyro_threshold = 0.0;  // the calibrated threshold in report units (when calibrated)
 };
-PreparedBody prepare_body(std::string_view name, std::uint64_t seed, bool calibrate);
+PreparedBody prepare_body(std::string_view name, std::uint64_t seed, bool calibrate, std::uint32_t randomize = 0);
 
 // The reward's progress_target for a body (kernels/hexapod_reward.h): 0 (off) on "paper", whose rule table is
 // the paper's own; kProgressTarget on the bodies that behave like a robot, whose visual_motion is progress in

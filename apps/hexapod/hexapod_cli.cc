@@ -83,6 +83,7 @@ const std::map<std::string, FlagSpec>& flag_table() {
       {"--raster", {false, {"learn", "walk", "replay"}}},
       {"--quiet", {false, {"learn", "walk", "replay", "sweep"}}},
       {"--no-calibrate", {false, {"learn", "walk", "sweep"}}},
+      {"--randomize", {true, {"learn", "walk", "sweep"}}},
       {"--circuit", {true, {"learn", "walk", "sweep"}}},
       {"--plugin", {true, {"learn", "walk", "sweep"}}},
       {"--set", {true, {"learn", "walk", "sweep"}}},
@@ -189,6 +190,8 @@ void apply_flag(HexapodCommand& c, const std::string& flag, const std::string& v
     } else if (flag == "--progress-target") {
       r.reward.progress_target = parse_number(flag, value);
       r.progress_target_given = true;
+    } else if (flag == "--randomize") {
+      r.randomize = parse_randomize(value);
     } else if (flag == "--gyro-threshold") {
       r.reward.gyro_threshold = parse_number(flag, value);
       r.gyro_threshold_given = true;
@@ -272,6 +275,7 @@ physics and robot-like bodies (learn, walk, sweep; docs/hexapod.md "Bodies that 
   --no-calibrate           skip the self-calibration of a MuJoCo body (calibration.json; sets --gyro-threshold)
   --progress-target X      strides a balanced step must advance (0.8 off the paper body; 0 = off)
   --free-fall A            m/s²: a movement whose smallest |accel| is below A dropped (2.94 on MuJoCo; 0 = off)
+  --randomize all|F[,F]    a MuJoCo body drawn from the seed: mass, friction, servo, imu, camera, floor, battery
 
   --help      this text        --version   the version
 exit codes: 0 ok, 1 run failed, 2 usage error, 3 replay could not make plots
@@ -373,7 +377,9 @@ HexapodCommand parse_hexapod_args(const std::vector<std::string>& args) {
   }
   if (c.subcommand != "replay") {
     try {
-      validate(c.run);
+      HexapodRunConfig checked = c.run;
+      if (c.subcommand == "sweep") checked.body = c.sweep.bodies.front();  // run_sweep validates every body
+      validate(checked);
     } catch (const ConfigError& e) {
       throw UsageError(std::string("bad parameter: ") + e.what());
     }
@@ -438,6 +444,7 @@ json config_json(const HexapodRunConfig& r) {
       {"gyro_threshold_given", r.gyro_threshold_given},
       {"progress_target_given", r.progress_target_given},
       {"free_fall_given", r.free_fall_given},
+      {"randomize", randomize_text(r.randomize)},
   };
 }
 
@@ -487,6 +494,7 @@ HexapodRunConfig config_from_json(const json& j, const std::string& file) {
     r.window_ticks = j.at("window_ticks");
     r.calibrate = j.value("calibrate", true);
     r.gyro_threshold_given = j.value("gyro_threshold_given", false);
+    r.randomize = parse_randomize(j.value("randomize", std::string("none")));
     if (j.contains("circuit")) r.circuit = circuit_from_json(j.at("circuit"));
     validate(r);
     return r;
@@ -674,9 +682,9 @@ int run_loop_command(const HexapodCommand& cmd, std::ostream& out, std::ostream&
   std::unique_ptr<RobotSession> robot;
   if (config.body == "robot") robot = open_robot_session(cmd.robot_config, cmd.fake_bus, cmd.fake_fault, out);
   PreparedBody prepared = robot ? PreparedBody{robot->take_body(), nullptr, 0.0}
-                                 : prepare_body(config.body, config.seed, config.calibrate);
+                                 : prepare_body(config.body, config.seed, config.calibrate, config.randomize);
 #else
-  PreparedBody prepared = prepare_body(config.body, config.seed, config.calibrate);
+  PreparedBody prepared = prepare_body(config.body, config.seed, config.calibrate, config.randomize);
 #endif
   if (!prepared.calibration.is_null() && !config.gyro_threshold_given) {
     config.reward.gyro_threshold = prepared.gyro_threshold;
@@ -797,6 +805,7 @@ int run_loop_command(const HexapodCommand& cmd, std::ostream& out, std::ostream&
   json summary = outcome_json(config, outcome, profiles);
   const auto physics = physics_summary(loop.body(), body_start_seconds);
   if (physics) summary.update(*physics);
+  if (json draws = randomization_json(loop.body()); !draws.is_null()) summary["randomization"] = std::move(draws);
   write_json(dir / "summary.json", summary);
   print_summary(out, "ganglion-hexapod " + cmd.subcommand, config, outcome, profiles, dir);
   if (physics) print_physics(out, *physics);
@@ -812,8 +821,9 @@ int gait_command(const HexapodCommand& cmd, std::ostream& out) {
                                                               std::to_string(r.seed));
   fs::create_directories(dir);
   write_json(dir / "config.json", json{{"format_version", 1}, {"body", r.body}, {"gait", cmd.gait},
-                                       {"seconds", cmd.seconds}, {"seed", r.seed}});
-  std::unique_ptr<devices::Body> body = make_body(r.body, r.seed);
+                                       {"seconds", cmd.seconds}, {"seed", r.seed},
+                                       {"randomize", randomize_text(r.randomize)}});
+  std::unique_ptr<devices::Body> body = make_body(r.body, r.seed, r.randomize);
   const double start = body_seconds(*body);
   if (!cmd.record.empty() || !cmd.frames.empty()) start_recording(*body, cmd.record, cmd.frames);
   runtime::Ingress ingress(64);
@@ -823,6 +833,7 @@ int gait_command(const HexapodCommand& cmd, std::ostream& out) {
   write_trace_csv(*body, dir / "movements.csv");
   json summary{{"body", r.body}, {"gait", cmd.gait}, {"seed", r.seed}};
   summary.update(physics_summary(*body, start).value());
+  if (json draws = randomization_json(*body); !draws.is_null()) summary["randomization"] = std::move(draws);
   body->deactivate();
   write_json(dir / "summary.json", summary);
   out << "ganglion-hexapod walk: body " << r.body << ", gait " << cmd.gait << ", seed " << r.seed << ", "

@@ -44,6 +44,9 @@ void validate(const HexapodRunConfig& c) {
   if (c.window_ticks < 1) {
     throw ConfigError("hexapod run", "window_ticks", "K must be >= 1, got " + std::to_string(c.window_ticks));
   }
+  if (c.randomize != 0 && !is_physics_body_name(c.body)) {
+    throw ConfigError("hexapod run", "randomize", "randomises the MuJoCo bodies (mujoco, mujoco-fast), not '" + c.body + "'");
+  }
 }
 
 std::string rule_label(const HexapodCircuitSpec& circuit, kernels::HexapodRuleKind rule) {
@@ -70,7 +73,7 @@ HexapodLoop::HexapodLoop(HexapodRunConfig config, std::unique_ptr<devices::Body>
   if (body) {
     body_ = std::move(body);
   } else {
-    PreparedBody prepared = prepare_body(config_.body, config_.seed, config_.calibrate);
+    PreparedBody prepared = prepare_body(config_.body, config_.seed, config_.calibrate, config_.randomize);
     body_ = std::move(prepared.body);
     calibration_ = std::move(prepared.calibration);
     if (!calibration_.is_null() && !config_.gyro_threshold_given) config_.reward.gyro_threshold = prepared.gyro_threshold;

@@ -23,7 +23,7 @@ std::vector<SweepRun> run_sweep(const SweepSpec& spec, const std::function<void(
   for (const auto& body : spec.bodies) {
     for (auto rule : spec.rules) {
       for (double lr : spec.learning_rates) {
-        for (std::uint64_t s = 0; s < spec.seeds; ++s) runs.push_back({body, rule, lr, spec.first_seed + s, {}, {}, {}});
+        for (std::uint64_t s = 0; s < spec.seeds; ++s) runs.push_back({body, rule, lr, spec.first_seed + s, {}, {}, {}, {}, {}, {}});
       }
     }
   }
@@ -79,6 +79,7 @@ std::vector<SweepRun> run_sweep(const SweepSpec& spec, const std::function<void(
           runs[i].outcome.ticks = loop.tick();
         }
         if (auto physics = physics_summary(loop.body(), start_seconds)) runs[i].physics = std::move(*physics);
+        runs[i].randomization = randomization_json(loop.body());
         if (runs[i].outcome.converged) {
           if (auto speed = speed_since_movement(loop.body(), runs[i].outcome.convergence_tick)) {
             runs[i].speed_after_convergence = *speed;
@@ -193,6 +194,15 @@ nlohmann::json sweep_summary(const SweepSpec& spec, std::span<const SweepRun> ru
     }
   }
   j["per_config"] = configs;
+  if (spec.base.randomize != 0) {
+    j["randomize"] = randomize_text(spec.base.randomize);
+    nlohmann::json draws = nlohmann::json::array();
+    for (const auto& r : runs) {
+      draws.push_back({{"body", r.body}, {"rule", rule_label(spec.base.circuit, r.rule)}, {"learning_rate", r.learning_rate},
+                       {"seed", r.seed}, {"draws", r.randomization}});
+    }
+    j["randomization_draws"] = std::move(draws);
+  }
   j["ticks"] = spec.base.ticks;
   j["seeds"] = spec.seeds;
   j["first_seed"] = spec.first_seed;

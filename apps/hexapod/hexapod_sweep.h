@@ -47,6 +47,7 @@ struct SweepRun {
   std::string fault;       // physics bodies: the device fault that ended the run early ("" = none)
   double speed_after_convergence = std::nan("");  // m/s, physics bodies, converged runs
   double scripted_tripod_speed = std::nan("");    // m/s, the scripted tripod on this body (physics bodies)
+  nlohmann::json randomization;  // the randomised body's draws (--randomize), null otherwise
 };
 
 std::vector<SweepRun> run_sweep(const SweepSpec& spec,
@@ -54,7 +55,8 @@ std::vector<SweepRun> run_sweep(const SweepSpec& spec,
 
 nlohmann::json summarise(std::span<const SweepRun> runs, std::span<const runtime::EnergyProfile> profiles);
 // The sweep's summary.json: the overall statistics, "per_lr" (same keys per learning rate, in spec order), and
-// "per_config" (one entry per body × rule, each with its own per_lr).
+// "per_config" (one entry per body × rule, each with its own per_lr); with --randomize, "randomize" (the factors)
+// and "randomization_draws" (one entry per run: body, rule, learning rate, seed and its draws).
 nlohmann::json sweep_summary(const SweepSpec& spec, std::span<const SweepRun> runs,
                              std::span<const runtime::EnergyProfile> profiles);
 

@@ -49,9 +49,11 @@ TEST_F(Mpu6050Test, BringUpTrafficIsExactByteForByte) {
                           write_of(0x68, {kPowerManagement1, 0x01}),              // wake, PLL X gyro
                           write_of(0x68, {kSampleRateDivider, 9, 3, 0x08, 0x08}),  // 100 Hz, DLPF 42 Hz, ±500, ±4 g
                           write_of(0x68, {kIntEnable, 0x00})));
-  ASSERT_EQ(delays.waits.size(), 1u);
+  ASSERT_EQ(delays.waits.size(), 2u);
   EXPECT_EQ(delays.waits[0].after_transfers, 2u);  // after the reset, before the wake
   EXPECT_EQ(delays.waits[0].duration, std::chrono::milliseconds(100));
+  EXPECT_EQ(delays.waits[1].after_transfers, 5u);  // after the interrupt write: the gyro starts
+  EXPECT_EQ(delays.waits[1].duration, std::chrono::milliseconds(50));
   EXPECT_FALSE(model.asleep());
   EXPECT_EQ(model.gyro_full_scale_dps(), 500);
   EXPECT_EQ(model.accel_full_scale_g(), 4);

@@ -28,6 +28,7 @@ add_library(ganglion_devices_mujoco
   mujoco_body.cc
   mujoco_world.cc
   offscreen_renderer.cc
+  randomization.cc
   raspclaws_plant.cc
   reference_gaits.cc
   sim_clock.cc)

@@ -112,12 +112,17 @@ MujocoBodyParameters checked(const MujocoBodyParameters& p) {
 
 MujocoHardware::MujocoHardware(const MujocoBodyParameters& parameters)
     : hw_config(checked(parameters)),
+      hw_draws(draw_randomization(hw_config.randomize, hw_config.seed)),
       hw_world(hw_config.model_path),
       hw_bus(InProcessI2cBus::Parameters{false}),
-      hw_plant((hw_bus.attach(hw_config.pwm_address, hw_pwm), hw_bus.attach(hw_config.robot.imu.address, hw_imu), hw_world),
-               hw_bus, hw_pwm, hw_imu, hw_config.servo,
-               ImuNoiseParameters{hw_config.imu_noise.gyro_sigma_rad_s, hw_config.imu_noise.accel_sigma_m_s2,
-                                  hw_config.seed}),
+      hw_plant((hw_bus.attach(hw_config.pwm_address, hw_pwm), hw_bus.attach(hw_config.robot.imu.address, hw_imu),
+                apply_randomization(hw_world, hw_draws)),
+               hw_bus, hw_pwm, hw_imu, servo_parameters(hw_config.servo, hw_draws),
+               imu_noise_parameters(ImuNoiseParameters{hw_config.imu_noise.gyro_sigma_rad_s,
+                                                       hw_config.imu_noise.accel_sigma_m_s2, hw_config.seed,
+                                                       hw_config.imu_noise.gyro_bias_rad_s,
+                                                       hw_config.imu_noise.accel_bias_m_s2},
+                                    hw_draws)),
       hw_timers(boost::asio::use_service<SimTimerService>(hw_io)) {
   if (hw_config.render) {
     hw_renderer = std::make_unique<OffscreenRenderer>(hw_world);
@@ -134,6 +139,10 @@ MujocoHardware::MujocoHardware(const MujocoBodyParameters& parameters)
       const std::string_view n(name);
       if (n.starts_with("wall_") || n.starts_with("crate_")) m.geom_contype[g] = m.geom_conaffinity[g] = 0;
     }
+  }
+  if (hw_draws.has(RandomFactor::kCamera)) {
+    hw_frames = std::make_unique<RandomizedFrameSource>(std::move(hw_frames), hw_draws.camera_noise_sigma,
+                                                        hw_draws.camera_blur_sigma_px, hw_config.seed);
   }
 }
 
@@ -171,7 +180,7 @@ void MujocoBody::after_step() {
   max_tilt_ = std::max(max_tilt_, tilt);
   movement_max_tilt_ = std::max(movement_max_tilt_, tilt);
   if (balance().estimator().initialised()) {
-    const double error = BalanceDetector::angle_deg(balance().estimator().up(), hw_world.up_in_torso());
+    const double error = BalanceDetector::angle_deg(balance().estimator().up(), hw_world.gravity_up_in_torso());
     if (std::isfinite(error)) {
       attitude_error_sum_sq_ += error * error;
       attitude_error_peak_ = std::max(attitude_error_peak_, error);
@@ -354,12 +363,13 @@ bool is_mujoco_body_name(std::string_view name) { return name == "mujoco" || nam
 
 std::vector<std::string> mujoco_body_names() { return {"mujoco", "mujoco-fast"}; }
 
-std::unique_ptr<Body> make_mujoco_body(std::string_view name, std::uint64_t seed) {
+std::unique_ptr<Body> make_mujoco_body(std::string_view name, std::uint64_t seed, std::uint32_t randomize) {
   if (!is_mujoco_body_name(name)) return nullptr;
   MujocoBodyParameters p;
   p.seed = seed;
+  p.randomize = randomize;
   p.render = name == "mujoco";
-  return std::make_unique<MujocoBody>(p);
+  return std::make_unique<MujocoBody>(std::move(p));
 }
 
 }  // namespace ganglion::devices::sim::mujoco

@@ -23,8 +23,11 @@
 //   save_state() holds the physics state and counters; restore_state() restores the physics state
 //   (positions, velocities, controls, time). Timers and driver state are not checkpointed: a resumed
 //   mujoco run is not bit-identical to an unbroken one.
-//   make_mujoco_body(name, seed): "mujoco" (rendered camera) and "mujoco-fast" (pose camera); nullptr for
-//   any other name. The default model is devices/sim/mujoco/raspclaws.xml of the source tree
+//   Randomised bodies (parameters.randomize, randomization.h): the model, servos, IMU and camera are drawn
+//   from the seed before bring-up; draws() says what was drawn. The attitude error is measured against the
+//   direction of gravity, which a tilted floor turns away from the floor's normal.
+//   make_mujoco_body(name, seed, randomize): "mujoco" (rendered camera) and "mujoco-fast" (pose camera);
+//   nullptr for any other name. The default model is devices/sim/mujoco/raspclaws.xml of the source tree
 //   (GANGLION_MUJOCO_MODEL); the environment is never read.
 #pragma once
 
@@ -46,6 +49,7 @@
 #include "devices/robot_body.h"
 #include "devices/sim/mujoco/mujoco_world.h"
 #include "devices/sim/mujoco/offscreen_renderer.h"
+#include "devices/sim/mujoco/randomization.h"
 #include "devices/sim/mujoco/raspclaws_plant.h"
 #include "devices/sim/mujoco/sim_clock.h"
 
@@ -65,6 +69,7 @@ struct MujocoBodyParameters {
   ImuNoiseParameters imu_noise{};
   double fall_tilt_deg = 30.0;
   std::chrono::seconds movement_timeout{60};  // simulated; a movement that takes longer is an error
+  std::uint32_t randomize = 0;                // RandomFactor bits: a body drawn from `seed` (randomization.h)
 
   void validate() const;
 };
@@ -135,6 +140,7 @@ namespace detail {
 struct MujocoHardware {
   explicit MujocoHardware(const MujocoBodyParameters& parameters);
   MujocoBodyParameters hw_config;
+  BodyDraws hw_draws;
   MujocoWorld hw_world;
   InProcessI2cBus hw_bus;
   Pca9685Model hw_pwm;
@@ -180,6 +186,7 @@ class MujocoBody final : private detail::MujocoHardware, public RobotBody<SimTim
   OffscreenRenderer* renderer() { return hw_renderer.get(); }
   camera::FrameSource& frame_source() { return *hw_frames; }
   const MujocoBodyParameters& body_parameters() const { return hw_config; }
+  const BodyDraws& draws() const { return hw_draws; }
 
  private:
   void after_step();
@@ -207,7 +214,7 @@ class MujocoBody final : private detail::MujocoHardware, public RobotBody<SimTim
   std::uint64_t frames_written_ = 0;
 };
 
-std::unique_ptr<Body> make_mujoco_body(std::string_view name, std::uint64_t seed);
+std::unique_ptr<Body> make_mujoco_body(std::string_view name, std::uint64_t seed, std::uint32_t randomize = 0);
 std::vector<std::string> mujoco_body_names();
 bool is_mujoco_body_name(std::string_view name);
 

@@ -53,6 +53,7 @@ MujocoWorld::MujocoWorld(const std::string& model_path) : path_(model_path) {
       }
       joint_qpos_[c] = model_->jnt_qposadr[joint];
       gain_[c] = model_->actuator_gainprm[actuator_[c] * mjNGAIN];
+      force_range_[c] = {model_->actuator_forcerange[2 * actuator_[c]], model_->actuator_forcerange[2 * actuator_[c] + 1]};
     }
     gyro_adr_ = require_sensor(model_, "imu_gyro", mjSENS_GYRO, path_);
     accel_adr_ = require_sensor(model_, "imu_accel", mjSENS_ACCELEROMETER, path_);
@@ -90,6 +91,13 @@ void MujocoWorld::set_servo_limp(int channel, bool limp) {
   model_->actuator_biasprm[a * mjNBIAS + 1] = -kp;
 }
 
+void MujocoWorld::set_servo_strength(double scale) {
+  for (int c = 0; c < kLegServoCount; ++c) {
+    model_->actuator_forcerange[2 * actuator_[c]] = scale * force_range_[c][0];
+    model_->actuator_forcerange[2 * actuator_[c] + 1] = scale * force_range_[c][1];
+  }
+}
+
 double MujocoWorld::joint_angle(int channel) const { return data_->qpos[joint_qpos_.at(channel)]; }
 double MujocoWorld::control(int channel) const { return data_->ctrl[actuator_.at(channel)]; }
 
@@ -120,6 +128,16 @@ double MujocoWorld::tilt_deg() const {
 std::array<double, 3> MujocoWorld::up_in_torso() const {
   const double* r = data_->xmat + 9 * torso_body_;
   return {r[6], r[7], r[8]};
+}
+
+std::array<double, 3> MujocoWorld::gravity_up_in_torso() const {
+  const double* g = model_->opt.gravity;
+  const double norm = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
+  if (!(norm > 0.0)) return up_in_torso();
+  const double* r = data_->xmat + 9 * torso_body_;  // torso → world, row-major: torso axes = Rᵀ · v
+  std::array<double, 3> up{};
+  for (int i = 0; i < 3; ++i) up[i] = -(r[i] * g[0] + r[3 + i] * g[1] + r[6 + i] * g[2]) / norm;
+  return up;
 }
 
 int MujocoWorld::camera_id(const char* name) const { return mj_name2id(model_, mjOBJ_CAMERA, name); }

@@ -11,10 +11,13 @@
 //                 (numerical_warnings(), MuJoCo's d->warning counters summed) and the state is reset to the
 //                 last keyframe-free initial pose, never thrown.
 //   Actuators     set_servo_target(channel, rad) sets the position actuator's control; set_servo_limp
-//                 zeroes its gain and bias (a servo without a PWM pulse gives no torque).
+//                 zeroes its gain and bias (a servo without a PWM pulse gives no torque); set_servo_strength
+//                 scales every leg actuator's torque limit (forcerange) from the model's own.
 //   Readings      gyro() rad/s and accel() m/s² in the IMU site's axes (x forward, y left, z up; the
 //                 accelerometer reads +9.81 on z standing level), torso position (m) and yaw (rad), tilt_deg()
-//                 (angle between the torso's up axis and the world's), joint_angle(channel) rad.
+//                 (angle between the torso's up axis and the world's z, which is the floor's normal),
+//                 gravity_up_in_torso() (the direction against gravity, which a tilted floor turns away from z),
+//                 joint_angle(channel) rad.
 //   Not thread-safe; one world per simulation.
 #pragma once
 
@@ -46,6 +49,7 @@ class MujocoWorld {
 
   void set_servo_target(int channel, double radians);
   void set_servo_limp(int channel, bool limp);
+  void set_servo_strength(double scale);
   double joint_angle(int channel) const;
   double control(int channel) const;
 
@@ -56,6 +60,8 @@ class MujocoWorld {
   double tilt_deg() const;
   // The world's up axis in torso (and IMU) axes: the third row of the torso's rotation matrix.
   std::array<double, 3> up_in_torso() const;
+  // The unit vector against gravity in torso axes (what an ideal attitude estimate gives).
+  std::array<double, 3> gravity_up_in_torso() const;
 
   const mjModel& model() const { return *model_; }
   mjModel& model() { return *model_; }
@@ -73,6 +79,7 @@ class MujocoWorld {
   std::array<int, kLegServoCount> actuator_{};
   std::array<int, kLegServoCount> joint_qpos_{};
   std::array<double, kLegServoCount> gain_{};
+  std::array<std::array<double, 2>, kLegServoCount> force_range_{};
   int torso_body_ = -1;
   int torso_qpos_ = -1;
   int gyro_adr_ = -1;

@@ -16,6 +16,8 @@ RaspClawsPlant::RaspClawsPlant(MujocoWorld& world, InProcessI2cBus& bus, Pca9685
     commanded_[c] = set_point_[c] = world_.joint_angle(c);
     world_.set_servo_limp(c, true);
   }
+  applied_torque_scale_ = servo_.torque_scale;
+  world_.set_servo_strength(applied_torque_scale_);
   time_.reset(std::chrono::nanoseconds(static_cast<std::int64_t>(std::llround(world_.time() * 1e9))));
   pwm_.set_observer([this](int channel, const Pca9685ChannelOutput& output) {
     if (channel >= kLegServoCount) return;
@@ -38,8 +40,19 @@ void RaspClawsPlant::on_channel(int channel, double pulse_us) {
   commanded_[channel] = angle_for_pulse_us(pulse_us);
 }
 
+double RaspClawsPlant::strength() const {
+  if (servo_.battery_sag == 0.0) return 1.0;
+  const double t = std::chrono::duration<double>(time_.now()).count();
+  return 1.0 - servo_.battery_sag * std::clamp(t / servo_.battery_sag_seconds, 0.0, 1.0);
+}
+
 void RaspClawsPlant::step() {
-  const double max_move = servo_.speed_rad_s * world_.timestep();
+  const double strength = this->strength();
+  if (servo_.torque_scale * strength != applied_torque_scale_) {
+    applied_torque_scale_ = servo_.torque_scale * strength;
+    world_.set_servo_strength(applied_torque_scale_);
+  }
+  const double max_move = servo_.speed_rad_s * strength * world_.timestep();
   for (int c = 0; c < kLegServoCount; ++c) {
     world_.set_servo_limp(c, limp_[c]);
     if (limp_[c]) continue;
@@ -65,8 +78,10 @@ void RaspClawsPlant::sample_imu() {
   const auto accel = world_.accel();
   const auto n = static_cast<std::int64_t>(imu_samples_);
   for (int axis = 0; axis < 3; ++axis) {
-    state.gyro_rad_s[axis] = gyro[axis] + gaussian_noise(noise_.seed, 10 + axis, n, noise_.gyro_sigma_rad_s);
-    state.accel_m_s2[axis] = accel[axis] + gaussian_noise(noise_.seed, 20 + axis, n, noise_.accel_sigma_m_s2);
+    state.gyro_rad_s[axis] =
+        gyro[axis] + noise_.gyro_bias_rad_s[axis] + gaussian_noise(noise_.seed, 10 + axis, n, noise_.gyro_sigma_rad_s);
+    state.accel_m_s2[axis] =
+        accel[axis] + noise_.accel_bias_m_s2[axis] + gaussian_noise(noise_.seed, 20 + axis, n, noise_.accel_sigma_m_s2);
   }
   imu_.set_state(state);
   ++imu_samples_;

@@ -13,8 +13,10 @@
 //     physics → MPU-6050  at the rate the driver configured (Mpu6050Model::sample_rate_hz(), read each
 //                sample) the model's state is set from MuJoCo's gyro and accelerometer, plus white noise of
 //                the datasheet's density over the DLPF bandwidth (gyro σ 0.00056 rad/s, accel σ 0.026 m/s²,
-//                counter-based: keyed by (seed, axis, sample number)), under the bus's hold(). The noise also
-//                keeps the driver's stuck-sensor check meaningful.
+//                counter-based: keyed by (seed, axis, sample number)) and any constant bias, under the bus's
+//                hold(). The noise also keeps the driver's stuck-sensor check meaningful.
+//     strength   torque_scale × the MJCF's stall torque; with battery_sag, torque and speed fall linearly over
+//                battery_sag_seconds of simulated time (a discharging pack), then hold.
 //   step()       one physics step: servo set points, mj_step, time, IMU sample if due.
 //   time()       the SimTime the body binds for its asio timers (sim_clock.h).
 //   The observer runs inside bus transactions and only stores the pulses; physics reads them at the next step.
@@ -37,12 +39,17 @@ struct ServoModelParameters {
   double us_per_degree = 2.33 * 20000.0 / 4096.0;      // µs of pulse per degree of rotation
   double max_angle_rad = 1.57;                          // mechanical stop, either side
   double speed_rad_s = (60.0 / 0.1) * 3.14159265358979 / 180.0;  // SG90 no-load speed
+  double torque_scale = 1.0;   // × the MJCF's stall torque (forcerange)
+  double battery_sag = 0.0;    // fraction of torque and speed lost by battery_sag_seconds, linearly, then held
+  double battery_sag_seconds = 600.0;
 };
 
 struct ImuNoiseParameters {
   double gyro_sigma_rad_s = 0.00056;
   double accel_sigma_m_s2 = 0.026;
   std::uint64_t seed = 1;
+  std::array<double, 3> gyro_bias_rad_s{};  // constant offsets added to every sample
+  std::array<double, 3> accel_bias_m_s2{};
 };
 
 class RaspClawsPlant {
@@ -68,6 +75,8 @@ class RaspClawsPlant {
   std::uint64_t imu_samples() const { return imu_samples_; }
 
   double angle_for_pulse_us(double pulse_us) const;
+  // Servo strength now: 1 − battery_sag · min(1, t / battery_sag_seconds).
+  double strength() const;
 
   struct State {
     std::array<double, kLegServoCount> commanded{};
@@ -97,6 +106,7 @@ class RaspClawsPlant {
   std::array<bool, kLegServoCount> limp_{};
   std::chrono::nanoseconds next_sample_{0};
   std::uint64_t imu_samples_ = 0;
+  double applied_torque_scale_ = 1.0;
 };
 
 }  // namespace ganglion::devices::sim::mujoco
