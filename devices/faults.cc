@@ -16,8 +16,10 @@ std::string_view fault_name(FaultCode code) {
     case FaultCode::kSensorStuck: return "sensor_stuck";
     case FaultCode::kSensorSaturated: return "sensor_saturated";
     case FaultCode::kSensorNotAtRest: return "sensor_not_at_rest";
+    case FaultCode::kCalibrationFailed: return "calibration_failed";
     case FaultCode::kGpioError: return "gpio_error";
     case FaultCode::kCameraLost: return "camera_lost";
+    case FaultCode::kControllerStalled: return "controller_stalled";
   }
   return "unknown";
 }

@@ -9,6 +9,7 @@
 //     20..29  sensor data: stuck, saturated, moved during calibration
 //     30..39  GPIO
 //     40..49  the camera's (devices/camera/camera.h CameraFault: 40 grab failed = kCameraLost, 41 timeout)
+//     50..59  the controller: the drivers' executor or the step sequencer did not do what was asked
 //   A successful status has fault kNone and an empty message, so returning it allocates nothing.
 #pragma once
 
@@ -31,8 +32,11 @@ enum class FaultCode : std::int64_t {
   kSensorStuck = 20,      // N identical data bursts in a row
   kSensorSaturated = 21,  // a reading at the end of its range (int16 +32767 / -32768)
   kSensorNotAtRest = 22,  // the gyro moved while its bias was being calibrated
+  kCalibrationFailed = 23,  // the self-calibration had no usable samples, or could not separate a step from a fall
   kGpioError = 30,        // reading or driving a line failed after it was requested
   kCameraLost = 40,       // the camera gave no frame (devices/camera CameraFault::kGrabFailed)
+  kControllerStalled = 50,  // the executor did not run a handler in time, a movement did not finish, or the
+                            // sequencer was busy
 };
 
 std::string_view fault_name(FaultCode code);

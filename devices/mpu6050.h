@@ -80,9 +80,9 @@ class Mpu6050 {
   void set_gyro_bias(const std::array<double, 3>& bias) { gyro_bias_ = bias; }
   const Mpu6050Parameters& parameters() const { return parameters_; }
   Stats stats() const { return stats_; }
+  std::string label() const;  // "MPU-6050 at 0x68", as messages name it
 
  private:
-  std::string label() const;
 
   // Parameters and the constants derived from them.
   I2cBus& bus_;

@@ -271,7 +271,7 @@ class RobotBody : public Body {
     balance_.begin_movement();
     legs_ = legs;
     moving_ = true;
-    if (!sequencer_.start_step(LegSet(legs))) fail(DeviceStatus::failure(FaultCode::kNone, "step sequencer busy"));
+    if (!sequencer_.start_step(LegSet(legs))) fail(DeviceStatus::failure(FaultCode::kControllerStalled, "step sequencer busy"));
   }
 
   void drain_devices() {
@@ -343,7 +343,7 @@ class RobotBody : public Body {
     movement_done_ = false;
     boost::asio::post(executor_, [this, legs] { start_movement(legs); });
     if (!wait_for([this] { return movement_done_.load(); }, timeout)) {
-      return fail(DeviceStatus::failure(FaultCode::kNone, "calibration: a scripted movement did not finish in time"));
+      return fail(DeviceStatus::failure(FaultCode::kControllerStalled, "calibration: a scripted movement did not finish in time"));
     }
     return status_now();
   }
@@ -365,7 +365,7 @@ class RobotBody : public Body {
       observation->begun = true;
     });
     if (!wait_for([&] { return observation->begun.load(); }, std::chrono::seconds(5)) || !observation->begun) {
-      return fail(DeviceStatus::failure(FaultCode::kNone, "calibration: the device executor does not run"));
+      return fail(DeviceStatus::failure(FaultCode::kControllerStalled, "calibration: the device executor does not run"));
     }
     delay_(duration);
     boost::asio::post(executor_, [this, observation] {
@@ -374,7 +374,7 @@ class RobotBody : public Body {
       observation->ended = true;
     });
     if (!wait_for([&] { return observation->ended.load(); }, std::chrono::seconds(5)) || !observation->ended) {
-      return fail(DeviceStatus::failure(FaultCode::kNone, "calibration: the device executor does not run"));
+      return fail(DeviceStatus::failure(FaultCode::kControllerStalled, "calibration: the device executor does not run"));
     }
     verdict = observation->verdict;
     accel = observation->accel;
@@ -394,8 +394,9 @@ class RobotBody : public Body {
                                        out.rest_accel_m_s2);
     if (!status.ok()) return status;
     if (samples_seen_.load() == samples_before || !rest.valid) {
-      return fail(DeviceStatus::failure(FaultCode::kNone, "calibration: the IMU gave no usable sample in " +
-                                                              std::to_string(p.rest_seconds) + " s at rest"));
+      return fail(DeviceStatus::failure(FaultCode::kCalibrationFailed,
+                                        "calibration: the IMU (" + imu_.label() + ") gave no usable sample in " +
+                                            std::to_string(p.rest_seconds) + " s at rest"));
     }
     const double gravity = balance_.parameters().attitude.gravity;
     if (!(std::abs(out.rest_accel_m_s2 - gravity) <= p.rest_gravity_tolerance * gravity)) {
@@ -429,7 +430,7 @@ class RobotBody : public Body {
     out.stride_px = progress_sum / (p.tripod_steps - 1);
     if (!(out.lift_excursion_deg > tripod_max) || !(out.threshold_deg > p.noise_margin * out.rest_excursion_deg) ||
         !(out.threshold_deg < 180.0)) {
-      return DeviceStatus::failure(FaultCode::kNone,
+      return DeviceStatus::failure(FaultCode::kCalibrationFailed,
                                    "calibration: this body cannot tell a balanced step from a lost one: tripod steps tilt "
                                    "by up to " + std::to_string(tripod_max) + " deg, a 4-leg lift by " +
                                        std::to_string(out.lift_excursion_deg) + " deg, standing still by " +

@@ -194,7 +194,7 @@ bool SupervisedRobotBody::wait_parked(std::chrono::milliseconds timeout) const {
 void SupervisedRobotBody::park() {
   sequencer().cancel();
   if (!sequencer().start_safe_stance([this](const devices::DeviceStatus& status) { finish_park(status); })) {
-    finish_park(devices::DeviceStatus::failure(devices::FaultCode::kNone, "step sequencer busy"));
+    finish_park(devices::DeviceStatus::failure(devices::FaultCode::kControllerStalled, "step sequencer busy"));
   }
 }
 

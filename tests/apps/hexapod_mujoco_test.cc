@@ -92,6 +92,43 @@ TEST(HexapodMujocoCli, NoCalibrateAndTheCueFlagsAreHonoured) {
   EXPECT_EQ(run_binary("learn --body paper --progress-target 5 --ticks 5 --quiet --out " + (dir / "bad").string()), 2);
 }
 
+TEST(HexapodMujocoCli, RandomizeRecordsItsFactorsAndDrawsAndIsAUsageErrorOffThePhysicsBodies) {
+  REQUIRE_MUJOCO();
+  const fs::path dir = fresh_dir("randomize");
+  ASSERT_EQ(run_binary("learn --body mujoco-fast --ticks 5 --quiet --seed 9 --randomize mass,floor --out " + dir.string()), 0);
+  EXPECT_EQ(read_json(dir / "config.json")["randomize"], "mass,floor");
+  const auto draws = read_json(dir / "summary.json")["randomization"];
+  EXPECT_EQ(draws["factors"], "mass,floor");
+  EXPECT_GE(draws["torso_mass_scale"].get<double>(), 0.8);
+  EXPECT_LT(draws["torso_mass_scale"].get<double>(), 1.2);
+  EXPECT_GT(draws["floor_tilt_deg"].get<double>(), 0.0);
+  EXPECT_EQ(draws["servo_torque_scale"].get<double>(), 1.0);  // not drawn
+  // The same seed draws the same body.
+  const fs::path again = fresh_dir("randomize-again");
+  ASSERT_EQ(run_binary("learn --body mujoco-fast --ticks 5 --quiet --seed 9 --randomize mass,floor --out " + again.string()), 0);
+  EXPECT_EQ(read_json(again / "summary.json")["randomization"], draws);
+  EXPECT_EQ(slurp(again / "ticks.csv"), slurp(dir / "ticks.csv"));
+  // Off the MuJoCo bodies, and with an unknown factor: usage errors.
+  EXPECT_EQ(run_binary("learn --body paper --randomize all --ticks 5 --quiet --out " + (dir / "bad").string()), 2);
+  EXPECT_EQ(run_binary("learn --body mujoco-fast --randomize wind --ticks 5 --quiet --out " + (dir / "bad").string()), 2);
+  EXPECT_FALSE(fs::exists(dir / "bad"));
+}
+
+TEST(HexapodMujocoCli, ARandomisedSweepListsTheDrawsOfEveryRun) {
+  REQUIRE_MUJOCO();
+  const fs::path dir = fresh_dir("randomize-sweep");
+  ASSERT_EQ(run_binary("sweep --body mujoco-fast --rule improved --lr 0.1 --seeds 2 --ticks 5 --threads 2 --quiet "
+                       "--randomize all --out " + dir.string()),
+            0);
+  const auto summary = read_json(dir / "summary.json");
+  EXPECT_EQ(summary["randomize"], "all");
+  ASSERT_EQ(summary["randomization_draws"].size(), 2u);
+  EXPECT_EQ(summary["randomization_draws"][0]["seed"], 1);
+  EXPECT_EQ(summary["randomization_draws"][1]["seed"], 2);
+  EXPECT_EQ(summary["randomization_draws"][0]["draws"]["factors"], "all");
+  EXPECT_NE(summary["randomization_draws"][0]["draws"]["friction"], summary["randomization_draws"][1]["draws"]["friction"]);
+}
+
 TEST(HexapodMujocoCli, LearnResumedAfterAKillWritesTheSameRunFolder) {
   REQUIRE_MUJOCO();
   const fs::path unbroken = fresh_dir("unbroken");

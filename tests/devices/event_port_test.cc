@@ -62,9 +62,15 @@ TEST(FaultCodeTest, CodesAreTheDocumentedNumbers) {
   EXPECT_EQ(static_cast<int>(FaultCode::kSensorStuck), 20);
   EXPECT_EQ(static_cast<int>(FaultCode::kSensorSaturated), 21);
   EXPECT_EQ(static_cast<int>(FaultCode::kSensorNotAtRest), 22);
+  EXPECT_EQ(static_cast<int>(FaultCode::kCalibrationFailed), 23);
   EXPECT_EQ(static_cast<int>(FaultCode::kGpioError), 30);
   EXPECT_EQ(static_cast<int>(FaultCode::kCameraLost), 40);
+  EXPECT_EQ(static_cast<int>(FaultCode::kControllerStalled), 50);
   EXPECT_EQ(fault_name(FaultCode::kSensorSaturated), "sensor_saturated");
+  EXPECT_EQ(fault_name(FaultCode::kCalibrationFailed), "calibration_failed");
+  EXPECT_EQ(fault_name(FaultCode::kControllerStalled), "controller_stalled");
+  // A failure is never ok(), whatever its message: every failure has a code of its own.
+  EXPECT_FALSE(DeviceStatus::failure(FaultCode::kControllerStalled, "step sequencer busy").ok());
 }
 
 TEST(FaultCodeTest, EachBusStatusHasItsFaultCode) {

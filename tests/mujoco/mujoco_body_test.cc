@@ -240,6 +240,30 @@ TEST(MujocoBody, CalibrationPutsTheThresholdBetweenTheTripodAndTheLiftAndIsDeter
   EXPECT_EQ(first.tripod_progress_px, second.tripod_progress_px);
 }
 
+TEST(MujocoBody, CalibrationRefusesAnAccelerometerThatDoesNotReadOneGAndKeepsTheThreshold) {
+  MujocoBodyParameters p = fast_body();
+  p.imu_noise.accel_bias_m_s2 = {0.0, 0.0, 6.0};  // 1.6 g at rest: a broken or mis-scaled sensor
+  MujocoBody body(p);
+  const double threshold = body.balance().parameters().threshold_deg;
+  BodyCalibration calibration;
+  const DeviceStatus status = body.calibrate(CalibrationParameters{}, calibration);
+  ASSERT_FALSE(status.ok());
+  EXPECT_EQ(status.fault, FaultCode::kSensorSaturated);
+  EXPECT_NE(status.message.find("calibration: the accelerometer reads"), std::string::npos) << status.message;
+  EXPECT_EQ(body.balance().parameters().threshold_deg, threshold);
+}
+
+TEST(MujocoBody, CalibrationRefusesAnImuThatStopsAnsweringAndNamesIt) {
+  MujocoBody body(fast_body());
+  body.bus().inject(body.body_parameters().robot.imu.address, I2cFault{I2cFaultKind::kNack, I2cFault::kUntilCleared});
+  BodyCalibration calibration;
+  const DeviceStatus status = body.calibrate(CalibrationParameters{}, calibration);
+  ASSERT_FALSE(status.ok());
+  EXPECT_EQ(status.fault, FaultCode::kCalibrationFailed);
+  EXPECT_EQ(status.message, "calibration: the IMU (MPU-6050 at 0x68) gave no usable sample in 1.000000 s at rest");
+  EXPECT_EQ(calibration.stride_px, 0.0);
+}
+
 TEST(MujocoBody, AfterCalibrationATripodStepReportsAbout1Stride) {
   MujocoBody body(fast_body());
   BodyCalibration calibration;
