@@ -44,9 +44,9 @@ struct FlagSpec {
 
 const std::map<std::string, FlagSpec>& flag_table() {
   static const std::map<std::string, FlagSpec> table = {
-      {"--body", {true, {"learn", "walk", "sweep"}}},
+      {"--body", {true, {"learn", "walk", "sweep", "calibrate"}}},
       {"--rule", {true, {"learn", "sweep"}}},
-      {"--seed", {true, {"learn", "walk"}}},
+      {"--seed", {true, {"learn", "walk", "calibrate"}}},
       {"--seeds", {true, {"sweep"}}},
       {"--first-seed", {true, {"sweep"}}},
       {"--threads", {true, {"sweep"}}},
@@ -68,7 +68,7 @@ const std::map<std::string, FlagSpec>& flag_table() {
       {"--unfired-tripod", {true, {"learn", "sweep"}}},
       {"--unfired-empty", {true, {"learn", "sweep"}}},
       {"--visual-none", {true, {"learn", "sweep"}}},
-      {"--out", {true, {"learn", "walk", "sweep"}}},
+      {"--out", {true, {"learn", "walk", "sweep", "calibrate"}}},
       {"--checkpoint-every", {true, {"learn"}}},
       {"--resume", {true, {"learn"}}},
       {"--weights", {true, {"walk"}}},
@@ -83,7 +83,7 @@ const std::map<std::string, FlagSpec>& flag_table() {
       {"--raster", {false, {"learn", "walk", "replay"}}},
       {"--quiet", {false, {"learn", "walk", "replay", "sweep"}}},
       {"--no-calibrate", {false, {"learn", "walk", "sweep"}}},
-      {"--randomize", {true, {"learn", "walk", "sweep"}}},
+      {"--randomize", {true, {"learn", "walk", "sweep", "calibrate"}}},
       {"--circuit", {true, {"learn", "walk", "sweep"}}},
       {"--plugin", {true, {"learn", "walk", "sweep"}}},
       {"--set", {true, {"learn", "walk", "sweep"}}},
@@ -261,6 +261,8 @@ commands:
   learn, walk with --body mujoco: [--record FILE.mp4] [--frames DIR]  (chase camera, 30 fps simulated)
   replay  DIR [--raster] [--quiet] [--no-plots]
   sweep   --body B[,B] --seeds N --lr LIST --rule R[,R] --ticks T --out DIR [--threads N] [--first-seed N]
+  calibrate --body mujoco|mujoco-fast [--seed N] [--randomize F] [--out DIR]   the self-calibration alone
+          (learn runs it first unless --no-calibrate): calibration.json in DIR, the values on stdout
 
 circuits (learn, walk, sweep): --circuit FILE runs a circuit file in the loop instead of the built-in CPG
   (docs/hexapod.md: groups hexapod.input/gyro/cpg, bindings legs and balance_lost); --set NAME=VALUE
@@ -294,8 +296,8 @@ HexapodCommand parse_hexapod_args(const std::vector<std::string>& args) {
     c.subcommand = "version";
     return c;
   }
-  static const std::set<std::string> commands = {"learn", "walk", "replay", "sweep"};
-  if (!commands.count(first)) throw UsageError("unknown command '" + first + "' (learn, walk, replay, sweep)");
+  static const std::set<std::string> commands = {"learn", "walk", "replay", "sweep", "calibrate"};
+  if (!commands.count(first)) throw UsageError("unknown command '" + first + "' (learn, walk, replay, sweep, calibrate)");
   c.subcommand = first;
   bool sweep_has_body = false, sweep_has_lr = false, sweep_has_rule = false;
   bool has_seconds = false, has_ticks = false;
@@ -369,6 +371,9 @@ HexapodCommand parse_hexapod_args(const std::vector<std::string>& args) {
   }
   if ((!c.record.empty() || !c.frames.empty()) && !c.resume.empty()) {
     throw UsageError("flags --record and --frames do not apply to --resume");
+  }
+  if (c.subcommand == "calibrate" && !is_physics_body_name(c.run.body)) {
+    throw UsageError("calibrate: body '" + c.run.body + "' has no calibration (the MuJoCo bodies have: mujoco, mujoco-fast)");
   }
   if (c.subcommand == "walk") c.run.learn = false;
   if (c.subcommand == "sweep") {
@@ -813,6 +818,32 @@ int run_loop_command(const HexapodCommand& cmd, std::ostream& out, std::ostream&
   return 0;
 }
 
+// calibrate: the self-calibration of a physics body, alone (learn runs the same at its start).
+int calibrate_command(const HexapodCommand& cmd, std::ostream& out) {
+  const HexapodRunConfig& r = cmd.run;  // a physics body (parse_hexapod_args)
+  const fs::path dir = !cmd.out.empty() ? fs::path(cmd.out)
+                                        : fs::path("runs") / ("calibrate-" + r.body + "-seed" + std::to_string(r.seed));
+  PreparedBody prepared = prepare_body(r.body, r.seed, true, r.randomize);
+  fs::create_directories(dir);
+  json calibration = prepared.calibration;
+  calibration["body"] = r.body;
+  calibration["seed"] = r.seed;
+  if (json draws = randomization_json(*prepared.body); !draws.is_null()) calibration["randomization"] = std::move(draws);
+  write_json(dir / "calibration.json", calibration);
+  double tripod_max = 0.0;  // the steps the threshold is set from: all but the first, from the centred stance
+  const json& steps = calibration["tripod_excursion_deg"];
+  for (std::size_t i = 1; i < steps.size(); ++i) tripod_max = std::max(tripod_max, steps[i].get<double>());
+  char line[240];
+  std::snprintf(line, sizeof line,
+                "ganglion-hexapod calibrate: body %s, seed %llu: threshold %.2f deg (--gyro-threshold %.4f) between "
+                "tripod steps of up to %.2f deg and a 4-leg lift of %.2f deg; stride %.2f px\n",
+                r.body.c_str(), static_cast<unsigned long long>(r.seed), calibration["threshold_deg"].get<double>(),
+                calibration["gyro_threshold"].get<double>(),
+                tripod_max, calibration["lift_excursion_deg"].get<double>(), calibration["stride_px"].get<double>());
+  out << line << "  written to " << (dir / "calibration.json").string() << "\n";
+  return 0;
+}
+
 // walk --gait: a reference gait on a physics body, for S simulated seconds; no network.
 int gait_command(const HexapodCommand& cmd, std::ostream& out) {
   const HexapodRunConfig& r = cmd.run;
@@ -979,6 +1010,7 @@ int hexapod_main(const std::vector<std::string>& args, std::ostream& out, std::o
     if (cmd.subcommand == "replay") return replay_command(cmd, out, err);
     if (cmd.subcommand == "sweep") return sweep_command(cmd, out, err);
     if (cmd.subcommand == "walk" && !cmd.gait.empty()) return gait_command(cmd, out);
+    if (cmd.subcommand == "calibrate") return calibrate_command(cmd, out);
     return run_loop_command(cmd, out, err);
 #if GANGLION_HAVE_ROBOT
   } catch (const RobotStopped& e) {

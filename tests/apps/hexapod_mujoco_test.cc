@@ -129,6 +129,25 @@ TEST(HexapodMujocoCli, ARandomisedSweepListsTheDrawsOfEveryRun) {
   EXPECT_NE(summary["randomization_draws"][0]["draws"]["friction"], summary["randomization_draws"][1]["draws"]["friction"]);
 }
 
+TEST(HexapodMujocoCli, CalibrateWritesWhatLearnWouldCalibrateAndRefusesBodiesWithoutPhysics) {
+  REQUIRE_MUJOCO();
+  const fs::path dir = fresh_dir("calibrate");
+  ASSERT_EQ(run_binary("calibrate --body mujoco-fast --seed 3 --out " + dir.string()), 0);
+  const auto calibration = read_json(dir / "calibration.json");
+  EXPECT_EQ(calibration["body"], "mujoco-fast");
+  EXPECT_EQ(calibration["seed"], 3);
+  // learn's own calibration of the same body and seed measures the same numbers.
+  const fs::path run = fresh_dir("calibrate-learn");
+  ASSERT_EQ(run_binary("learn --body mujoco-fast --seed 3 --ticks 2 --quiet --out " + run.string()), 0);
+  const auto learned = read_json(run / "calibration.json");
+  for (const char* key : {"threshold_deg", "gyro_threshold", "stride_px", "lift_excursion_deg", "tripod_excursion_deg"}) {
+    EXPECT_EQ(calibration[key], learned[key]) << key;
+  }
+  EXPECT_EQ(run_binary("calibrate --body paper --out " + (dir / "bad").string()), 2);
+  EXPECT_EQ(run_binary("calibrate --body mujoco-fast --ticks 5 --out " + (dir / "bad").string()), 2);
+  EXPECT_FALSE(fs::exists(dir / "bad"));
+}
+
 TEST(HexapodMujocoCli, LearnResumedAfterAKillWritesTheSameRunFolder) {
   REQUIRE_MUJOCO();
   const fs::path unbroken = fresh_dir("unbroken");
