@@ -40,11 +40,11 @@ def main(argv):
     for ax, path, k in zip(axes[0], paths, range(args.count)):
         ax.imshow(mpimg.imread(path))
         ax.set_axis_off()
-        ax.set_title("t = %.2f s" % ((args.first + k * args.step) / args.fps), fontsize=9, y=-0.16)
+        ax.set_title("t = %.2f s" % ((args.first + k * args.step) / args.fps), fontsize=9)
     if args.title:
         fig.suptitle(args.title, fontsize=10)
     fig.tight_layout()
-    fig.savefig(args.out, dpi=100)
+    fig.savefig(args.out, dpi=100, bbox_inches="tight")
     return 0
 
 
