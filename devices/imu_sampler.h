@@ -6,7 +6,11 @@
 //             value[0..2] gyro rad/s (bias removed), value[3..5] accel m/s², sensor axes. The ingress
 //             stamps the tick. A failed read posts kFault with its FaultCode through the port instead; a
 //             run of failures with the same code posts once, until a good sample ends the run. A failed
-//             read posts no sample.
+//             read posts no sample. A saturated reading (a word at the end of its range) is a sample, not a
+//             fault, while the run of saturated samples is shorter than saturation_limit: an impact or a
+//             fall drives the accelerometer past ±4 g for a few milliseconds, and the balance detector
+//             should see it as what it is, a movement that lost balance. A longer run (a sensor pinned at
+//             its rail) is kSensorSaturated, posted once like any fault.
 //   Pacing    start(): an asio timer re-armed at expiry() + period, so it does not drift; when a handler
 //             runs so late that the next slot has passed, the missed slots are skipped and counted as
 //             overruns. Where the MPU-6050's INT pin is wired to a GPIO, call sample_once() from the
@@ -35,6 +39,7 @@ namespace ganglion::devices {
 struct ImuSamplerParameters {
   std::chrono::nanoseconds period = std::chrono::milliseconds(10);  // match the MPU-6050 rate: 100 Hz
   std::size_t calibration_samples = 100;                            // at activate(); 0 skips calibration
+  std::size_t saturation_limit = 25;  // saturated samples in a row that are still samples (0.25 s at 100 Hz)
 
   void validate() const;  // throws ConfigError("IMU sampler", field, ...)
 };
@@ -48,6 +53,7 @@ class ImuSampler {
     std::uint64_t failed_reads = 0;
     std::uint64_t faults_posted = 0;
     std::uint64_t overruns = 0;
+    std::uint64_t saturated_posted = 0;  // saturated samples posted as samples
   };
 
   ImuSampler(const executor_type& executor, Mpu6050& imu, EventPort& port, ImuSamplerParameters parameters = {})
@@ -81,6 +87,13 @@ class ImuSampler {
   void sample_once() {
     ImuSample sample;
     const DeviceStatus status = imu_.read_sample(sample);
+    const bool saturated = status.fault == FaultCode::kSensorSaturated;
+    saturated_run_ = saturated ? saturated_run_ + 1 : 0;
+    if (saturated && saturated_run_ < parameters_.saturation_limit) {
+      saturated_posted_.fetch_add(1, std::memory_order_relaxed);
+      post(sample);
+      return;
+    }
     if (!status.ok()) {
       failed_reads_.fetch_add(1, std::memory_order_relaxed);
       if (status.fault != last_fault_) {
@@ -91,6 +104,17 @@ class ImuSampler {
       return;
     }
     last_fault_ = FaultCode::kNone;
+    post(sample);
+  }
+
+  Stats stats() const {
+    return {samples_posted_.load(std::memory_order_relaxed), failed_reads_.load(std::memory_order_relaxed),
+            faults_posted_.load(std::memory_order_relaxed), overruns_.load(std::memory_order_relaxed),
+            saturated_posted_.load(std::memory_order_relaxed)};
+  }
+
+ private:
+  void post(const ImuSample& sample) {
     const std::uint64_t number = samples_posted_.load(std::memory_order_relaxed);
     port_.post(runtime::EventKind::kSensorSample, static_cast<std::int64_t>(number),
                {sample.gyro_rad_s[0], sample.gyro_rad_s[1], sample.gyro_rad_s[2], sample.accel_m_s2[0],
@@ -98,12 +122,6 @@ class ImuSampler {
     samples_posted_.store(number + 1, std::memory_order_relaxed);
   }
 
-  Stats stats() const {
-    return {samples_posted_.load(std::memory_order_relaxed), failed_reads_.load(std::memory_order_relaxed),
-            faults_posted_.load(std::memory_order_relaxed), overruns_.load(std::memory_order_relaxed)};
-  }
-
- private:
   void arm() {
     timer_.async_wait([this](const boost::system::error_code& error) {
       if (error || !running_) return;
@@ -128,10 +146,12 @@ class ImuSampler {
   Timer timer_;
   bool running_ = false;
   FaultCode last_fault_ = FaultCode::kNone;
+  std::size_t saturated_run_ = 0;
   std::atomic<std::uint64_t> samples_posted_{0};
   std::atomic<std::uint64_t> failed_reads_{0};
   std::atomic<std::uint64_t> faults_posted_{0};
   std::atomic<std::uint64_t> overruns_{0};
+  std::atomic<std::uint64_t> saturated_posted_{0};
 };
 
 extern template class ImuSampler<boost::asio::steady_timer>;

@@ -162,6 +162,42 @@ TEST_F(ImuSamplerTest, ARunOfOneFaultPostsOnceAndAGoodSampleEndsTheRun) {
   EXPECT_EQ(sampler.stats().faults_posted, 2u);
 }
 
+TEST_F(ImuSamplerTest, BriefSaturationIsASampleAndARunAsLongAsTheLimitIsOneFault) {
+  Mpu6050 imu(bus, parameters(), delays.delay());
+  ASSERT_TRUE(imu.configure().ok());
+  ImuSamplerParameters sp;
+  sp.saturation_limit = 3;
+  ImuSampler<> sampler(io.get_executor(), imu, port, sp);
+  const ImuPhysicalState impact{{0.0, 0.0, 0.0}, {0.0, 0.0, 60.0}, 25.0};  // 6 g: beyond ±4 g
+  const ImuPhysicalState level{{0.0, 0.0, 0.0}, {0.0, 0.0, 9.80665}, 25.0};
+  for (int i = 0; i < 2; ++i) {  // two saturated samples: below the limit, posted as samples
+    set_state(ImuPhysicalState{{0.001 * i, 0.0, 0.0}, impact.accel_m_s2, 25.0});
+    sampler.sample_once();
+  }
+  set_state(level);
+  sampler.sample_once();  // a good sample ends the run
+  for (int i = 0; i < 4; ++i) {  // then a sensor pinned at its rail: the third in a row is the fault
+    set_state(ImuPhysicalState{{0.001 * i, 0.0, 0.0}, impact.accel_m_s2, 25.0});
+    sampler.sample_once();
+  }
+  std::vector<EventKind> kinds;
+  std::vector<Event> samples;
+  for (const Event& event : drain_all(ingress)) {
+    kinds.push_back(event.kind);
+    if (event.kind == EventKind::kSensorSample) samples.push_back(event);
+  }
+  EXPECT_THAT(kinds, ::testing::ElementsAre(EventKind::kSensorSample, EventKind::kSensorSample,
+                                            EventKind::kSensorSample, EventKind::kSensorSample,
+                                            EventKind::kSensorSample, EventKind::kFault));
+  ASSERT_EQ(samples.size(), 5u);
+  EXPECT_NEAR(samples[0].value[5], 4.0 * 9.80665, 0.01);  // the reading at its rail, +4 g
+  EXPECT_EQ(sampler.stats().saturated_posted, 4u);
+  EXPECT_EQ(sampler.stats().faults_posted, 1u);
+  const auto log = port.fault_log();
+  ASSERT_EQ(log.size(), 1u);
+  EXPECT_EQ(log[0].fault, FaultCode::kSensorSaturated);
+}
+
 TEST_F(ImuSamplerTest, ActivateReportsABringUpFailureAsAFault) {
   Mpu6050Parameters p = parameters();
   p.address = 0x69;  // nothing there
