@@ -20,13 +20,12 @@ option(GANGLION_BUILD_FUZZ "libFuzzer targets (clang; the fuzz preset)" OFF)
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(GanglionWarnings)
 include(GNUInstallDirs)
+include(GanglionData)      # ganglion_shipped_data(): data found at run time, in the build tree as installed
 
 find_package(Threads REQUIRED)
 find_package(Boost 1.74 REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)  # linked only by the targets that include it
 find_package(nlohmann_json 3.11 REQUIRED)
-
-set(GANGLION_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 
 add_subdirectory(runtime)
 foreach(dir kernels devices apps)

@@ -1,8 +1,11 @@
 # The Debian package: `cpack -G DEB` in a build folder → ganglion_<version>_<arch>.deb.
-# One package with the programs, the robot's default configs in /etc/ganglion (conffiles), the docs and the
-# ganglion-hexapod systemd unit, installed disabled (no maintainer scripts). It holds the install component
-# "Unspecified" (the apps' install rules and apps/hexapod's configs), not the "development" headers and
-# static libraries (cmake/GanglionInstall.cmake). Architecture from the compiler's target, so the aarch64 preset makes an arm64 package.
+# One package with the programs, their shipped data in /usr/share/ganglion (cmake/GanglionData.cmake), the
+# robot's default configs in /etc/ganglion (conffiles), the docs, copyright and changelog, and the
+# ganglion-hexapod systemd unit, installed disabled. It holds the install components "Unspecified" (the apps'
+# install rules) and "system" (/etc/ganglion and the unit, apps/hexapod/CMakeLists.txt), not the
+# "development" headers and static libraries (cmake/GanglionInstall.cmake). Binaries are stripped. The postinst
+# (cmake/debian/postinst) creates the service user `ganglion`; nothing enables or starts the unit.
+# Architecture from the compiler's target, so the aarch64 preset makes an arm64 package.
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(aarch64|arm64|ARM64)$")
   set(ganglion_deb_architecture arm64)
 elseif(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
@@ -12,25 +15,32 @@ elseif(CMAKE_SYSTEM_PROCESSOR MATCHES "^arm")
 else()
   set(ganglion_deb_architecture ${CMAKE_SYSTEM_PROCESSOR})
 endif()
-# Runtime dependencies by their Debian 12 / Pi OS bookworm names (dpkg-shlibdeps cannot see a cross build).
-set(ganglion_deb_depends "libc6 (>= 2.36)" "libstdc++6 (>= 12)" "libgcc-s1")
-# (The imported targets of yaml-cpp, libgpiod and OSMesa are scoped to their folders: ask the ganglion targets.)
-if(TARGET ganglion_devices)
-  list(APPEND ganglion_deb_depends libyaml-cpp0.7)
-  get_target_property(ganglion_devices_definitions ganglion_devices INTERFACE_COMPILE_DEFINITIONS)
-  if("GANGLION_HAVE_GPIOD=1" IN_LIST ganglion_devices_definitions)
-    list(APPEND ganglion_deb_depends "libgpiod2 (>= 1.6)" "libgpiod2 (<< 2)")
+# The Python tools (plots.py, plot_energy.py) need matplotlib; the postinst needs adduser.
+set(ganglion_deb_depends python3 python3-matplotlib adduser)
+if(CMAKE_CROSSCOMPILING)
+  # dpkg-shlibdeps cannot see a cross build's libraries: name them by their Debian 12 / Pi OS bookworm names.
+  list(APPEND ganglion_deb_depends "libc6 (>= 2.36)" "libstdc++6 (>= 12)" "libgcc-s1")
+  # (The imported targets of yaml-cpp, libgpiod and OSMesa are scoped to their folders: ask the ganglion targets.)
+  if(TARGET ganglion_devices)
+    list(APPEND ganglion_deb_depends libyaml-cpp0.7)
+    get_target_property(ganglion_devices_definitions ganglion_devices INTERFACE_COMPILE_DEFINITIONS)
+    if("GANGLION_HAVE_GPIOD=1" IN_LIST ganglion_devices_definitions)
+      list(APPEND ganglion_deb_depends "libgpiod2 (>= 1.6)" "libgpiod2 (<< 2)")
+    endif()
   endif()
-endif()
-if(TARGET ganglion::devices_camera)
-  list(APPEND ganglion_deb_depends libopencv-core406 libopencv-imgproc406 libopencv-videoio406 libopencv-imgcodecs406)
-endif()
-if(TARGET ganglion::devices_mujoco)
-  list(APPEND ganglion_deb_depends libmujoco2.2.2)
-  get_target_property(ganglion_mujoco_definitions ganglion_devices_mujoco INTERFACE_COMPILE_DEFINITIONS)
-  if("GANGLION_HAVE_OSMESA=1" IN_LIST ganglion_mujoco_definitions)
-    list(APPEND ganglion_deb_depends libosmesa6)
+  if(TARGET ganglion::devices_camera)
+    list(APPEND ganglion_deb_depends libopencv-core406 libopencv-imgproc406 libopencv-videoio406 libopencv-imgcodecs406)
   endif()
+  if(TARGET ganglion::devices_mujoco)
+    list(APPEND ganglion_deb_depends libmujoco2.2.2)
+    get_target_property(ganglion_mujoco_definitions ganglion_devices_mujoco INTERFACE_COMPILE_DEFINITIONS)
+    if("GANGLION_HAVE_OSMESA=1" IN_LIST ganglion_mujoco_definitions)
+      list(APPEND ganglion_deb_depends libosmesa6)
+    endif()
+  endif()
+else()
+  # Native: the shared-library dependencies come from dpkg-shlibdeps, with the versions the binaries need.
+  set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 endif()
 list(JOIN ganglion_deb_depends ", " CPACK_DEBIAN_PACKAGE_DEPENDS)
 set(CPACK_GENERATOR DEB)
@@ -45,14 +55,21 @@ set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_PACKAGE_ARCHITECTURE ${ganglion_deb_architecture})
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
-set(CPACK_INSTALL_CMAKE_PROJECTS "${CMAKE_BINARY_DIR};ganglion;Unspecified;/")
+set(CPACK_INSTALL_CMAKE_PROJECTS "${CMAKE_BINARY_DIR};ganglion;Unspecified;/;${CMAKE_BINARY_DIR};ganglion;system;/")
+set(CPACK_STRIP_FILES ON)
+# copyright and changelog (a native package: changelog.gz, compressed without a timestamp).
+configure_file(${PROJECT_SOURCE_DIR}/cmake/debian/changelog.in ${PROJECT_BINARY_DIR}/debian/changelog @ONLY)
+execute_process(COMMAND gzip -9nf ${PROJECT_BINARY_DIR}/debian/changelog COMMAND_ERROR_IS_FATAL ANY)
+install(FILES ${PROJECT_SOURCE_DIR}/cmake/debian/copyright ${PROJECT_BINARY_DIR}/debian/changelog.gz
+        DESTINATION ${CMAKE_INSTALL_DOCDIR} COMPONENT system EXCLUDE_FROM_ALL)
 set(ganglion_deb_conffiles ${PROJECT_BINARY_DIR}/debian/conffiles)
 file(WRITE ${ganglion_deb_conffiles} "/etc/ganglion/robot.yaml\n/etc/ganglion/raspclaws_calibration.yaml\n")
-set(CPACK_DEBIAN_PACKAGE_CONTROL_EXTRA ${ganglion_deb_conffiles})
+set(CPACK_DEBIAN_PACKAGE_CONTROL_EXTRA ${ganglion_deb_conffiles} ${PROJECT_SOURCE_DIR}/cmake/debian/postinst)
+set(CPACK_DEBIAN_PACKAGE_CONTROL_STRICT_PERMISSION TRUE)
 include(CPack)
 if(GANGLION_BUILD_TESTS AND TARGET ganglion-hexapod AND TARGET ganglion::devices_robot)
   add_test(NAME ganglion.deb_package
            COMMAND ${PROJECT_SOURCE_DIR}/tests/install/deb_package_test.sh ${CMAKE_BINARY_DIR}
-                   ${ganglion_deb_architecture})
+                   ${ganglion_deb_architecture} ${PROJECT_SOURCE_DIR} $<IF:$<TARGET_EXISTS:ganglion::devices_mujoco>,1,0>)
   set_tests_properties(ganglion.deb_package PROPERTIES LABELS install TIMEOUT 600)
 endif()

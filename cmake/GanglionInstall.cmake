@@ -1,5 +1,6 @@
-# Install and export: the "development" component (static libraries, headers, the CMake package, the
-# energy profiles) that find_package(ganglion) and out-of-tree plug-ins use. Included from the top level
+# Install and export: the "development" component (static libraries, headers, the CMake package) that
+# find_package(ganglion) and out-of-tree plug-ins use; the shipped data is in the default component
+# (cmake/GanglionData.cmake). Included from the top level
 # once every target exists. ganglion_warnings is not exported: the libraries link it only in the build tree.
 include(CMakePackageConfigHelpers)
 set(ganglion_export_targets ganglion_runtime)
@@ -15,7 +16,6 @@ install(TARGETS ${ganglion_export_targets} EXPORT ganglionTargets
 foreach(dir runtime kernels)
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/${dir}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/ganglion/${dir} COMPONENT development FILES_MATCHING PATTERN "*.h")
 endforeach()
-install(DIRECTORY ${PROJECT_SOURCE_DIR}/runtime/profiles/ DESTINATION ${CMAKE_INSTALL_DATADIR}/ganglion/profiles COMPONENT development FILES_MATCHING PATTERN "*.json")
 install(EXPORT ganglionTargets NAMESPACE ganglion:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ganglion
         COMPONENT development)
 configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/ganglionConfig.cmake.in ${PROJECT_BINARY_DIR}/ganglionConfig.cmake

@@ -9,9 +9,7 @@ target_include_directories(ganglion_runtime PUBLIC
 target_link_libraries(ganglion_runtime
   PUBLIC Boost::headers nlohmann_json::nlohmann_json Threads::Threads
   PRIVATE $<BUILD_INTERFACE:ganglion_warnings>)
-# Where shipped data (energy profiles) is found: the source tree for builds, the install prefix after install.
-target_compile_definitions(ganglion_runtime PRIVATE
-  GANGLION_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}"
-  GANGLION_INSTALL_DATA_DIR="${CMAKE_INSTALL_FULL_DATADIR}/ganglion")
+# Shipped data is found relative to the running program (runtime/data_directory.h): no path is compiled in.
+ganglion_shipped_data(profiles ${CMAKE_CURRENT_SOURCE_DIR}/profiles)
 set_target_properties(ganglion_runtime PROPERTIES OUTPUT_NAME ganglion-runtime EXPORT_NAME runtime)
 install(DIRECTORY profiles/ DESTINATION ${CMAKE_INSTALL_DATADIR}/ganglion/profiles FILES_MATCHING PATTERN "*.json")

@@ -14,14 +14,9 @@
 #include <utility>
 
 #include "runtime/check.h"
+#include "runtime/data_directory.h"
 #include "runtime/types.h"
 
-#ifndef GANGLION_SOURCE_DATA_DIR
-#error "GANGLION_SOURCE_DATA_DIR must name the source tree (set by runtime/CMakeLists.txt)"
-#endif
-#ifndef GANGLION_INSTALL_DATA_DIR
-#error "GANGLION_INSTALL_DATA_DIR must name <prefix>/share/ganglion (set by runtime/CMakeLists.txt)"
-#endif
 
 namespace ganglion::runtime {
 namespace {
@@ -560,13 +555,12 @@ EnergyProfile load_energy_profile(const std::filesystem::path& file) {
   return ProfileReader(file, read_file(file)).read();
 }
 
-std::vector<std::filesystem::path> energy_profile_search_path() {
+std::vector<std::filesystem::path> energy_profile_search_path(const std::filesystem::path& data_directory) {
   std::vector<std::filesystem::path> path;
   if (const char* directory = std::getenv("GANGLION_PROFILE_DIR"); directory != nullptr && *directory != '\0') {
     path.emplace_back(directory);
   }
-  path.emplace_back(std::filesystem::path(GANGLION_SOURCE_DATA_DIR) / "runtime" / "profiles");
-  path.emplace_back(std::filesystem::path(GANGLION_INSTALL_DATA_DIR) / "profiles");
+  for (const auto& directory : data_directories(data_directory)) path.push_back(directory / "profiles");
   return path;
 }
 
@@ -610,11 +604,9 @@ std::vector<std::string> energy_profile_names(std::span<const std::filesystem::p
   return {names.begin(), names.end()};
 }
 
-std::vector<std::string> shipped_energy_profile_names() {
-  const std::array<std::filesystem::path, 2> shipped = {
-      std::filesystem::path(GANGLION_SOURCE_DATA_DIR) / "runtime" / "profiles",
-      std::filesystem::path(GANGLION_INSTALL_DATA_DIR) / "profiles",
-  };
+std::vector<std::string> shipped_energy_profile_names(const std::filesystem::path& data_directory) {
+  std::vector<std::filesystem::path> shipped;
+  for (const auto& directory : data_directories(data_directory)) shipped.push_back(directory / "profiles");
   return energy_profile_names(shipped);
 }
 

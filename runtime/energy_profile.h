@@ -21,8 +21,9 @@
 //                               otherwise x is a profile name, looked up as x + ".json" in each
 //                               directory of the search path in order, first match wins. An unknown
 //                               name throws ConfigError listing the names that can be found.
-//   energy_profile_search_path()  $GANGLION_PROFILE_DIR (if set and non-empty), then the source tree's
-//                               runtime/profiles, then <prefix>/share/ganglion/profiles.
+//   energy_profile_search_path(data_directory)  $GANGLION_PROFILE_DIR (if set and non-empty), then
+//                               profiles/ in each shipped-data directory (runtime/data_directory.h:
+//                               --data-dir, $GANGLION_DATA_DIR, <exe>/../share/ganglion).
 //
 // The shipped profiles (runtime/profiles/*.json) are estimates from published figures; each file and
 // docs/energy.md give each figure's source.
@@ -82,14 +83,15 @@ struct EnergyProfile {
 
 EnergyProfile load_energy_profile(const std::filesystem::path& file);
 
-std::vector<std::filesystem::path> energy_profile_search_path();
+// `data_directory`: a program's --data-dir, or empty.
+std::vector<std::filesystem::path> energy_profile_search_path(const std::filesystem::path& data_directory = {});
 EnergyProfile find_energy_profile(std::string_view name_or_path);
 EnergyProfile find_energy_profile(std::string_view name_or_path,
                                   std::span<const std::filesystem::path> search_path);
 
 // Sorted, unique names of the *.json files in the given directories (missing directories are skipped).
 std::vector<std::string> energy_profile_names(std::span<const std::filesystem::path> search_path);
-// The names of the profiles that ship with ganglion (source tree or install prefix), sorted.
-std::vector<std::string> shipped_energy_profile_names();
+// The names of the profiles in the shipped-data directories (runtime/data_directory.h), sorted.
+std::vector<std::string> shipped_energy_profile_names(const std::filesystem::path& data_directory = {});
 
 }  // namespace ganglion::runtime

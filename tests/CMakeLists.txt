@@ -1,5 +1,8 @@
 # One GoogleTest executable per source folder; test files are tests/<folder>/*_test.cc.
 find_package(GTest REQUIRED)
+# Every test program sits one folder below the build tree, as the apps do, so that it finds the shipped data
+# at <build>/share/ganglion (runtime/data_directory.h, cmake/GanglionData.cmake).
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
 include(GoogleTest)
 
 # Death tests re-execute the test binary ("threadsafe"), except in cross builds: qemu-user cannot

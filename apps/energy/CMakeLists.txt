@@ -29,7 +29,7 @@ set_target_properties(ganglion_energy PROPERTIES
   OUTPUT_NAME ganglion-energy
   RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/apps)
 install(TARGETS ganglion_energy RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(PROGRAMS plot_energy.py DESTINATION ${CMAKE_INSTALL_DATADIR}/ganglion)
+ganglion_shipped_data(plot_energy.py ${CMAKE_CURRENT_SOURCE_DIR}/plot_energy.py PROGRAM)
 
 if(GANGLION_BUILD_TESTS)
   add_test(NAME ganglion_energy.random_small COMMAND ganglion_energy --workload random --size 200 --ticks 10 --profile paper)

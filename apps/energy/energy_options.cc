@@ -20,6 +20,7 @@ constexpr std::string_view kUsage =
     "  --seeds K        runs with seeds 1..K; the report is the median run's (default 1)\n"
     "  --profile P      energy profile name (loihi, truenorth, spinnaker, spinnaker2, paper) or .json file;\n"
     "                   may repeat; default every shipped profile\n"
+    "  --data-dir DIR   shipped data (DIR/profiles) before $GANGLION_DATA_DIR and <exe>/../share/ganglion\n"
     "  --json OUT       write the report as JSON to OUT (plot it with apps/energy/plot_energy.py)\n"
     "  --ticks T        ticks a run (default hexapod 1000, cuba 10000, random 100, circuit 1000)\n"
     "  --activity A     random: spike probability of a source a tick, in [0, 1] (default 0.01)\n"
@@ -99,6 +100,10 @@ EnergyOptions parse_energy_options(std::span<const std::string_view> args) {
       const std::string_view p = value();
       if (p.empty()) throw UsageError("--profile: expected a profile name or file, got ''");
       o.profiles.emplace_back(p);
+    } else if (flag == "--data-dir") {
+      const std::string_view d = value();
+      if (d.empty()) throw UsageError("--data-dir: expected a folder, got ''");
+      o.data_directory = std::string(d);
     } else if (flag == "--plugin") {
       const std::string_view path = value();
       if (path.empty()) throw UsageError("--plugin: expected a plug-in library path, got ''");

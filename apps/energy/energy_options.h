@@ -10,6 +10,7 @@
 //     --ticks T       ticks a run, integer >= 1 (default: hexapod 1000, cuba 10000, random 100, circuit 1000)
 //     --activity A    random: spike probability of a source a tick, in [0, 1] (default 0.01)
 //     --watts W       host power for the CPU-time estimate when RAPL is unreadable, > 0 (default 15)
+//     --data-dir DIR  shipped data folder searched first (runtime/data_directory.h)
 //     --plugin PATH   circuit only: a plug-in loaded before the circuit file; may repeat
 //     --help, --version
 //   `--flag=value` is accepted as well as `--flag value`. Anything wrong throws UsageError whose message
@@ -38,6 +39,7 @@ struct EnergyOptions {
   WorkloadSpec workload{};
   std::vector<std::string> profiles;  // empty: every shipped profile
   std::string json_file;
+  std::string data_directory;         // --data-dir; empty: $GANGLION_DATA_DIR, then <exe>/../share/ganglion
   double watts = kDefaultHostWatts;
   bool help = false;
   bool version = false;

@@ -39,11 +39,12 @@ int main(int argc, char** argv) {
       return 0;
     }
     std::vector<std::string> names = options.profiles;
-    if (names.empty()) names = runtime::shipped_energy_profile_names();
+    if (names.empty()) names = runtime::shipped_energy_profile_names(options.data_directory);
     if (names.empty()) throw energy::UsageError("--profile: no shipped profile found; give one with --profile FILE");
     for (const auto& name : names) {
       try {
-        profiles.push_back(runtime::find_energy_profile(name));
+        profiles.push_back(
+            runtime::find_energy_profile(name, runtime::energy_profile_search_path(options.data_directory)));
       } catch (const ganglion::ConfigError& e) {
         throw energy::UsageError(std::string("--profile: ") + e.what());
       }

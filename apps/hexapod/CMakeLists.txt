@@ -5,8 +5,8 @@ add_library(ganglion_hexapod_app ${hexapod_app_sources})
 add_library(ganglion::hexapod_app ALIAS ganglion_hexapod_app)
 target_link_libraries(ganglion_hexapod_app PUBLIC ganglion::kernels ganglion::circuit ganglion::devices_sim ganglion::runtime
   PRIVATE ganglion_warnings)
+ganglion_shipped_data(plots.py ${CMAKE_CURRENT_SOURCE_DIR}/plots.py PROGRAM)
 target_compile_definitions(ganglion_hexapod_app PRIVATE
-  GANGLION_HEXAPOD_PLOTS="${CMAKE_CURRENT_SOURCE_DIR}/plots.py"
   GANGLION_VERSION="${PROJECT_VERSION}")
 # The MuJoCo bodies (--body mujoco, mujoco-fast; walk --gait; --record/--frames) when the build has them.
 if(TARGET ganglion::devices_mujoco)
@@ -24,13 +24,17 @@ if(TARGET ganglion::devices_robot)
   set_source_files_properties(safe_stop.cc PROPERTIES COMPILE_OPTIONS -Wno-null-dereference)
   target_link_libraries(ganglion_hexapod_app PUBLIC ganglion::devices_robot PRIVATE yaml-cpp)
   target_compile_definitions(ganglion_hexapod_app PUBLIC GANGLION_HAVE_ROBOT=1)
-  # Absolute on purpose: the unit and docs/hardware.md name /etc/ganglion/robot.yaml whatever the prefix.
+  # The component "system": the robot's configs in /etc/ganglion and the systemd unit. Absolute on purpose (the
+  # unit and docs/hardware.md name /etc/ganglion/robot.yaml whatever the prefix), so it is left out of a plain
+  # `cmake --install BUILD --prefix P` (which writes nothing outside P) and installed only when asked for,
+  # `cmake --install BUILD --component system` (under DESTDIR when set), and by the package.
   set(GANGLION_INSTALL_CONFDIR /etc/ganglion CACHE PATH "where the robot's default configs are installed")
   set(GANGLION_INSTALL_SYSTEMD_UNITDIR /lib/systemd/system CACHE PATH "where ganglion-hexapod.service goes")
   install(FILES config/robot.yaml ${PROJECT_SOURCE_DIR}/devices/config/raspclaws_calibration.yaml
-          DESTINATION ${GANGLION_INSTALL_CONFDIR})
-  # The unit is installed, never enabled: the package has no maintainer scripts.
-  install(FILES config/ganglion-hexapod.service DESTINATION ${GANGLION_INSTALL_SYSTEMD_UNITDIR})
+          DESTINATION ${GANGLION_INSTALL_CONFDIR} COMPONENT system EXCLUDE_FROM_ALL)
+  # The unit is installed, never enabled: the package's postinst only creates the service user.
+  install(FILES config/ganglion-hexapod.service DESTINATION ${GANGLION_INSTALL_SYSTEMD_UNITDIR}
+          COMPONENT system EXCLUDE_FROM_ALL)
   install(FILES ${PROJECT_SOURCE_DIR}/docs/hardware.md ${PROJECT_SOURCE_DIR}/docs/hexapod.md
           DESTINATION ${CMAKE_INSTALL_DOCDIR})
 else()

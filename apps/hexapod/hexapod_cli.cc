@@ -20,13 +20,12 @@
 #include "apps/hexapod/robot_commands.h"  // --body robot, probe, servo
 #endif
 #include "runtime/atomic_file.h"
+#include "runtime/data_directory.h"
+#include "runtime/run_folder.h"
 #include "runtime/energy_report.h"
 
 #ifndef GANGLION_VERSION
 #define GANGLION_VERSION "0.0.0"
-#endif
-#ifndef GANGLION_HEXAPOD_PLOTS
-#define GANGLION_HEXAPOD_PLOTS "apps/hexapod/plots.py"
 #endif
 
 namespace ganglion::apps::hexapod {
@@ -80,13 +79,16 @@ const std::map<std::string, FlagSpec>& flag_table() {
       {"--config", {true, {"learn", "walk"}}},       // robot body
       {"--fake-fault", {true, {"learn", "walk"}}},   // robot body, with --fake-bus
       {"--fake-bus", {false, {"learn", "walk"}}},    // robot body: SIMULATION on the in-process bus
+      {"--adopt-config", {false, {"learn"}}},        // robot body, with --resume
       {"--raster", {false, {"learn", "walk", "replay"}}},
       {"--quiet", {false, {"learn", "walk", "replay", "sweep"}}},
       {"--no-calibrate", {false, {"learn", "walk", "sweep"}}},
+      {"--force", {false, {"learn", "walk", "sweep"}}},
       {"--circuit", {true, {"learn", "walk", "sweep"}}},
       {"--plugin", {true, {"learn", "walk", "sweep"}}},
       {"--set", {true, {"learn", "walk", "sweep"}}},
       {"--no-plots", {false, {"replay"}}},
+      {"--data-dir", {true, {"learn", "walk", "replay", "sweep"}}},
   };
   return table;
 }
@@ -227,6 +229,8 @@ void apply_flag(HexapodCommand& c, const std::string& flag, const std::string& v
       c.abort_after = parse_integer(flag, value, 0);
     } else if (flag == "--config") {
       c.robot_config = value;
+    } else if (flag == "--data-dir") {
+      c.data_directory = value;
     } else if (flag == "--fake-fault") {
       c.fake_fault = value;
     } else if (flag == "--circuit") {
@@ -252,7 +256,7 @@ Learn a tripod gait with the spiking CPG of Lele et al. (docs/hexapod.md).
 
 commands:
   learn   [--body paper|quasistatic|mujoco|mujoco-fast] [--rule literal|paper|improved] [--seed N]
-          [--ticks T] [--lr X] [--out DIR] [--checkpoint-every N] [--raster] [--quiet] [--resume DIR]
+          [--ticks T] [--lr X] [--out DIR [--force]] [--checkpoint-every N] [--raster] [--quiet] [--resume DIR]
   walk    --weights FILE [--body B] [--seed N] [--ticks T] [--out DIR] [--raster] [--quiet]
   walk    --gait tripod|wave|ripple|four|drop --body mujoco|mujoco-fast [--seconds S (10)] [--seed N] [--out DIR]
   learn, walk with --body mujoco: [--record FILE.mp4] [--frames DIR]  (chase camera, 30 fps simulated)
@@ -273,8 +277,13 @@ physics and robot-like bodies (learn, walk, sweep; docs/hexapod.md "Bodies that 
   --progress-target X      strides a balanced step must advance (0.8 off the paper body; 0 = off)
   --free-fall A            m/s²: a movement whose smallest |accel| is below A dropped (2.94 on MuJoCo; 0 = off)
 
+shipped data (energy profiles, plots.py, the MuJoCo model; docs/hexapod.md "Where the data is found"):
+  --data-dir DIR           searched first, then $GANGLION_DATA_DIR, then <exe>/../share/ganglion
+
   --help      this text        --version   the version
-exit codes: 0 ok, 1 run failed, 2 usage error, 3 replay could not make plots
+--out DIR (learn, walk, sweep) must be missing or empty; --force empties it first (a fresh start)
+
+exit codes: 0 ok, 1 run failed, 2 usage error or an --out folder in use, 3 replay could not make plots
 )";
 }
 
@@ -329,9 +338,14 @@ HexapodCommand parse_hexapod_args(const std::vector<std::string>& args) {
       c.run.calibrate = false;
     } else if (a == "--fake-bus") {
       c.fake_bus = true;
+    } else if (a == "--force") {
+      c.force = true;
+    } else if (a == "--adopt-config") {
+      c.adopt_config = true;
     }
   }
   if (c.subcommand == "replay" && c.replay.empty()) throw UsageError("replay needs a run folder: replay DIR");
+  if (c.force && !c.resume.empty()) throw UsageError("flag --force: give --force (a fresh start) or --resume, not both");
   if (c.run.circuit.file.empty()) {
     if (!c.run.circuit.plugins.empty() || !c.run.circuit.overrides.empty()) {
       throw UsageError(std::string(c.run.circuit.plugins.empty() ? "flag --set" : "flag --plugin") + " needs --circuit FILE");
@@ -505,10 +519,17 @@ json read_json(const fs::path& file) {
   }
 }
 
+// --out: a fresh folder, or an emptied one with --force (runtime/run_folder.h); RunFolderInUse exits 2.
+void open_run_folder(const fs::path& dir, const HexapodCommand& cmd, bool resumable) {
+  runtime::open_run_folder(dir, cmd.force ? runtime::ExistingFolder::kReplace : runtime::ExistingFolder::kRefuse,
+                           resumable);
+}
+
 void write_json(const fs::path& file, const json& j) { runtime::write_file_atomically(file, j.dump(2) + "\n"); }
 
-std::vector<runtime::EnergyProfile> default_profiles() {
-  return {runtime::find_energy_profile("paper"), runtime::find_energy_profile("loihi")};
+std::vector<runtime::EnergyProfile> default_profiles(const HexapodCommand& cmd) {
+  const auto search_path = runtime::energy_profile_search_path(cmd.data_directory);
+  return {runtime::find_energy_profile("paper", search_path), runtime::find_energy_profile("loihi", search_path)};
 }
 
 json energy_json(const runtime::Counts& counts, const std::vector<runtime::EnergyProfile>& profiles) {
@@ -650,6 +671,39 @@ void replay_movements(devices::Body& body, const fs::path& ticks_csv, Tick ticks
   }
 }
 
+#if GANGLION_HAVE_ROBOT
+// --body robot: the config in force (find_robot_config), recorded in the run folder as robot_files.json. A
+// resume uses the recorded config (unless --config names another) and refuses, naming the difference, when
+// the file on disk is no longer what the run began with, unless --adopt-config takes it as it is now.
+std::unique_ptr<RobotSession> open_recorded_robot_session(const HexapodCommand& cmd, const fs::path& dir, bool resume,
+                                                          std::ostream& out) {
+  const fs::path record = dir / "robot_files.json";
+  json recorded;
+  RobotConfigChoice choice = find_robot_config(cmd.robot_config);
+  if (resume) {
+    recorded = read_json(record);
+    const json& path = recorded.at("config").at("path");
+    if (cmd.robot_config.empty()) {
+      choice = path.is_null() ? RobotConfigChoice{"", "the run folder's " + record.string()}
+                              : RobotConfigChoice{path.get<std::string>(), "the run folder's " + record.string()};
+    }
+  }
+  RobotConfig config = load_chosen_config(choice, out);
+  const json now = robot_files_json(choice, config);
+  if (resume) {
+    if (const std::string difference = robot_files_difference(recorded, now); !difference.empty()) {
+      if (!cmd.adopt_config) {
+        throw UsageError("--resume " + dir.string() + ": " + difference + " since the run began (" + record.string() +
+                         "); give --adopt-config to go on with the files as they are now");
+      }
+      out << "robot: adopting the changed files: " << difference << "\n";
+    }
+  }
+  if (!resume || cmd.adopt_config) write_json(record, now);
+  return open_robot_session(std::move(config), cmd.fake_bus, cmd.fake_fault, out);
+}
+#endif
+
 int run_loop_command(const HexapodCommand& cmd, std::ostream& out, std::ostream& err) {
   const bool resume = !cmd.resume.empty();
   const fs::path dir = resume ? fs::path(cmd.resume)
@@ -659,7 +713,8 @@ int run_loop_command(const HexapodCommand& cmd, std::ostream& out, std::ostream&
                                                                 "-seed" + std::to_string(cmd.run.seed));
   HexapodRunConfig config = resume ? config_from_json(read_json(dir / "config.json"), (dir / "config.json").string())
                                    : cmd.run;
-  const auto profiles = default_profiles();
+  const auto profiles = default_profiles(cmd);
+  if (!resume) open_run_folder(dir, cmd, true);
   fs::create_directories(dir / "weights");
   // A MuJoCo body cannot restore its drivers' timers and state from a checkpoint. Its run is deterministic,
   // so a resume rebuilds it and replays the leg sets of the ticks before the checkpoint (ticks.csv).
@@ -672,7 +727,7 @@ int run_loop_command(const HexapodCommand& cmd, std::ostream& out, std::ostream&
   // ---- robot body: the session outlives the loop; a safe stop ends the run (apps/hexapod/safe_stop.h)
 #if GANGLION_HAVE_ROBOT
   std::unique_ptr<RobotSession> robot;
-  if (config.body == "robot") robot = open_robot_session(cmd.robot_config, cmd.fake_bus, cmd.fake_fault, out);
+  if (config.body == "robot") robot = open_recorded_robot_session(cmd, dir, resume, out);
   PreparedBody prepared = robot ? PreparedBody{robot->take_body(), nullptr, 0.0}
                                  : prepare_body(config.body, config.seed, config.calibrate);
 #else
@@ -745,31 +800,43 @@ int run_loop_command(const HexapodCommand& cmd, std::ostream& out, std::ostream&
           << std::flush;
     }
   });
-  auto save_checkpoint = [&] {
+  // The run folder's state: the CSVs flushed, and checkpoint.bin (atomic) with their byte offsets.
+  Tick saved_tick = loop.tick();
+  auto save_state = [&] {
     offsets.ticks = ticks_csv.flush();
     offsets.spikes = spikes_csv.flush();
     const auto* p = reinterpret_cast<const std::byte*>(&offsets);
+    loop.save_checkpoint(dir / "checkpoint.bin", std::span<const std::byte>(p, sizeof offsets));
+    saved_tick = loop.tick();
+  };
+  auto save_checkpoint = [&] {
     runtime::write_file_atomically(dir / "weights" / ("tick_" + std::to_string(loop.tick()) + ".csv"),
                                    weights_csv(loop.weight_matrix()));
-    loop.save_checkpoint(dir / "checkpoint.bin", std::span<const std::byte>(p, sizeof offsets));
+    save_state();
   };
+  // A robot run goes one tick at a time and saves its state after every tick. A stop (device fault, signal,
+  // button) interrupts the tick being commanded after its network step but before its movement report, so
+  // the run folder is left at the last whole tick, and a resume redoes the interrupted one: every file then
+  // agrees, and the resumed run is the unbroken one.
+  const bool tick_by_tick = config.body == "robot";
+  if (tick_by_tick && !resume) save_state();
   const Tick every = cmd.checkpoint_every;
   while (loop.tick() < config.ticks) {
     Tick end = std::min<Tick>(config.ticks, (loop.tick() / every + 1) * every);
     if (cmd.abort_after >= 0 && cmd.abort_after >= loop.tick()) end = std::min(end, cmd.abort_after + 1);
+    if (tick_by_tick) end = loop.tick() + 1;
 #if GANGLION_HAVE_ROBOT
     try {
       loop.run(end - loop.tick());
     } catch (const RobotStopped&) {
-      // The legs are parked (safe stance, then PWM off); learning stops here with a checkpoint.
-      save_checkpoint();
+      // The legs are parked (safe stance, then PWM off); learning stops at the last whole tick, saved.
       const auto park = robot->body().park_result();
       err << "robot: " << (park && park->ok() ? "legs in the safe stance, then PWM all-off"
                                              : "parking failed: " + (park ? (park->stance.ok() ? park->all_off.message
                                                                                                : park->stance.message)
                                                                           : std::string("the robot thread did not answer")))
-          << "; learning stopped; checkpoint " << (dir / "checkpoint.bin").string() << " at tick " << loop.tick()
-          << "\n";
+          << "; learning stopped; checkpoint " << (dir / "checkpoint.bin").string() << " at tick " << saved_tick
+          << " (tick " << saved_tick << " is redone on --resume)\n";
       throw;
     }
 #else
@@ -780,7 +847,11 @@ int run_loop_command(const HexapodCommand& cmd, std::ostream& out, std::ostream&
       spikes_csv.flush();
       std::_Exit(75);  // testing aid: a kill between checkpoints
     }
-    if (loop.tick() % every == 0 || loop.tick() == config.ticks) save_checkpoint();
+    if (loop.tick() % every == 0 || loop.tick() == config.ticks) {
+      save_checkpoint();
+    } else if (tick_by_tick) {
+      save_state();
+    }
   }
 #if GANGLION_HAVE_ROBOT
   if (robot) {
@@ -810,7 +881,7 @@ int gait_command(const HexapodCommand& cmd, std::ostream& out) {
   const fs::path dir = !cmd.out.empty() ? fs::path(cmd.out)
                                         : fs::path("runs") / ("walk-" + r.body + "-" + cmd.gait + "-seed" +
                                                               std::to_string(r.seed));
-  fs::create_directories(dir);
+  open_run_folder(dir, cmd, false);
   write_json(dir / "config.json", json{{"format_version", 1}, {"body", r.body}, {"gait", cmd.gait},
                                        {"seconds", cmd.seconds}, {"seed", r.seed}});
   std::unique_ptr<devices::Body> body = make_body(r.body, r.seed);
@@ -861,7 +932,8 @@ int replay_command(const HexapodCommand& cmd, std::ostream& out, std::ostream& e
   }
   if (fs::exists(dir / "summary.json")) out << read_json(dir / "summary.json").dump(2) << "\n";
   if (cmd.no_plots) return 0;
-  const std::string command = "/usr/bin/python3 '" + std::string(GANGLION_HEXAPOD_PLOTS) + "' '" + dir.string() + "'";
+  const fs::path plots = runtime::find_data_file("plots.py", cmd.data_directory);
+  const std::string command = "/usr/bin/python3 '" + plots.string() + "' '" + dir.string() + "'";
   if (std::system(command.c_str()) != 0) {
     err << "ganglion-hexapod replay: the plots could not be made (" << command << " failed)\n";
     return 3;
@@ -872,8 +944,8 @@ int replay_command(const HexapodCommand& cmd, std::ostream& out, std::ostream& e
 
 int sweep_command(const HexapodCommand& cmd, std::ostream& out, std::ostream& err) {
   const fs::path dir = cmd.out.empty() ? fs::path("runs/sweep") : fs::path(cmd.out);
-  fs::create_directories(dir);
-  const auto profiles = default_profiles();
+  open_run_folder(dir, cmd, false);
+  const auto profiles = default_profiles(cmd);
   const bool tty = ::isatty(STDERR_FILENO) == 1 && !cmd.quiet;
   const auto runs = run_sweep(cmd.sweep, [&](std::size_t done, std::size_t total) {
     if (!tty) return;
@@ -974,6 +1046,12 @@ int hexapod_main(const std::vector<std::string>& args, std::ostream& out, std::o
     err << "ganglion-hexapod " << cmd.subcommand << ": robot stopped: " << e.what() << "\n";
     return robot_stop_exit_code(e.stop());
 #endif
+  } catch (const runtime::RunFolderInUse& e) {
+    err << "ganglion-hexapod " << cmd.subcommand << ": " << e.what() << "\n";
+    return 2;
+  } catch (const UsageError& e) {
+    err << "ganglion-hexapod " << cmd.subcommand << ": " << e.what() << "\n";
+    return 2;
   } catch (const std::exception& e) {
     err << "ganglion-hexapod " << cmd.subcommand << ": " << e.what() << "\n";
     return 1;

@@ -3,7 +3,8 @@
 // Contract
 //   hexapod_main(argc, argv, out, err) runs one subcommand (learn, walk, replay, sweep) and returns the exit
 //   code: 0 success; 1 a run failed (I/O, body, checkpoint); 2 usage error (unknown subcommand or flag, a bad
-//   or missing value: the message names the flag); 3 replay printed the run but the plots could not be made.
+//   or missing value: the message names the flag), or an --out folder that exists and is not empty without
+//   --force (runtime/run_folder.h); 3 replay printed the run but the plots could not be made.
 //   parse_hexapod_args(args) turns the arguments after the program name into a HexapodCommand, throwing
 //   UsageError naming the flag for anything it cannot accept.
 #pragma once
@@ -39,9 +40,12 @@ struct HexapodCommand {
   bool raster = false;           // --raster: force the live raster
   bool quiet = false;            // --quiet: only the final summary
   bool no_plots = false;         // replay --no-plots
+  bool force = false;            // --force: an existing --out folder is emptied (a fresh start), not refused
+  std::string data_directory;    // --data-dir DIR: shipped data searched first (runtime/data_directory.h)
   Tick abort_after = -1;         // --abort-after T: testing aid, _Exit(75) after tick T's checkpoint
   // robot body (apps/hexapod/robot_commands.h)
-  std::string robot_config;      // --config FILE: robot.yaml for --body robot ("" = built-in defaults)
+  std::string robot_config;      // --config FILE: robot.yaml for --body robot ("" = GANGLION_CONFIG, /etc, defaults)
+  bool adopt_config = false;     // --adopt-config: a resume takes a changed robot config or calibration as it is
   bool fake_bus = false;         // --fake-bus: developer option, SIMULATION on the in-process bus
   std::string fake_fault;        // --fake-fault SPEC: with --fake-bus, inject a bus fault at a tick
 };

@@ -2,10 +2,13 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <ostream>
+#include <sstream>
 
 #include "devices/camera/fake_frame_source.h"
 #include "devices/linux_i2c_bus.h"
@@ -244,14 +247,61 @@ void RobotSession::start(boost::asio::io_context& loop_io) {
 
 std::unique_ptr<devices::Body> RobotSession::take_body() { return std::move(owned_body_); }
 
-std::unique_ptr<RobotSession> open_robot_session(const std::string& config_path, bool fake_bus,
-                                                 const std::string& fake_fault, std::ostream& out) {
+std::unique_ptr<RobotSession> open_robot_session(RobotConfig config, bool fake_bus, const std::string& fake_fault,
+                                                 std::ostream& out) {
   if (!fake_fault.empty() && !fake_bus) throw ConfigError("--fake-fault", "bus", "needs --fake-bus");
-  RobotConfig config = config_path.empty() ? RobotConfig{} : load_robot_config(config_path);
   auto session = std::make_unique<RobotSession>(std::move(config), fake_bus, out);
   if (!fake_fault.empty()) session->inject_at_tick(parse_fake_fault(fake_fault));
   session->bring_up();
   return session;
+}
+
+namespace {
+
+nlohmann::json file_json(const std::optional<std::string>& path) {
+  if (!path) return {{"path", nullptr}, {"text", nullptr}};
+  std::ifstream in(*path, std::ios::binary);
+  if (!in) throw ConfigError(*path + ": cannot read");
+  std::ostringstream text;
+  text << in.rdbuf();
+  // Absolute, so that a resume from another folder finds the same file.
+  return {{"path", std::filesystem::absolute(*path).lexically_normal().string()}, {"text", text.str()}};
+}
+
+std::string line_of(const std::string& text, std::size_t line) {
+  std::istringstream in(text);
+  std::string s;
+  for (std::size_t n = 0; n <= line && std::getline(in, s); ++n) {
+    if (n == line) return s;
+  }
+  return "(end of file)";
+}
+
+}  // namespace
+
+nlohmann::json robot_files_json(const RobotConfigChoice& choice, const RobotConfig& config) {
+  return {{"config", file_json(choice.path.empty() ? std::nullopt : std::optional<std::string>(choice.path))},
+          {"calibration", file_json(config.calibration_file)}};
+}
+
+std::string robot_files_difference(const nlohmann::json& recorded, const nlohmann::json& now) {
+  for (const char* what : {"config", "calibration"}) {
+    const auto& was = recorded.at(what);
+    const auto& is = now.at(what);
+    const auto name = [](const nlohmann::json& f) {
+      return f.at("path").is_null() ? std::string("built-in") : f.at("path").get<std::string>();
+    };
+    if (was.at("path") != is.at("path")) {
+      return std::string("the robot ") + what + " was " + name(was) + ", is now " + name(is);
+    }
+    if (was.at("text") == is.at("text")) continue;
+    const std::string a = was.at("text").get<std::string>(), b = is.at("text").get<std::string>();
+    std::size_t line = 0;
+    for (std::size_t i = 0; i < std::min(a.size(), b.size()) && a[i] == b[i]; ++i) line += a[i] == '\n';
+    return name(is) + " line " + std::to_string(line + 1) + " is now '" + line_of(b, line) + "', was '" +
+           line_of(a, line) + "'";
+  }
+  return "";
 }
 
 // ---- probe and servo --------------------------------------------------------------------------------------
@@ -374,6 +424,10 @@ std::string robot_usage() {
   servo   --channel C (--counts N | --off) [--config robot.yaml] [--bus PATH] [--fake-bus]
           move one servo (0..13), clamped to its calibrated limits, for calibration; --off: all outputs off
   learn|walk --body robot [--config robot.yaml] ...   the paper's loop on the RaspClaws
+  learn --resume DIR [--adopt-config]   a robot run resumes with the config it recorded (robot_files.json);
+          it refuses, naming the difference, when that file or its calibration changed, unless --adopt-config
+  the config in force: --config FILE, else $GANGLION_CONFIG, else /etc/ganglion/robot.yaml, else the
+          built-in defaults; every robot command prints which
   --fake-bus   developer option: SIMULATION on the in-process bus with register models, no hardware
 exit codes: 0 ok, 1 bus cannot be opened, 2 usage, 4 device fault, 5 movement timeout, 6 camera lost,
   7 bring-up failed, 8 stop button, 10 probe: something missing, 130 SIGINT, 143 SIGTERM
@@ -432,7 +486,7 @@ std::optional<int> robot_main(const std::vector<std::string>& args, std::ostream
     if (counts && off) return usage("--counts and --off exclude each other");
   }
   try {
-    const RobotConfig config = config_path.empty() ? RobotConfig{} : load_robot_config(config_path);
+    const RobotConfig config = load_chosen_config(find_robot_config(config_path), out);
     const std::string path = bus_path.empty() ? config.bus : bus_path;
     std::unique_ptr<FakeRobotHardware> fake;
     std::unique_ptr<devices::I2cBus> linux_bus;

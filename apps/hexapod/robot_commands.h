@@ -40,6 +40,8 @@
 #include <thread>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "apps/hexapod/robot_config.h"
 #include "apps/hexapod/safe_stop.h"
 #include "devices/in_process_i2c_bus.h"
@@ -122,10 +124,17 @@ int move_servo(devices::I2cBus& bus, const RobotConfig& config, int channel, int
 // All outputs off (servo --off).
 int servos_off(devices::I2cBus& bus, const RobotConfig& config, std::ostream& out);
 
-// learn/walk --body robot: loads the config (empty path: the built-in defaults), opens the session, arms
+// learn/walk --body robot: opens the session with `config` (find_robot_config and load_chosen_config choose
+// it: --config, $GANGLION_CONFIG, /etc/ganglion/robot.yaml, built-in defaults, and say which), arms
 // --fake-fault, and brings the robot up (throws RobotStopped(kBringUpFailed) when it cannot).
-std::unique_ptr<RobotSession> open_robot_session(const std::string& config_path, bool fake_bus,
-                                                 const std::string& fake_fault, std::ostream& out);
+std::unique_ptr<RobotSession> open_robot_session(RobotConfig config, bool fake_bus, const std::string& fake_fault,
+                                                 std::ostream& out);
+
+// The robot files a run used, as the run folder records them (robot_files.json): the config's and the
+// calibration's path (null: built-in) and text. robot_files_difference(recorded, now) names the first
+// difference, "" when none: "the robot config was A, is now B" or "FILE line N is now 'X', was 'Y'".
+nlohmann::json robot_files_json(const RobotConfigChoice& choice, const RobotConfig& config);
+std::string robot_files_difference(const nlohmann::json& recorded, const nlohmann::json& now);
 
 std::optional<int> robot_main(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 std::string robot_usage();

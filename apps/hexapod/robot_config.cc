@@ -4,10 +4,12 @@
 
 #include <cerrno>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <ostream>
 #include <map>
 #include <set>
 #include <sstream>
@@ -212,6 +214,28 @@ RobotConfig parse_robot_config(std::string_view text, const std::string& source)
   }
   RobotConfig config = reader.read(root);
   robot_body_parameters(config).validate();
+  return config;
+}
+
+RobotConfigChoice find_robot_config(const std::string& flag, const std::string& system_file) {
+  if (!flag.empty()) return {flag, "--config"};
+  if (const char* variable = std::getenv(kRobotConfigVariable); variable != nullptr && *variable != '\0') {
+    return {variable, kRobotConfigVariable};
+  }
+  std::error_code error;
+  if (std::filesystem::exists(system_file, error)) return {system_file, "the system config"};
+  return {"", "no --config, " + std::string(kRobotConfigVariable) + " or " + system_file};
+}
+
+RobotConfig load_chosen_config(const RobotConfigChoice& choice, std::ostream& out) {
+  if (choice.path.empty()) {
+    out << "robot: config built-in defaults (" << choice.origin << ")\n";
+    return RobotConfig{};
+  }
+  RobotConfig config = load_robot_config(choice.path);
+  out << "robot: config " << choice.path << " (from " << choice.origin << ")";
+  if (config.calibration_file) out << ", calibration " << *config.calibration_file;
+  out << "\n";
   return config;
 }
 

@@ -12,6 +12,11 @@
 //   calibration  a path relative to the config file's folder (or absolute); the servo calibration file
 //                (devices/servo_calibration.h) is loaded and validated with the config, so its errors
 //                name that file. Null: the built-in calibration.
+//   find_robot_config(flag, system_file)  which robot config a robot command uses, first found wins:
+//                `--config FILE` (when given), $GANGLION_CONFIG (when set and not empty), `system_file`
+//                (/etc/ganglion/robot.yaml, when it exists), then the built-in defaults. load_chosen_config
+//                loads the choice and prints "robot: config FILE (from ORIGIN)" or "robot: config built-in
+//                defaults (...)", so every robot command says which file it used.
 //   robot_body_parameters(config)  the RobotBodyParameters (devices/robot_body.h) the config selects:
 //                PCA9685 addresses and frame rate, MPU-6050 address, DLPF and rate (data-ready interrupt
 //                on when a data-ready line is named), IMU sampling period and calibration samples, the
@@ -20,6 +25,7 @@
 
 #include <chrono>
 #include <cstdint>
+#include <iosfwd>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -62,6 +68,16 @@ struct RobotConfig {
   std::chrono::milliseconds sample_period{10};
   int calibration_samples = 100;  // gyro-bias samples at bring-up, robot at rest
 };
+
+inline constexpr const char* kSystemRobotConfig = "/etc/ganglion/robot.yaml";
+inline constexpr const char* kRobotConfigVariable = "GANGLION_CONFIG";
+
+struct RobotConfigChoice {
+  std::string path;    // empty: the built-in defaults
+  std::string origin;  // "--config", "GANGLION_CONFIG", "the system config" or "no config file found"
+};
+RobotConfigChoice find_robot_config(const std::string& flag, const std::string& system_file = kSystemRobotConfig);
+RobotConfig load_chosen_config(const RobotConfigChoice& choice, std::ostream& out);
 
 RobotConfig load_robot_config(const std::string& path);
 RobotConfig parse_robot_config(std::string_view text, const std::string& source);

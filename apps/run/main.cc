@@ -24,6 +24,7 @@
 #include "runtime/energy_profile.h"
 #include "runtime/energy_report.h"
 #include "runtime/plugin_api.h"
+#include "runtime/run_folder.h"
 #include "runtime/simulator.h"
 #include "runtime/tick_source.h"
 #if GANGLION_HAVE_NIR
@@ -47,13 +48,15 @@ Runs a ganglion circuit file (format ganglion-circuit/1, see docs/circuits.md).
 required:
   CIRCUIT              the circuit file (YAML)
   --ticks N            ticks to run (N >= 1)
-  --out DIR            run folder; created if missing. Nothing is written outside it.
+  --out DIR            run folder; created if missing, refused (exit 2) if it holds anything.
+                       Nothing is written outside it.
 options:
   --seed S             network seed (overrides the circuit's network.seed)
   --threads T          worker threads (default 1; results are identical at any count)
   --realtime PERIOD    pace ticks in real time, e.g. 10ms, 500us, 1s (default: free-running)
   --plugin PATH        load a plug-in shared library first (repeatable)
   --set NAME=VALUE     override a circuit parameter from its params block (repeatable)
+  --force              empty an existing --out folder first (a fresh start)
   --quiet              do not print the energy report
   --help, --version
 exit codes: 0 ok, 1 run failed, 2 usage error, 3 circuit/plug-in/profile rejected
@@ -73,6 +76,7 @@ struct Options {
   std::vector<fs::path> plugins;
   std::vector<std::pair<std::string, std::string>> overrides;
   bool quiet = false;
+  bool force = false;  // --force: empty an existing --out folder instead of refusing it
 };
 
 std::uint64_t parse_unsigned(const std::string& flag, const std::string& text, std::uint64_t min, std::uint64_t max) {
@@ -152,6 +156,8 @@ std::optional<Options> parse(int argc, char** argv) {
       o.overrides.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
     } else if (a == "--quiet") {
       o.quiet = true;
+    } else if (a == "--force") {
+      o.force = true;
     } else if (!a.empty() && a[0] == '-') {
       throw UsageError("unknown flag '" + a + "' (see --help)");
     } else if (o.circuit.empty()) {
@@ -227,7 +233,13 @@ int main(int argc, char** argv) {
   }
 
   try {
-    fs::create_directories(o.out);
+    runtime::open_run_folder(o.out, o.force ? runtime::ExistingFolder::kReplace : runtime::ExistingFolder::kRefuse,
+                             false);
+  } catch (const runtime::RunFolderInUse& e) {
+    std::cerr << "ganglion-run: " << e.what() << '\n';
+    return kExitUsage;
+  }
+  try {
     runtime::Simulator simulator(*circuit.network, runtime::SimulatorOptions{o.threads});
     circuit::CircuitSession session(circuit, simulator);
     runtime::RunResult result;

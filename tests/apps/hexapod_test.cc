@@ -3,6 +3,7 @@
 
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstdlib>
@@ -11,6 +12,8 @@
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "apps/hexapod/hexapod_cli.h"
 #include "apps/hexapod/hexapod_loop.h"
@@ -265,6 +268,35 @@ TEST(HexapodCli, LearnResumedAfterAKillWritesTheSameRunFolder) {
     EXPECT_EQ(slurp(unbroken / file), slurp(killed / file)) << file;
   }
   EXPECT_FALSE(slurp(unbroken / "ticks.csv").empty());
+}
+
+
+TEST(HexapodCli, OutIntoANonEmptyFolderIsRefusedWithExit2AndLeavesItAlone) {
+  const fs::path dir = fresh_dir("busy");
+  fs::create_directories(dir / "plots");
+  { std::ofstream(dir / "plots" / "old.png") << "old"; }
+  std::ostringstream out, err;
+  EXPECT_EQ(hexapod_main({"learn", "--body", "paper", "--ticks", "5", "--quiet", "--out", dir.string()}, out, err), 2);
+  EXPECT_EQ(err.str(), "ganglion-hexapod learn: --out " + dir.string() +
+                           ": the folder exists and is not empty; give --force to start afresh (removes what is in "
+                           "it) or --resume " + dir.string() + " to go on\n");
+  EXPECT_EQ(slurp(dir / "plots" / "old.png"), "old");
+  EXPECT_FALSE(fs::exists(dir / "ticks.csv"));
+  EXPECT_EQ(run_binary("sweep --body paper --seeds 1 --lr 0.5 --rule paper --ticks 5 --quiet --out " + dir.string()), 2);
+  EXPECT_EQ(run_binary("learn --body paper --ticks 5 --quiet --force --resume " + dir.string()), 2);
+}
+
+TEST(HexapodCli, ForceStartsAfreshWithoutTheOldRunsPlots) {
+  const fs::path dir = fresh_dir("force");
+  ASSERT_EQ(run_binary("learn --body paper --seed 2 --ticks 40 --quiet --out " + dir.string()), 0);
+  fs::create_directories(dir / "plots");
+  { std::ofstream(dir / "plots" / "old.png") << "old"; }
+  ASSERT_EQ(run_binary("learn --body paper --seed 2 --ticks 7 --quiet --force --out " + dir.string()), 0);
+  EXPECT_FALSE(fs::exists(dir / "plots"));
+  EXPECT_FALSE(fs::exists(dir / "weights" / "tick_40.csv"));
+  const std::string ticks = slurp(dir / "ticks.csv");
+  EXPECT_EQ(std::count(ticks.begin(), ticks.end(), '\n'), 8);  // the header and ticks 0..6
+  EXPECT_EQ(nlohmann::json::parse(slurp(dir / "summary.json")).at("ticks"), 7);
 }
 
 }  // namespace

@@ -15,6 +15,8 @@
 #include <thread>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "apps/hexapod/hexapod_cli.h"
 #include "apps/hexapod/hexapod_loop.h"
 #include "app_test_support.h"
@@ -353,7 +355,44 @@ TEST(RobotProgram, FaultOnTheFakeBusExitsWith4NamingDeviceAndFaultAndSavesACheck
       << p.err;
   EXPECT_NE(p.err.find("legs in the safe stance, then PWM all-off; learning stopped; checkpoint"), std::string::npos)
       << p.err;
-  EXPECT_GT(checkpoint_tick(dir / "run" / "checkpoint.bin", 300), 4);
+  // The fault hit while tick 4 was commanded: the folder stops at the last whole tick, 4, which a resume redoes.
+  EXPECT_EQ(checkpoint_tick(dir / "run" / "checkpoint.bin", 300), 4);
+  EXPECT_NE(p.err.find("at tick 4 (tick 4 is redone on --resume)"), std::string::npos) << p.err;
+}
+
+// The first column of each data row of a CSV file.
+std::vector<std::string> first_column(const fs::path& csv) {
+  std::vector<std::string> cells;
+  std::istringstream in(slurp(csv));
+  std::string line;
+  std::getline(in, line);
+  while (std::getline(in, line)) cells.push_back(line.substr(0, line.find(',')));
+  return cells;
+}
+
+TEST(RobotProgram, AfterAFaultStopAndAResumeEveryFileCountsEveryTickOnce) {
+  const fs::path dir = temp_dir("program-fault-resume");
+  const fs::path config = write_config(dir, kFastConfig);
+  const fs::path run = dir / "run";
+  const Program stopped = run_program({"learn", "--body", "robot", "--fake-bus", "--config", config.string(),
+                                       "--fake-fault", "pca9685:nack@4", "--ticks", "20", "--quiet", "--out",
+                                       run.string()},
+                                      dir);
+  ASSERT_EQ(stopped.exit_code, 4) << stopped.err;
+  EXPECT_EQ(first_column(run / "ticks.csv"), (std::vector<std::string>{"0", "1", "2", "3"}));
+  const Program resumed =
+      run_program({"learn", "--resume", run.string(), "--fake-bus", "--config", config.string(), "--quiet"}, dir);
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  std::vector<std::string> every_tick;
+  for (int t = 0; t < 20; ++t) every_tick.push_back(std::to_string(t));
+  EXPECT_EQ(first_column(run / "ticks.csv"), every_tick);
+  const auto summary = nlohmann::json::parse(slurp(run / "summary.json"));
+  const auto energy = nlohmann::json::parse(slurp(run / "energy.json"));
+  EXPECT_EQ(summary.at("ticks"), 20);
+  const std::size_t recorded_spikes = first_column(run / "spikes.csv").size();
+  EXPECT_EQ(summary.at("network_spikes").get<std::size_t>(), recorded_spikes);
+  EXPECT_EQ(energy.at("run").at("counts").at("spikes").get<std::size_t>(), recorded_spikes);
+  EXPECT_EQ(checkpoint_tick(run / "checkpoint.bin", 20), 20);
 }
 
 TEST(RobotProgram, SigtermStopsALearningRobotInOrderWithExitCode143) {
@@ -444,6 +483,101 @@ TEST(RobotProgram, ServoOnTheFakeBusRejectsANonServoChannel) {
   const Program ok = run_program({"servo", "--fake-bus", "--channel", "0", "--counts", "320"}, dir);
   EXPECT_EQ(ok.exit_code, 0) << ok.err;
   EXPECT_NE(ok.out.find("servo: channel 0 (left_I_swing) at 320 counts; centre 300"), std::string::npos) << ok.out;
+}
+
+
+TEST(RobotProgram, ResumeUsesTheRecordedConfigAndRefusesAChangedOneUnlessAdopted) {
+  const fs::path dir = temp_dir("program-resume-config");
+  const fs::path config = write_config(dir, kFastConfig);
+  const fs::path run = dir / "run";
+  ASSERT_EQ(run_program({"learn", "--body", "robot", "--fake-bus", "--config", config.string(), "--fake-fault",
+                         "pca9685:nack@4", "--ticks", "10", "--quiet", "--out", run.string()},
+                        dir)
+                .exit_code,
+            4);
+  const auto recorded = nlohmann::json::parse(slurp(run / "robot_files.json"));
+  EXPECT_EQ(recorded.at("config").at("path"), config.string());
+  EXPECT_EQ(recorded.at("config").at("text"), kFastConfig);
+  EXPECT_TRUE(recorded.at("calibration").at("path").is_null());
+  std::string edited = kFastConfig;
+  edited.replace(edited.find("settle_time_ms: 5"), 17, "settle_time_ms: 6");
+  write_config(dir, edited);
+  const Program refused = run_program({"learn", "--resume", run.string(), "--fake-bus", "--quiet"}, dir);
+  EXPECT_EQ(refused.exit_code, 2) << refused.err;
+  EXPECT_EQ(refused.err, "ganglion-hexapod learn: --resume " + run.string() + ": " + config.string() +
+                             " line 2 is now 'step: {update_period_ms: 2, settle_time_ms: 6, movement_timeout_ms: 3000}', "
+                             "was 'step: {update_period_ms: 2, settle_time_ms: 5, movement_timeout_ms: 3000}' since the run "
+                             "began (" + (run / "robot_files.json").string() +
+                             "); give --adopt-config to go on with the files as they are now\n");
+  const Program adopted =
+      run_program({"learn", "--resume", run.string(), "--fake-bus", "--adopt-config", "--quiet"}, dir);
+  EXPECT_EQ(adopted.exit_code, 0) << adopted.err;
+  EXPECT_NE(adopted.out.find("robot: config " + config.string() + " (from the run folder's " +
+                             (run / "robot_files.json").string() + ")\n"),
+            std::string::npos)
+      << adopted.out;
+  EXPECT_EQ(nlohmann::json::parse(slurp(run / "robot_files.json")).at("config").at("text"), edited);
+}
+
+// ---- which config is in force -------------------------------------------------------------------------
+
+// Sets GANGLION_CONFIG for one test and removes it again.
+class ConfigVariable {
+ public:
+  explicit ConfigVariable(const std::string& value) { setenv(kRobotConfigVariable, value.c_str(), 1); }
+  ~ConfigVariable() { unsetenv(kRobotConfigVariable); }
+  ConfigVariable(const ConfigVariable&) = delete;
+  ConfigVariable& operator=(const ConfigVariable&) = delete;
+};
+
+TEST(RobotConfigSearch, FlagThenVariableThenSystemFileThenBuiltInDefaults) {
+  const fs::path dir = temp_dir("config-search");
+  const fs::path system_file = write_config(dir, kFastConfig);
+  const fs::path missing = dir / "no-such-robot.yaml";
+  unsetenv(kRobotConfigVariable);
+  EXPECT_EQ(find_robot_config("", missing.string()).path, "");
+  EXPECT_EQ(find_robot_config("", missing.string()).origin,
+            "no --config, GANGLION_CONFIG or " + missing.string());
+  EXPECT_EQ(find_robot_config("", system_file.string()).path, system_file.string());
+  EXPECT_EQ(find_robot_config("", system_file.string()).origin, "the system config");
+  {
+    ConfigVariable variable("/from/variable.yaml");
+    EXPECT_EQ(find_robot_config("", system_file.string()).path, "/from/variable.yaml");
+    EXPECT_EQ(find_robot_config("", system_file.string()).origin, "GANGLION_CONFIG");
+    EXPECT_EQ(find_robot_config("/from/flag.yaml", system_file.string()).path, "/from/flag.yaml");
+    EXPECT_EQ(find_robot_config("/from/flag.yaml", system_file.string()).origin, "--config");
+  }
+  {
+    ConfigVariable empty("");
+    EXPECT_EQ(find_robot_config("", system_file.string()).origin, "the system config");
+  }
+}
+
+TEST(RobotProgram, ServoIsClampedToTheLimitsOfTheConfigInForceAndSaysWhichFile) {
+  const fs::path dir = temp_dir("servo-limits");
+  std::ofstream(dir / "narrow_calibration.yaml") << "servos:\n  left_I_swing: {trim: 0, direction: 1, min: 250, max: 350}\n";
+  const fs::path config = write_config(dir, std::string(kFastConfig) + "calibration: narrow_calibration.yaml\n");
+  ConfigVariable variable(config.string());  // no --config: the variable names the file in force
+  const Program p = run_program({"servo", "--fake-bus", "--channel", "0", "--counts", "450"}, dir);
+  EXPECT_EQ(p.exit_code, 0) << p.err;
+  EXPECT_NE(p.out.find("robot: config " + config.string() + " (from GANGLION_CONFIG), calibration " +
+                       (dir / "narrow_calibration.yaml").string() + "\n"),
+            std::string::npos)
+      << p.out;
+  EXPECT_NE(p.out.find(" at 350 counts (clamped from 450 to its calibrated limits 250..350)"), std::string::npos)
+      << p.out;
+}
+
+TEST(RobotProgram, ProbeWithoutAnyConfigFileSaysItUsesTheBuiltInDefaults) {
+  const fs::path dir = temp_dir("probe-defaults");
+  unsetenv(kRobotConfigVariable);
+  const Program p = run_program({"probe", "--fake-bus"}, dir);
+  EXPECT_EQ(p.exit_code, 0) << p.err;
+  if (!fs::exists(kSystemRobotConfig)) {
+    EXPECT_NE(p.out.find("robot: config built-in defaults (no --config, GANGLION_CONFIG or /etc/ganglion/robot.yaml)\n"),
+              std::string::npos)
+        << p.out;
+  }
 }
 
 }  // namespace

@@ -1,29 +1,92 @@
 #!/bin/sh
-# Builds the Debian package in BUILD_DIR with CPack and checks what it holds (CMakeLists.txt, "Debian package").
-# usage: deb_package_test.sh BUILD_DIR ARCH
+# Builds the Debian package in BUILD_DIR with CPack, checks what it holds, then unpacks it and runs its programs
+# from the unpacked tree with the source and build folders out of reach (hidden behind an empty folder in a
+# private mount namespace when `unshare -m` is allowed), as on a Pi that has only the package. When lintian is
+# installed, the package must have no lintian errors. (CMakeLists.txt, cmake/GanglionDebPackage.cmake.)
+# usage: deb_package_test.sh BUILD_DIR ARCH SOURCE_DIR HAVE_MUJOCO(0|1)
 set -eu
-build=$1
+build=$(cd "$1" && pwd)
 arch=$2
+source_dir=$(cd "$3" && pwd)
+have_mujoco=$4
 cd "$build"
 rm -f ganglion_*.deb
 cpack -G DEB > cpack.log 2>&1 || { cat cpack.log; exit 1; }
-deb=$(ls ganglion_*_"$arch".deb)
+deb="$build/$(ls ganglion_*_"$arch".deb)"
 contents=$(dpkg-deb -c "$deb")
 info=$(dpkg-deb -I "$deb")
 fail() { echo "deb_package_test: $*" >&2; exit 1; }
-for path in ./usr/bin/ganglion-hexapod ./etc/ganglion/robot.yaml ./etc/ganglion/raspclaws_calibration.yaml \
-            ./lib/systemd/system/ganglion-hexapod.service ./usr/share/doc/ganglion/hardware.md; do
+for path in ./usr/bin/ganglion-hexapod ./usr/bin/ganglion-energy ./usr/bin/ganglion-run \
+            ./etc/ganglion/robot.yaml ./etc/ganglion/raspclaws_calibration.yaml \
+            ./lib/systemd/system/ganglion-hexapod.service ./usr/share/doc/ganglion/hardware.md \
+            ./usr/share/doc/ganglion/copyright ./usr/share/doc/ganglion/changelog.gz \
+            ./usr/share/ganglion/plots.py ./usr/share/ganglion/plot_energy.py ./usr/share/ganglion/profiles/paper.json; do
   echo "$contents" | grep -q " $path\$" || fail "$deb lacks $path"
 done
+if [ "$have_mujoco" = 1 ]; then
+  echo "$contents" | grep -q " ./usr/share/ganglion/mujoco/raspclaws.xml\$" || fail "$deb lacks the MuJoCo model"
+fi
 echo "$contents" | grep -q '\.h$' && fail "$deb holds headers (the development component)"
 echo "$info" | grep -q "Package: ganglion" || fail "package name"
 echo "$info" | grep -q "Architecture: $arch" || fail "architecture is not $arch"
-echo "$info" | grep -q "Depends:.*libyaml-cpp0.7" || fail "Depends lacks libyaml-cpp0.7"
+for dependency in libyaml-cpp0.7 python3 python3-matplotlib adduser libc6; do
+  echo "$info" | grep -Eq "Depends:.*(^| |,)$dependency( |,|\$)" || fail "Depends lacks $dependency"
+done
 echo "$info" | grep -q " conffiles" || fail "no conffiles"
-echo "$info" | grep -Eq " (postinst|preinst|prerm|postrm)" && fail "maintainer scripts would enable or change the unit"
+echo "$info" | grep -q " postinst" || fail "no postinst (it creates the service user)"
+echo "$info" | grep -Eq " (preinst|prerm|postrm)" && fail "maintainer scripts beyond the postinst"
 dir=$(mktemp -d)
-dpkg-deb -x "$deb" "$dir"
-grep -q '^SupplementaryGroups=i2c gpio video$' "$dir/lib/systemd/system/ganglion-hexapod.service" || fail "unit groups"
-grep -q -- '--config /etc/ganglion/robot.yaml' "$dir/lib/systemd/system/ganglion-hexapod.service" || fail "unit config"
-rm -rf "$dir"
+trap 'rm -rf "$dir"' EXIT
+dpkg-deb -x "$deb" "$dir/root"
+dpkg-deb -e "$deb" "$dir/control"
+grep -q 'systemctl' "$dir/control/postinst" && fail "the postinst must not enable or start the unit"
+grep -qx '/etc/ganglion/robot.yaml' "$dir/control/conffiles" || fail "robot.yaml is not a conffile"
+unit="$dir/root/lib/systemd/system/ganglion-hexapod.service"
+grep -q '^SupplementaryGroups=i2c gpio video$' "$unit" || fail "unit groups"
+grep -q '^User=ganglion$' "$unit" || fail "unit user"
+grep -q -- '--config /etc/ganglion/robot.yaml' "$unit" || fail "unit config"
+# No installed file names a folder of the build machine.
+leaks=$(grep -rlaF -e "$source_dir" -e "$build" "$dir/root" || true)
+[ -z "$leaks" ] || fail "files naming the build machine's folders ($source_dir, $build): $leaks"
+for program in "$dir"/root/usr/bin/*; do
+  readelf -S "$program" | grep -q '\.symtab' && fail "$program is not stripped"
+done
+
+# The programs, run from the unpacked tree in a folder of their own, with no data variables set.
+cat > "$dir/programs.sh" <<SH
+set -eu
+cd "$dir"
+unset GANGLION_DATA_DIR GANGLION_PROFILE_DIR GANGLION_CONFIG
+bin="$dir/root/usr/bin"
+test ! -e "$source_dir/CMakeLists.txt" || echo "note: the source folder is reachable (no private mount)"
+"\$bin/ganglion-hexapod" learn --body paper --ticks 40 --quiet --out run > learn.log 2>&1 || { cat learn.log; exit 11; }
+test -s run/energy.json || exit 12
+"\$bin/ganglion-energy" --workload random --size 200 --ticks 10 > energy.log 2>&1 || { cat energy.log; exit 13; }
+grep -q 'loihi' energy.log || { cat energy.log; exit 14; }
+"\$bin/ganglion-hexapod" replay run --quiet > replay.log 2>&1 || { cat replay.log; exit 15; }
+ls run/plots/*.png > /dev/null || exit 16
+"\$bin/ganglion-hexapod" probe --fake-bus > probe.log 2>&1 || { cat probe.log; exit 17; }
+grep -q 'probe: all found' probe.log || exit 18
+if [ "$have_mujoco" = 1 ]; then
+  "\$bin/ganglion-hexapod" walk --body mujoco --gait tripod --seconds 1 --out walk > walk.log 2>&1 || { cat walk.log; exit 19; }
+  test -s walk/summary.json || exit 20
+fi
+echo "programs ran from the unpacked package"
+SH
+if unshare -m true 2> /dev/null; then
+  mkdir "$dir/empty"
+  unshare -m sh -c "mount --bind '$dir/empty' '$source_dir' && mount --bind '$dir/empty' '$build' 2> /dev/null; sh '$dir/programs.sh'" \
+    || fail "a program failed from the unpacked package (exit $?)"
+else
+  sh "$dir/programs.sh" || fail "a program failed from the unpacked package (exit $?)"
+fi
+if command -v lintian > /dev/null 2>&1; then
+  lintian --no-tag-display-limit "$deb" > "$dir/lintian.log" 2>&1 || true
+  errors=$(grep -c '^E: ' "$dir/lintian.log" || true)
+  warnings=$(grep -c '^W: ' "$dir/lintian.log" || true)
+  echo "lintian: $errors errors, $warnings warnings"
+  [ "$errors" -eq 0 ] || { cat "$dir/lintian.log"; fail "lintian reports $errors errors"; }
+else
+  echo "deb_package_test: lintian is not installed; its check is skipped"
+fi
 echo "deb_package_test: $deb ok"

@@ -286,9 +286,9 @@ TEST(EnergyProfileTest, ProfileDirEnvironmentVariableComesFirstOnTheSearchPath) 
   } else {
     unsetenv("GANGLION_PROFILE_DIR");
   }
-  ASSERT_EQ(search_path.size(), 3u);
+  ASSERT_EQ(search_path.size(), 2u);
   EXPECT_EQ(search_path[0], kBadDirectory / "search");
-  EXPECT_EQ(search_path[1], kShippedDirectory);
+  EXPECT_EQ(search_path[1], (std::filesystem::path(GANGLION_BINARY_DIR) / "share" / "ganglion" / "profiles").lexically_normal());
   EXPECT_EQ(shadow.name, "loihi-shadow");
   EXPECT_FALSE(shadow.estimate);
 }

@@ -37,8 +37,7 @@ target_link_libraries(ganglion_devices_mujoco
   PUBLIC ganglion::devices_robot ganglion::devices ganglion::devices_camera ganglion::devices_sim ganglion::runtime
          ${mujoco_library}
   PRIVATE ganglion_warnings)
-target_compile_definitions(ganglion_devices_mujoco PRIVATE
-  GANGLION_MUJOCO_MODEL="${CMAKE_CURRENT_SOURCE_DIR}/raspclaws.xml")
+ganglion_shipped_data(mujoco/raspclaws.xml ${CMAKE_CURRENT_SOURCE_DIR}/raspclaws.xml)
 if(GANGLION_OSMESA_FOUND)
   target_link_libraries(ganglion_devices_mujoco PRIVATE PkgConfig::GANGLION_OSMESA)
   target_compile_definitions(ganglion_devices_mujoco PUBLIC GANGLION_HAVE_OSMESA=1)

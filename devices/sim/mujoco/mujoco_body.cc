@@ -8,14 +8,12 @@
 
 #include "devices/body_state.h"
 #include "devices/sim/noise.h"
+#include "runtime/data_directory.h"
 
-#ifndef GANGLION_MUJOCO_MODEL
-#define GANGLION_MUJOCO_MODEL "devices/sim/mujoco/raspclaws.xml"
-#endif
 
 namespace ganglion::devices::sim::mujoco {
 
-std::string default_model_path() { return GANGLION_MUJOCO_MODEL; }
+std::string default_model_path() { return runtime::find_data_file("mujoco/raspclaws.xml").string(); }
 
 void MujocoBodyParameters::validate() const {
   if (camera_width < 16 || camera_height < 16) throw ConfigError("mujoco body", "camera_width", "camera is at least 16x16");
@@ -112,7 +110,7 @@ MujocoBodyParameters checked(const MujocoBodyParameters& p) {
 
 MujocoHardware::MujocoHardware(const MujocoBodyParameters& parameters)
     : hw_config(checked(parameters)),
-      hw_world(hw_config.model_path),
+      hw_world(hw_config.model_path.empty() ? default_model_path() : hw_config.model_path),
       hw_bus(InProcessI2cBus::Parameters{false}),
       hw_plant((hw_bus.attach(hw_config.pwm_address, hw_pwm), hw_bus.attach(hw_config.robot.imu.address, hw_imu), hw_world),
                hw_bus, hw_pwm, hw_imu, hw_config.servo,

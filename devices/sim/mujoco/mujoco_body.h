@@ -24,8 +24,8 @@
 //   (positions, velocities, controls, time). Timers and driver state are not checkpointed: a resumed
 //   mujoco run is not bit-identical to an unbroken one.
 //   make_mujoco_body(name, seed): "mujoco" (rendered camera) and "mujoco-fast" (pose camera); nullptr for
-//   any other name. The default model is devices/sim/mujoco/raspclaws.xml of the source tree
-//   (GANGLION_MUJOCO_MODEL); the environment is never read.
+//   any other name. An empty model_path is the shipped model, mujoco/raspclaws.xml in the shipped-data
+//   directories (runtime/data_directory.h; devices/sim/mujoco/raspclaws.xml in the source tree).
 #pragma once
 
 #include <chrono>
@@ -51,10 +51,11 @@
 
 namespace ganglion::devices::sim::mujoco {
 
+// The shipped model's path; throws ConfigError naming the folders searched when it is not found.
 std::string default_model_path();
 
 struct MujocoBodyParameters {
-  std::string model_path = default_model_path();
+  std::string model_path;           // empty: default_model_path()
   std::uint64_t seed = 1;
   bool render = true;               // front camera through OSMesa; false: PoseFrameSource
   int camera_width = 160;
