@@ -261,6 +261,7 @@ commands:
   walk    --gait tripod|wave|ripple|four|drop --body mujoco|mujoco-fast [--seconds S (10)] [--seed N] [--out DIR]
   learn, walk with --body mujoco: [--record FILE.mp4] [--frames DIR]  (chase camera, 30 fps simulated)
   replay  DIR [--raster] [--quiet] [--no-plots]
+  status  DIR   where a learn run stands (its status.json): running, stopped (and why) or finished
   sweep   --body B[,B] --seeds N --lr LIST --rule R[,R] --ticks T --out DIR [--threads N] [--first-seed N]
 
 circuits (learn, walk, sweep): --circuit FILE runs a circuit file in the loop instead of the built-in CPG
@@ -299,8 +300,8 @@ HexapodCommand parse_hexapod_args(const std::vector<std::string>& args) {
     c.subcommand = "version";
     return c;
   }
-  static const std::set<std::string> commands = {"learn", "walk", "replay", "sweep"};
-  if (!commands.count(first)) throw UsageError("unknown command '" + first + "' (learn, walk, replay, sweep)");
+  static const std::set<std::string> commands = {"learn", "walk", "replay", "sweep", "status"};
+  if (!commands.count(first)) throw UsageError("unknown command '" + first + "' (learn, walk, replay, sweep, status)");
   c.subcommand = first;
   bool sweep_has_body = false, sweep_has_lr = false, sweep_has_rule = false;
   bool has_seconds = false, has_ticks = false;
@@ -311,7 +312,7 @@ HexapodCommand parse_hexapod_args(const std::vector<std::string>& args) {
       return c;
     }
     if (a.rfind("--", 0) != 0) {
-      if (c.subcommand == "replay" && c.replay.empty()) {
+      if ((c.subcommand == "replay" || c.subcommand == "status") && c.replay.empty()) {
         c.replay = a;
         continue;
       }
@@ -345,6 +346,7 @@ HexapodCommand parse_hexapod_args(const std::vector<std::string>& args) {
     }
   }
   if (c.subcommand == "replay" && c.replay.empty()) throw UsageError("replay needs a run folder: replay DIR");
+  if (c.subcommand == "status" && c.replay.empty()) throw UsageError("status needs a run folder: status DIR");
   if (c.force && !c.resume.empty()) throw UsageError("flag --force: give --force (a fresh start) or --resume, not both");
   if (c.run.circuit.file.empty()) {
     if (!c.run.circuit.plugins.empty() || !c.run.circuit.overrides.empty()) {
@@ -385,7 +387,7 @@ HexapodCommand parse_hexapod_args(const std::vector<std::string>& args) {
     (void)sweep_has_body;
     c.sweep.base = c.run;
   }
-  if (c.subcommand != "replay") {
+  if (c.subcommand != "replay" && c.subcommand != "status") {
     try {
       validate(c.run);
     } catch (const ConfigError& e) {
@@ -521,8 +523,12 @@ json read_json(const fs::path& file) {
 
 // --out: a fresh folder, or an emptied one with --force (runtime/run_folder.h); RunFolderInUse exits 2.
 void open_run_folder(const fs::path& dir, const HexapodCommand& cmd, bool resumable) {
-  runtime::open_run_folder(dir, cmd.force ? runtime::ExistingFolder::kReplace : runtime::ExistingFolder::kRefuse,
-                           resumable);
+  try {
+    runtime::open_run_folder(dir, cmd.force ? runtime::ExistingFolder::kReplace : runtime::ExistingFolder::kRefuse,
+                             resumable);
+  } catch (const runtime::RunFolderInUse& e) {
+    throw UsageError(e.what());
+  }
 }
 
 void write_json(const fs::path& file, const json& j) { runtime::write_file_atomically(file, j.dump(2) + "\n"); }
@@ -530,6 +536,13 @@ void write_json(const fs::path& file, const json& j) { runtime::write_file_atomi
 std::vector<runtime::EnergyProfile> default_profiles(const HexapodCommand& cmd) {
   const auto search_path = runtime::energy_profile_search_path(cmd.data_directory);
   return {runtime::find_energy_profile("paper", search_path), runtime::find_energy_profile("loihi", search_path)};
+}
+
+// status.json: where a run stands, for scripts ("state": running | stopped | finished); `tick` is the
+// last whole tick saved, `ticks` the run's length.
+json status_json(const std::string& state, Tick tick, Tick ticks, double cumulative_reward) {
+  return json{{"format_version", 1}, {"state", state}, {"tick", tick}, {"ticks", ticks},
+              {"cumulative_reward", cumulative_reward}};
 }
 
 json energy_json(const runtime::Counts& counts, const std::vector<runtime::EnergyProfile>& profiles) {
@@ -768,7 +781,9 @@ int run_loop_command(const HexapodCommand& cmd, std::ostream& out, std::ostream&
   const bool show_raster = !cmd.quiet && (cmd.raster || tty);
   const bool show_progress = !cmd.quiet && tty;
   const auto ids = kernels::hexapod_neuron_ids(loop.network(), loop.cpg());
+  double cumulative_reward = 0.0;
   loop.set_observer([&](const TickRecord& r) {
+    cumulative_reward = r.cumulative_reward;
     std::FILE* f = ticks_csv.get();
     std::fprintf(f, "%lld", static_cast<long long>(r.tick));
     for (int k = 0; k < 6; ++k) std::fprintf(f, ",%d", (r.legs >> k) & 1);
@@ -808,6 +823,7 @@ int run_loop_command(const HexapodCommand& cmd, std::ostream& out, std::ostream&
     const auto* p = reinterpret_cast<const std::byte*>(&offsets);
     loop.save_checkpoint(dir / "checkpoint.bin", std::span<const std::byte>(p, sizeof offsets));
     saved_tick = loop.tick();
+    write_json(dir / "status.json", status_json("running", saved_tick, config.ticks, cumulative_reward));
   };
   auto save_checkpoint = [&] {
     runtime::write_file_atomically(dir / "weights" / ("tick_" + std::to_string(loop.tick()) + ".csv"),
@@ -828,7 +844,7 @@ int run_loop_command(const HexapodCommand& cmd, std::ostream& out, std::ostream&
 #if GANGLION_HAVE_ROBOT
     try {
       loop.run(end - loop.tick());
-    } catch (const RobotStopped&) {
+    } catch (const RobotStopped& e) {
       // The legs are parked (safe stance, then PWM off); learning stops at the last whole tick, saved.
       const auto park = robot->body().park_result();
       err << "robot: " << (park && park->ok() ? "legs in the safe stance, then PWM all-off"
@@ -837,6 +853,9 @@ int run_loop_command(const HexapodCommand& cmd, std::ostream& out, std::ostream&
                                                                           : std::string("the robot thread did not answer")))
           << "; learning stopped; checkpoint " << (dir / "checkpoint.bin").string() << " at tick " << saved_tick
           << " (tick " << saved_tick << " is redone on --resume)\n";
+      json status = status_json("stopped", saved_tick, config.ticks, cumulative_reward);
+      status["stop"] = e.what();
+      write_json(dir / "status.json", status);
       throw;
     }
 #else
@@ -869,9 +888,34 @@ int run_loop_command(const HexapodCommand& cmd, std::ostream& out, std::ostream&
   const auto physics = physics_summary(loop.body(), body_start_seconds);
   if (physics) summary.update(*physics);
   write_json(dir / "summary.json", summary);
+  json status = status_json("finished", outcome.ticks, config.ticks, outcome.cumulative_reward);
+  status["converged"] = outcome.converged;
+  status["convergence_tick"] = outcome.converged ? json(outcome.convergence_tick) : json(nullptr);
+  write_json(dir / "status.json", status);
   print_summary(out, "ganglion-hexapod " + cmd.subcommand, config, outcome, profiles, dir);
   if (physics) print_physics(out, *physics);
   (void)err;
+  return 0;
+}
+
+// status DIR: status.json, as one line a person reads; exit 1 when DIR has none.
+int status_command(const HexapodCommand& cmd, std::ostream& out) {
+  const fs::path dir(cmd.replay);
+  const json status = read_json(dir / "status.json");
+  const std::string state = status.at("state").get<std::string>();
+  out << dir.string() << ": " << state << " at tick " << status.at("tick").get<Tick>() << " of "
+      << status.at("ticks").get<Tick>() << ", cumulative reward " << status.at("cumulative_reward").get<double>();
+  if (state == "finished") {
+    out << (status.at("converged").get<bool>()
+                ? ", converged at tick " + std::to_string(status.at("convergence_tick").get<Tick>())
+                : std::string(", not converged"));
+  } else if (state == "stopped") {
+    out << "; " << status.at("stop").get<std::string>() << "; go on with: ganglion-hexapod learn --resume "
+        << dir.string();
+  } else {
+    out << " (its last checkpoint; a run that was killed resumes from here with --resume)";
+  }
+  out << "\n";
   return 0;
 }
 
@@ -1038,6 +1082,7 @@ int hexapod_main(const std::vector<std::string>& args, std::ostream& out, std::o
   }
   try {
     if (cmd.subcommand == "replay") return replay_command(cmd, out, err);
+    if (cmd.subcommand == "status") return status_command(cmd, out);
     if (cmd.subcommand == "sweep") return sweep_command(cmd, out, err);
     if (cmd.subcommand == "walk" && !cmd.gait.empty()) return gait_command(cmd, out);
     return run_loop_command(cmd, out, err);
@@ -1046,10 +1091,7 @@ int hexapod_main(const std::vector<std::string>& args, std::ostream& out, std::o
     err << "ganglion-hexapod " << cmd.subcommand << ": robot stopped: " << e.what() << "\n";
     return robot_stop_exit_code(e.stop());
 #endif
-  } catch (const runtime::RunFolderInUse& e) {
-    err << "ganglion-hexapod " << cmd.subcommand << ": " << e.what() << "\n";
-    return 2;
-  } catch (const UsageError& e) {
+  } catch (const UsageError& e) {  // found only once the command runs: an --out folder in use, a changed config
     err << "ganglion-hexapod " << cmd.subcommand << ": " << e.what() << "\n";
     return 2;
   } catch (const std::exception& e) {

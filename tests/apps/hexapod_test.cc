@@ -299,5 +299,29 @@ TEST(HexapodCli, ForceStartsAfreshWithoutTheOldRunsPlots) {
   EXPECT_EQ(nlohmann::json::parse(slurp(dir / "summary.json")).at("ticks"), 7);
 }
 
+TEST(HexapodCli, StatusSaysWhereAFinishedAndAKilledRunStand) {
+  const fs::path finished = fresh_dir("status-finished");
+  ASSERT_EQ(run_binary("learn --body paper --seed 3 --ticks 30 --quiet --out " + finished.string()), 0);
+  const auto status = nlohmann::json::parse(slurp(finished / "status.json"));
+  const auto summary = nlohmann::json::parse(slurp(finished / "summary.json"));
+  EXPECT_EQ(status.at("state"), "finished");
+  EXPECT_EQ(status.at("tick"), 30);
+  EXPECT_EQ(status.at("ticks"), 30);
+  EXPECT_EQ(status.at("cumulative_reward"), summary.at("cumulative_reward"));
+  EXPECT_EQ(status.at("converged"), summary.at("converged"));
+  std::ostringstream out, err;
+  EXPECT_EQ(hexapod_main({"status", finished.string()}, out, err), 0);
+  EXPECT_EQ(out.str().rfind(finished.string() + ": finished at tick 30 of 30, cumulative reward ", 0), 0u) << out.str();
+
+  const fs::path killed = fresh_dir("status-killed");
+  ASSERT_EQ(run_binary("learn --body paper --seed 3 --ticks 350 --checkpoint-every 100 --quiet --abort-after 170 --out " +
+                       killed.string()),
+            75);
+  EXPECT_EQ(nlohmann::json::parse(slurp(killed / "status.json")).at("state"), "running");
+  EXPECT_EQ(nlohmann::json::parse(slurp(killed / "status.json")).at("tick"), 100);
+  std::ostringstream none_out, none_err;
+  EXPECT_EQ(hexapod_main({"status", (killed / "nothing").string()}, none_out, none_err), 1);
+}
+
 }  // namespace
 }  // namespace ganglion::apps::hexapod

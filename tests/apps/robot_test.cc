@@ -380,6 +380,10 @@ TEST(RobotProgram, AfterAFaultStopAndAResumeEveryFileCountsEveryTickOnce) {
                                       dir);
   ASSERT_EQ(stopped.exit_code, 4) << stopped.err;
   EXPECT_EQ(first_column(run / "ticks.csv"), (std::vector<std::string>{"0", "1", "2", "3"}));
+  const auto status = nlohmann::json::parse(slurp(run / "status.json"));
+  EXPECT_EQ(status.at("state"), "stopped");
+  EXPECT_EQ(status.at("tick"), 4);
+  EXPECT_EQ(status.at("stop").get<std::string>().rfind("device fault bus_nack (fault code 1) on PCA9685 at 0x40", 0), 0u);
   const Program resumed =
       run_program({"learn", "--resume", run.string(), "--fake-bus", "--config", config.string(), "--quiet"}, dir);
   ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
@@ -393,6 +397,7 @@ TEST(RobotProgram, AfterAFaultStopAndAResumeEveryFileCountsEveryTickOnce) {
   EXPECT_EQ(summary.at("network_spikes").get<std::size_t>(), recorded_spikes);
   EXPECT_EQ(energy.at("run").at("counts").at("spikes").get<std::size_t>(), recorded_spikes);
   EXPECT_EQ(checkpoint_tick(run / "checkpoint.bin", 20), 20);
+  EXPECT_EQ(nlohmann::json::parse(slurp(run / "status.json")).at("state"), "finished");
 }
 
 TEST(RobotProgram, SigtermStopsALearningRobotInOrderWithExitCode143) {
