@@ -13,6 +13,7 @@
 #include "runtime/atomic_file.h"
 #include "runtime/energy_profile.h"
 #include "runtime/energy_report.h"
+#include "runtime/run_folder.h"
 #include "runtime/simulator.h"
 
 namespace ganglion::nir {
@@ -33,7 +34,8 @@ required:
   MODEL.nir            the graph
   --dt SECONDS         the time step; NIR files carry none (1e-4 for the NIR paper's graphs)
   --ticks N            NIR steps to run (N >= 1)
-  --out DIR            run folder; created if missing
+  --out DIR            run folder; created if missing, refused (exit 2) if it holds anything
+  --force              empty an existing --out folder first (a fresh start)
 options:
   --input FILE.npy     the array for the graph's only Input node, shape (N, *shape), values 0/1
   --input NAME=FILE    the array for the Input node NAME (repeatable)
@@ -62,6 +64,7 @@ struct Options {
   kernels::NirNeuron::Current current = kernels::NirNeuron::Current::kPrevious;
   std::vector<std::string> energy;
   bool quiet = false;
+  bool force = false;  // --force: empty an existing --out folder instead of refusing it
 };
 
 std::uint64_t parse_unsigned(const std::string& flag, const std::string& text, std::uint64_t min, std::uint64_t max) {
@@ -137,6 +140,8 @@ std::optional<Options> parse(const std::vector<std::string>& args, std::ostream&
       o.energy.push_back(value());
     } else if (a == "--quiet") {
       o.quiet = true;
+    } else if (a == "--force") {
+      o.force = true;
     } else if (!a.empty() && a[0] == '-') {
       throw UsageError("unknown flag '" + a + "' (see --help)");
     } else if (o.model.empty()) {
@@ -225,7 +230,13 @@ int run_nir_command(const std::vector<std::string>& args, std::ostream& out, std
     return kExitRejected;
   }
   try {
-    fs::create_directories(o.out);
+    runtime::open_run_folder(o.out, o.force ? runtime::ExistingFolder::kReplace : runtime::ExistingFolder::kRefuse,
+                             false);
+  } catch (const runtime::RunFolderInUse& e) {
+    err << "ganglion-run: " << e.what() << '\n';
+    return kExitUsage;
+  }
+  try {
     runtime::Simulator simulator(*graph.network, runtime::SimulatorOptions{o.threads});
     NirSession session(graph, simulator, std::move(inputs), o.ticks);
     const runtime::RunResult result = simulator.run(session.ticks());

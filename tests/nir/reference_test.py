@@ -33,7 +33,7 @@ def check(name, ok, detail=""):
 
 def ganglion(model, dt, steps, inputs, threads, extra=()):
     out = os.path.join(work, f"{os.path.basename(model)}.t{threads}")
-    args = [run, model, "--dt", repr(dt), "--ticks", str(steps), "--out", out, "--threads", str(threads), "--quiet"]
+    args = [run, model, "--dt", repr(dt), "--ticks", str(steps), "--out", out, "--force", "--threads", str(threads), "--quiet"]
     for name, array in inputs.items():
         file = os.path.join(work, f"{os.path.basename(model)}.{name}.npy")
         np.save(file, array.astype(np.float32))
