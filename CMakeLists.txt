@@ -4,6 +4,9 @@ project(ganglion VERSION 0.1.0 LANGUAGES CXX)
 # The top level only orchestrates: options, shared settings, one subdirectory per folder.
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
+# __FILE__ (GANGLION_CHECK's messages) and debug info name source files relative to the source tree, so no
+# program holds a path of the build machine (tests/install/deb_package_test.sh checks the package for one).
+add_compile_options("-ffile-prefix-map=${CMAKE_SOURCE_DIR}/=")
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)

@@ -31,6 +31,9 @@ if(CMAKE_CROSSCOMPILING)
   if(TARGET ganglion::devices_camera)
     list(APPEND ganglion_deb_depends libopencv-core406 libopencv-imgproc406 libopencv-videoio406 libopencv-imgcodecs406)
   endif()
+  if(TARGET ganglion::nir)
+    list(APPEND ganglion_deb_depends libhdf5-103-1)
+  endif()
   if(TARGET ganglion::devices_mujoco)
     list(APPEND ganglion_deb_depends libmujoco2.2.2)
     get_target_property(ganglion_mujoco_definitions ganglion_devices_mujoco INTERFACE_COMPILE_DEFINITIONS)
@@ -68,9 +71,16 @@ file(WRITE ${ganglion_deb_conffiles} "/etc/ganglion/robot.yaml\n/etc/ganglion/ra
 set(CPACK_DEBIAN_PACKAGE_CONTROL_EXTRA ${ganglion_deb_conffiles} ${PROJECT_SOURCE_DIR}/cmake/debian/postinst)
 set(CPACK_DEBIAN_PACKAGE_CONTROL_STRICT_PERMISSION TRUE)
 include(CPack)
+# The test runs the unpacked programs; a cross build's through its emulator (qemu-user), without MuJoCo.
+string(JOIN " " ganglion_deb_emulator ${CMAKE_CROSSCOMPILING_EMULATOR})
+set(ganglion_deb_run_mujoco 0)
+if(TARGET ganglion::devices_mujoco AND NOT CMAKE_CROSSCOMPILING)
+  set(ganglion_deb_run_mujoco 1)
+endif()
 if(GANGLION_BUILD_TESTS AND TARGET ganglion-hexapod AND TARGET ganglion::devices_robot)
   add_test(NAME ganglion.deb_package
            COMMAND ${PROJECT_SOURCE_DIR}/tests/install/deb_package_test.sh ${CMAKE_BINARY_DIR}
-                   ${ganglion_deb_architecture} ${PROJECT_SOURCE_DIR} $<IF:$<TARGET_EXISTS:ganglion::devices_mujoco>,1,0>)
+                   ${ganglion_deb_architecture} ${PROJECT_SOURCE_DIR} ${ganglion_deb_run_mujoco}
+                   "${ganglion_deb_emulator}")
   set_tests_properties(ganglion.deb_package PROPERTIES LABELS install TIMEOUT 600)
 endif()

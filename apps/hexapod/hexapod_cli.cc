@@ -21,8 +21,8 @@
 #endif
 #include "runtime/atomic_file.h"
 #include "runtime/data_directory.h"
-#include "runtime/run_folder.h"
 #include "runtime/energy_report.h"
+#include "runtime/run_folder.h"
 
 #ifndef GANGLION_VERSION
 #define GANGLION_VERSION "0.0.0"
@@ -278,8 +278,9 @@ physics and robot-like bodies (learn, walk, sweep; docs/hexapod.md "Bodies that 
   --progress-target X      strides a balanced step must advance (0.8 off the paper body; 0 = off)
   --free-fall A            m/s²: a movement whose smallest |accel| is below A dropped (2.94 on MuJoCo; 0 = off)
 
-shipped data (energy profiles, plots.py, the MuJoCo model; docs/hexapod.md "Where the data is found"):
-  --data-dir DIR           searched first, then $GANGLION_DATA_DIR, then <exe>/../share/ganglion
+shipped data (docs/hardware.md "Where the programs find their data"):
+  --data-dir DIR           energy profiles and plots.py are searched for here first, then in
+                           $GANGLION_DATA_DIR, then in <exe>/../share/ganglion (the MuJoCo model: the last two)
 
   --help      this text        --version   the version
 --out DIR (learn, walk, sweep) must be missing or empty; --force empties it first (a fresh start)

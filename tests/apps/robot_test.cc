@@ -81,7 +81,7 @@ Tick checkpoint_tick(const fs::path& file, Tick ticks) {
 // ---- config ------------------------------------------------------------------------------------------------
 
 TEST(RobotConfig, ShippedConfigIsValidAndHoldsTheDocumentedDefaults) {
-  const fs::path source_dir = fs::path(__FILE__).parent_path().parent_path().parent_path();
+  const fs::path source_dir = GANGLION_SOURCE_DIR;
   const RobotConfig shipped = load_robot_config((source_dir / "apps/hexapod/config/robot.yaml").string());
   const RobotConfig defaults;
   EXPECT_EQ(shipped.bus, "/dev/i2c-1");

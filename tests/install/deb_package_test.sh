@@ -3,12 +3,15 @@
 # from the unpacked tree with the source and build folders out of reach (hidden behind an empty folder in a
 # private mount namespace when `unshare -m` is allowed), as on a Pi that has only the package. When lintian is
 # installed, the package must have no lintian errors. (CMakeLists.txt, cmake/GanglionDebPackage.cmake.)
-# usage: deb_package_test.sh BUILD_DIR ARCH SOURCE_DIR HAVE_MUJOCO(0|1)
+# usage: deb_package_test.sh BUILD_DIR ARCH SOURCE_DIR RUN_MUJOCO(0|1) [EMULATOR]
+#   EMULATOR: a cross build's command prefix for its programs (qemu-aarch64-static -L SYSROOT); with it the
+#   source folder stays reachable (the sysroot may live in it) and only the path check proves independence.
 set -eu
 build=$(cd "$1" && pwd)
 arch=$2
 source_dir=$(cd "$3" && pwd)
-have_mujoco=$4
+run_mujoco=$4
+emulator=${5:-}
 cd "$build"
 rm -f ganglion_*.deb
 cpack -G DEB > cpack.log 2>&1 || { cat cpack.log; exit 1; }
@@ -23,7 +26,7 @@ for path in ./usr/bin/ganglion-hexapod ./usr/bin/ganglion-energy ./usr/bin/gangl
             ./usr/share/ganglion/plots.py ./usr/share/ganglion/plot_energy.py ./usr/share/ganglion/profiles/paper.json; do
   echo "$contents" | grep -q " $path\$" || fail "$deb lacks $path"
 done
-if [ "$have_mujoco" = 1 ]; then
+if [ "$run_mujoco" = 1 ]; then
   echo "$contents" | grep -q " ./usr/share/ganglion/mujoco/raspclaws.xml\$" || fail "$deb lacks the MuJoCo model"
 fi
 echo "$contents" | grep -q '\.h$' && fail "$deb holds headers (the development component)"
@@ -49,7 +52,7 @@ grep -q -- '--config /etc/ganglion/robot.yaml' "$unit" || fail "unit config"
 leaks=$(grep -rlaF -e "$source_dir" -e "$build" "$dir/root" || true)
 [ -z "$leaks" ] || fail "files naming the build machine's folders ($source_dir, $build): $leaks"
 for program in "$dir"/root/usr/bin/*; do
-  readelf -S "$program" | grep -q '\.symtab' && fail "$program is not stripped"
+  if readelf -S "$program" | grep -q '\.symtab'; then fail "$program is not stripped"; fi
 done
 
 # The programs, run from the unpacked tree in a folder of their own, with no data variables set.
@@ -59,21 +62,21 @@ cd "$dir"
 unset GANGLION_DATA_DIR GANGLION_PROFILE_DIR GANGLION_CONFIG
 bin="$dir/root/usr/bin"
 test ! -e "$source_dir/CMakeLists.txt" || echo "note: the source folder is reachable (no private mount)"
-"\$bin/ganglion-hexapod" learn --body paper --ticks 40 --quiet --out run > learn.log 2>&1 || { cat learn.log; exit 11; }
+$emulator "\$bin/ganglion-hexapod" learn --body paper --ticks 40 --quiet --out run > learn.log 2>&1 || { cat learn.log; exit 11; }
 test -s run/energy.json || exit 12
-"\$bin/ganglion-energy" --workload random --size 200 --ticks 10 > energy.log 2>&1 || { cat energy.log; exit 13; }
+$emulator "\$bin/ganglion-energy" --workload random --size 200 --ticks 10 > energy.log 2>&1 || { cat energy.log; exit 13; }
 grep -q 'loihi' energy.log || { cat energy.log; exit 14; }
-"\$bin/ganglion-hexapod" replay run --quiet > replay.log 2>&1 || { cat replay.log; exit 15; }
+$emulator "\$bin/ganglion-hexapod" replay run --quiet > replay.log 2>&1 || { cat replay.log; exit 15; }
 ls run/plots/*.png > /dev/null || exit 16
-"\$bin/ganglion-hexapod" probe --fake-bus > probe.log 2>&1 || { cat probe.log; exit 17; }
+$emulator "\$bin/ganglion-hexapod" probe --fake-bus > probe.log 2>&1 || { cat probe.log; exit 17; }
 grep -q 'probe: all found' probe.log || exit 18
-if [ "$have_mujoco" = 1 ]; then
-  "\$bin/ganglion-hexapod" walk --body mujoco --gait tripod --seconds 1 --out walk > walk.log 2>&1 || { cat walk.log; exit 19; }
+if [ "$run_mujoco" = 1 ]; then
+  $emulator "\$bin/ganglion-hexapod" walk --body mujoco --gait tripod --seconds 1 --out walk > walk.log 2>&1 || { cat walk.log; exit 19; }
   test -s walk/summary.json || exit 20
 fi
 echo "programs ran from the unpacked package"
 SH
-if unshare -m true 2> /dev/null; then
+if [ -z "$emulator" ] && unshare -m true 2> /dev/null; then
   mkdir "$dir/empty"
   unshare -m sh -c "mount --bind '$dir/empty' '$source_dir' && mount --bind '$dir/empty' '$build' 2> /dev/null; sh '$dir/programs.sh'" \
     || fail "a program failed from the unpacked package (exit $?)"
