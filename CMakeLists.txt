@@ -4,6 +4,9 @@ project(ganglion VERSION 0.1.0 LANGUAGES CXX)
 # The top level only orchestrates: options, shared settings, one subdirectory per folder.
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
+# __FILE__ (GANGLION_CHECK's messages) and debug info name source files relative to the source tree, so no
+# program holds a path of the build machine (tests/install/deb_package_test.sh checks the package for one).
+add_compile_options("-ffile-prefix-map=${CMAKE_SOURCE_DIR}/=")
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
@@ -20,13 +23,12 @@ option(GANGLION_BUILD_FUZZ "libFuzzer targets (clang; the fuzz preset)" OFF)
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(GanglionWarnings)
 include(GNUInstallDirs)
+include(GanglionData)      # ganglion_shipped_data(): data found at run time, in the build tree as installed
 
 find_package(Threads REQUIRED)
 find_package(Boost 1.74 REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)  # linked only by the targets that include it
 find_package(nlohmann_json 3.11 REQUIRED)
-
-set(GANGLION_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 
 add_subdirectory(runtime)
 foreach(dir kernels devices apps)

@@ -20,13 +20,12 @@
 #include "apps/hexapod/robot_commands.h"  // --body robot, probe, servo
 #endif
 #include "runtime/atomic_file.h"
+#include "runtime/data_directory.h"
 #include "runtime/energy_report.h"
+#include "runtime/run_folder.h"
 
 #ifndef GANGLION_VERSION
 #define GANGLION_VERSION "0.0.0"
-#endif
-#ifndef GANGLION_HEXAPOD_PLOTS
-#define GANGLION_HEXAPOD_PLOTS "apps/hexapod/plots.py"
 #endif
 
 namespace ganglion::apps::hexapod {
@@ -80,14 +79,17 @@ const std::map<std::string, FlagSpec>& flag_table() {
       {"--config", {true, {"learn", "walk"}}},       // robot body
       {"--fake-fault", {true, {"learn", "walk"}}},   // robot body, with --fake-bus
       {"--fake-bus", {false, {"learn", "walk"}}},    // robot body: SIMULATION on the in-process bus
+      {"--adopt-config", {false, {"learn"}}},        // robot body, with --resume
       {"--raster", {false, {"learn", "walk", "replay"}}},
       {"--quiet", {false, {"learn", "walk", "replay", "sweep"}}},
       {"--no-calibrate", {false, {"learn", "walk", "sweep"}}},
       {"--randomize", {true, {"learn", "walk", "sweep", "calibrate"}}},
+      {"--force", {false, {"learn", "walk", "sweep", "calibrate"}}},
       {"--circuit", {true, {"learn", "walk", "sweep"}}},
       {"--plugin", {true, {"learn", "walk", "sweep"}}},
       {"--set", {true, {"learn", "walk", "sweep"}}},
       {"--no-plots", {false, {"replay"}}},
+      {"--data-dir", {true, {"learn", "walk", "replay", "sweep"}}},
   };
   return table;
 }
@@ -230,6 +232,8 @@ void apply_flag(HexapodCommand& c, const std::string& flag, const std::string& v
       c.abort_after = parse_integer(flag, value, 0);
     } else if (flag == "--config") {
       c.robot_config = value;
+    } else if (flag == "--data-dir") {
+      c.data_directory = value;
     } else if (flag == "--fake-fault") {
       c.fake_fault = value;
     } else if (flag == "--circuit") {
@@ -255,11 +259,12 @@ Learn a tripod gait with the spiking CPG of Lele et al. (docs/hexapod.md).
 
 commands:
   learn   [--body paper|quasistatic|mujoco|mujoco-fast] [--rule literal|paper|improved] [--seed N]
-          [--ticks T] [--lr X] [--out DIR] [--checkpoint-every N] [--raster] [--quiet] [--resume DIR]
+          [--ticks T] [--lr X] [--out DIR [--force]] [--checkpoint-every N] [--raster] [--quiet] [--resume DIR]
   walk    --weights FILE [--body B] [--seed N] [--ticks T] [--out DIR] [--raster] [--quiet]
   walk    --gait tripod|wave|ripple|four|drop --body mujoco|mujoco-fast [--seconds S (10)] [--seed N] [--out DIR]
   learn, walk with --body mujoco: [--record FILE.mp4] [--frames DIR]  (chase camera, 30 fps simulated)
   replay  DIR [--raster] [--quiet] [--no-plots]
+  status  DIR   where a learn run stands (its status.json): running, stopped (and why) or finished
   sweep   --body B[,B] --seeds N --lr LIST --rule R[,R] --ticks T --out DIR [--threads N] [--first-seed N]
   calibrate --body mujoco|mujoco-fast [--seed N] [--randomize F] [--out DIR]   the self-calibration alone
           (learn runs it first unless --no-calibrate): calibration.json in DIR, the values on stdout
@@ -279,8 +284,14 @@ physics and robot-like bodies (learn, walk, sweep; docs/hexapod.md "Bodies that 
   --free-fall A            m/s²: a movement whose smallest |accel| is below A dropped (2.94 on MuJoCo; 0 = off)
   --randomize all|F[,F]    a MuJoCo body drawn from the seed: mass, friction, servo, imu, camera, floor, battery
 
+shipped data (docs/hardware.md "Where the programs find their data"):
+  --data-dir DIR           energy profiles and plots.py are searched for here first, then in
+                           $GANGLION_DATA_DIR, then in <exe>/../share/ganglion (the MuJoCo model: the last two)
+
   --help      this text        --version   the version
-exit codes: 0 ok, 1 run failed, 2 usage error, 3 replay could not make plots
+--out DIR (learn, walk, sweep, calibrate) must be missing or empty; --force empties it first (a fresh start)
+
+exit codes: 0 ok, 1 run failed, 2 usage error or an --out folder in use, 3 replay could not make plots
 )";
 }
 
@@ -296,8 +307,10 @@ HexapodCommand parse_hexapod_args(const std::vector<std::string>& args) {
     c.subcommand = "version";
     return c;
   }
-  static const std::set<std::string> commands = {"learn", "walk", "replay", "sweep", "calibrate"};
-  if (!commands.count(first)) throw UsageError("unknown command '" + first + "' (learn, walk, replay, sweep, calibrate)");
+  static const std::set<std::string> commands = {"learn", "walk", "replay", "sweep", "status", "calibrate"};
+  if (!commands.count(first)) {
+    throw UsageError("unknown command '" + first + "' (learn, walk, replay, sweep, status, calibrate)");
+  }
   c.subcommand = first;
   bool sweep_has_body = false, sweep_has_lr = false, sweep_has_rule = false;
   bool has_seconds = false, has_ticks = false;
@@ -308,7 +321,7 @@ HexapodCommand parse_hexapod_args(const std::vector<std::string>& args) {
       return c;
     }
     if (a.rfind("--", 0) != 0) {
-      if (c.subcommand == "replay" && c.replay.empty()) {
+      if ((c.subcommand == "replay" || c.subcommand == "status") && c.replay.empty()) {
         c.replay = a;
         continue;
       }
@@ -335,9 +348,15 @@ HexapodCommand parse_hexapod_args(const std::vector<std::string>& args) {
       c.run.calibrate = false;
     } else if (a == "--fake-bus") {
       c.fake_bus = true;
+    } else if (a == "--force") {
+      c.force = true;
+    } else if (a == "--adopt-config") {
+      c.adopt_config = true;
     }
   }
   if (c.subcommand == "replay" && c.replay.empty()) throw UsageError("replay needs a run folder: replay DIR");
+  if (c.subcommand == "status" && c.replay.empty()) throw UsageError("status needs a run folder: status DIR");
+  if (c.force && !c.resume.empty()) throw UsageError("flag --force: give --force (a fresh start) or --resume, not both");
   if (c.run.circuit.file.empty()) {
     if (!c.run.circuit.plugins.empty() || !c.run.circuit.overrides.empty()) {
       throw UsageError(std::string(c.run.circuit.plugins.empty() ? "flag --set" : "flag --plugin") + " needs --circuit FILE");
@@ -380,7 +399,7 @@ HexapodCommand parse_hexapod_args(const std::vector<std::string>& args) {
     (void)sweep_has_body;
     c.sweep.base = c.run;
   }
-  if (c.subcommand != "replay") {
+  if (c.subcommand != "replay" && c.subcommand != "status") {
     try {
       HexapodRunConfig checked = c.run;
       if (c.subcommand == "sweep") checked.body = c.sweep.bodies.front();  // run_sweep validates every body
@@ -518,10 +537,28 @@ json read_json(const fs::path& file) {
   }
 }
 
+// --out: a fresh folder, or an emptied one with --force (runtime/run_folder.h); RunFolderInUse exits 2.
+void open_run_folder(const fs::path& dir, const HexapodCommand& cmd, bool resumable) {
+  try {
+    runtime::open_run_folder(dir, cmd.force ? runtime::ExistingFolder::kReplace : runtime::ExistingFolder::kRefuse,
+                             resumable);
+  } catch (const runtime::RunFolderInUse& e) {
+    throw UsageError(e.what());
+  }
+}
+
 void write_json(const fs::path& file, const json& j) { runtime::write_file_atomically(file, j.dump(2) + "\n"); }
 
-std::vector<runtime::EnergyProfile> default_profiles() {
-  return {runtime::find_energy_profile("paper"), runtime::find_energy_profile("loihi")};
+std::vector<runtime::EnergyProfile> default_profiles(const HexapodCommand& cmd) {
+  const auto search_path = runtime::energy_profile_search_path(cmd.data_directory);
+  return {runtime::find_energy_profile("paper", search_path), runtime::find_energy_profile("loihi", search_path)};
+}
+
+// status.json: where a run stands, for scripts ("state": running | stopped | finished); `tick` is the
+// last whole tick saved, `ticks` the run's length.
+json status_json(const std::string& state, Tick tick, Tick ticks, double cumulative_reward) {
+  return json{{"format_version", 1}, {"state", state}, {"tick", tick}, {"ticks", ticks},
+              {"cumulative_reward", cumulative_reward}};
 }
 
 json energy_json(const runtime::Counts& counts, const std::vector<runtime::EnergyProfile>& profiles) {
@@ -663,6 +700,39 @@ void replay_movements(devices::Body& body, const fs::path& ticks_csv, Tick ticks
   }
 }
 
+#if GANGLION_HAVE_ROBOT
+// --body robot: the config in force (find_robot_config), recorded in the run folder as robot_files.json. A
+// resume uses the recorded config (unless --config names another) and refuses, naming the difference, when
+// the file on disk is no longer what the run began with, unless --adopt-config takes it as it is now.
+std::unique_ptr<RobotSession> open_recorded_robot_session(const HexapodCommand& cmd, const fs::path& dir, bool resume,
+                                                          std::ostream& out) {
+  const fs::path record = dir / "robot_files.json";
+  json recorded;
+  RobotConfigChoice choice = find_robot_config(cmd.robot_config);
+  if (resume) {
+    recorded = read_json(record);
+    const json& path = recorded.at("config").at("path");
+    if (cmd.robot_config.empty()) {
+      choice = path.is_null() ? RobotConfigChoice{"", "the run folder's " + record.string()}
+                              : RobotConfigChoice{path.get<std::string>(), "the run folder's " + record.string()};
+    }
+  }
+  RobotConfig config = load_chosen_config(choice, out);
+  const json now = robot_files_json(choice, config);
+  if (resume) {
+    if (const std::string difference = robot_files_difference(recorded, now); !difference.empty()) {
+      if (!cmd.adopt_config) {
+        throw UsageError("--resume " + dir.string() + ": " + difference + " since the run began (" + record.string() +
+                         "); give --adopt-config to go on with the files as they are now");
+      }
+      out << "robot: adopting the changed files: " << difference << "\n";
+    }
+  }
+  if (!resume || cmd.adopt_config) write_json(record, now);
+  return open_robot_session(std::move(config), cmd.fake_bus, cmd.fake_fault, out);
+}
+#endif
+
 int run_loop_command(const HexapodCommand& cmd, std::ostream& out, std::ostream& err) {
   const bool resume = !cmd.resume.empty();
   const fs::path dir = resume ? fs::path(cmd.resume)
@@ -672,7 +742,8 @@ int run_loop_command(const HexapodCommand& cmd, std::ostream& out, std::ostream&
                                                                 "-seed" + std::to_string(cmd.run.seed));
   HexapodRunConfig config = resume ? config_from_json(read_json(dir / "config.json"), (dir / "config.json").string())
                                    : cmd.run;
-  const auto profiles = default_profiles();
+  const auto profiles = default_profiles(cmd);
+  if (!resume) open_run_folder(dir, cmd, true);
   fs::create_directories(dir / "weights");
   // A MuJoCo body cannot restore its drivers' timers and state from a checkpoint. Its run is deterministic,
   // so a resume rebuilds it and replays the leg sets of the ticks before the checkpoint (ticks.csv).
@@ -685,7 +756,7 @@ int run_loop_command(const HexapodCommand& cmd, std::ostream& out, std::ostream&
   // ---- robot body: the session outlives the loop; a safe stop ends the run (apps/hexapod/safe_stop.h)
 #if GANGLION_HAVE_ROBOT
   std::unique_ptr<RobotSession> robot;
-  if (config.body == "robot") robot = open_robot_session(cmd.robot_config, cmd.fake_bus, cmd.fake_fault, out);
+  if (config.body == "robot") robot = open_recorded_robot_session(cmd, dir, resume, out);
   PreparedBody prepared = robot ? PreparedBody{robot->take_body(), nullptr, 0.0}
                                  : prepare_body(config.body, config.seed, config.calibrate, config.randomize);
 #else
@@ -726,7 +797,9 @@ int run_loop_command(const HexapodCommand& cmd, std::ostream& out, std::ostream&
   const bool show_raster = !cmd.quiet && (cmd.raster || tty);
   const bool show_progress = !cmd.quiet && tty;
   const auto ids = kernels::hexapod_neuron_ids(loop.network(), loop.cpg());
+  double cumulative_reward = 0.0;
   loop.set_observer([&](const TickRecord& r) {
+    cumulative_reward = r.cumulative_reward;
     std::FILE* f = ticks_csv.get();
     std::fprintf(f, "%lld", static_cast<long long>(r.tick));
     for (int k = 0; k < 6; ++k) std::fprintf(f, ",%d", (r.legs >> k) & 1);
@@ -758,31 +831,47 @@ int run_loop_command(const HexapodCommand& cmd, std::ostream& out, std::ostream&
           << std::flush;
     }
   });
-  auto save_checkpoint = [&] {
+  // The run folder's state: the CSVs flushed, and checkpoint.bin (atomic) with their byte offsets.
+  Tick saved_tick = loop.tick();
+  auto save_state = [&] {
     offsets.ticks = ticks_csv.flush();
     offsets.spikes = spikes_csv.flush();
     const auto* p = reinterpret_cast<const std::byte*>(&offsets);
+    loop.save_checkpoint(dir / "checkpoint.bin", std::span<const std::byte>(p, sizeof offsets));
+    saved_tick = loop.tick();
+    write_json(dir / "status.json", status_json("running", saved_tick, config.ticks, cumulative_reward));
+  };
+  auto save_checkpoint = [&] {
     runtime::write_file_atomically(dir / "weights" / ("tick_" + std::to_string(loop.tick()) + ".csv"),
                                    weights_csv(loop.weight_matrix()));
-    loop.save_checkpoint(dir / "checkpoint.bin", std::span<const std::byte>(p, sizeof offsets));
+    save_state();
   };
+  // A robot run goes one tick at a time and saves its state after every tick. A stop (device fault, signal,
+  // button) interrupts the tick being commanded after its network step but before its movement report, so
+  // the run folder is left at the last whole tick, and a resume redoes the interrupted one: every file then
+  // agrees, and the resumed run is the unbroken one.
+  const bool tick_by_tick = config.body == "robot";
+  if (tick_by_tick && !resume) save_state();
   const Tick every = cmd.checkpoint_every;
   while (loop.tick() < config.ticks) {
     Tick end = std::min<Tick>(config.ticks, (loop.tick() / every + 1) * every);
     if (cmd.abort_after >= 0 && cmd.abort_after >= loop.tick()) end = std::min(end, cmd.abort_after + 1);
+    if (tick_by_tick) end = loop.tick() + 1;
 #if GANGLION_HAVE_ROBOT
     try {
       loop.run(end - loop.tick());
-    } catch (const RobotStopped&) {
-      // The legs are parked (safe stance, then PWM off); learning stops here with a checkpoint.
-      save_checkpoint();
+    } catch (const RobotStopped& e) {
+      // The legs are parked (safe stance, then PWM off); learning stops at the last whole tick, saved.
       const auto park = robot->body().park_result();
       err << "robot: " << (park && park->ok() ? "legs in the safe stance, then PWM all-off"
                                              : "parking failed: " + (park ? (park->stance.ok() ? park->all_off.message
                                                                                                : park->stance.message)
                                                                           : std::string("the robot thread did not answer")))
-          << "; learning stopped; checkpoint " << (dir / "checkpoint.bin").string() << " at tick " << loop.tick()
-          << "\n";
+          << "; learning stopped; checkpoint " << (dir / "checkpoint.bin").string() << " at tick " << saved_tick
+          << " (tick " << saved_tick << " is redone on --resume)\n";
+      json status = status_json("stopped", saved_tick, config.ticks, cumulative_reward);
+      status["stop"] = e.what();
+      write_json(dir / "status.json", status);
       throw;
     }
 #else
@@ -793,7 +882,11 @@ int run_loop_command(const HexapodCommand& cmd, std::ostream& out, std::ostream&
       spikes_csv.flush();
       std::_Exit(75);  // testing aid: a kill between checkpoints
     }
-    if (loop.tick() % every == 0 || loop.tick() == config.ticks) save_checkpoint();
+    if (loop.tick() % every == 0 || loop.tick() == config.ticks) {
+      save_checkpoint();
+    } else if (tick_by_tick) {
+      save_state();
+    }
   }
 #if GANGLION_HAVE_ROBOT
   if (robot) {
@@ -812,6 +905,10 @@ int run_loop_command(const HexapodCommand& cmd, std::ostream& out, std::ostream&
   if (physics) summary.update(*physics);
   if (json draws = randomization_json(loop.body()); !draws.is_null()) summary["randomization"] = std::move(draws);
   write_json(dir / "summary.json", summary);
+  json status = status_json("finished", outcome.ticks, config.ticks, outcome.cumulative_reward);
+  status["converged"] = outcome.converged;
+  status["convergence_tick"] = outcome.converged ? json(outcome.convergence_tick) : json(nullptr);
+  write_json(dir / "status.json", status);
   print_summary(out, "ganglion-hexapod " + cmd.subcommand, config, outcome, profiles, dir);
   if (physics) print_physics(out, *physics);
   (void)err;
@@ -823,8 +920,8 @@ int calibrate_command(const HexapodCommand& cmd, std::ostream& out) {
   const HexapodRunConfig& r = cmd.run;  // a physics body (parse_hexapod_args)
   const fs::path dir = !cmd.out.empty() ? fs::path(cmd.out)
                                         : fs::path("runs") / ("calibrate-" + r.body + "-seed" + std::to_string(r.seed));
+  open_run_folder(dir, cmd, false);
   PreparedBody prepared = prepare_body(r.body, r.seed, true, r.randomize);
-  fs::create_directories(dir);
   json calibration = prepared.calibration;
   calibration["body"] = r.body;
   calibration["seed"] = r.seed;
@@ -844,13 +941,34 @@ int calibrate_command(const HexapodCommand& cmd, std::ostream& out) {
   return 0;
 }
 
+// status DIR: status.json, as one line a person reads; exit 1 when DIR has none.
+int status_command(const HexapodCommand& cmd, std::ostream& out) {
+  const fs::path dir(cmd.replay);
+  const json status = read_json(dir / "status.json");
+  const std::string state = status.at("state").get<std::string>();
+  out << dir.string() << ": " << state << " at tick " << status.at("tick").get<Tick>() << " of "
+      << status.at("ticks").get<Tick>() << ", cumulative reward " << status.at("cumulative_reward").get<double>();
+  if (state == "finished") {
+    out << (status.at("converged").get<bool>()
+                ? ", converged at tick " + std::to_string(status.at("convergence_tick").get<Tick>())
+                : std::string(", not converged"));
+  } else if (state == "stopped") {
+    out << "; " << status.at("stop").get<std::string>() << "; go on with: ganglion-hexapod learn --resume "
+        << dir.string();
+  } else {
+    out << " (its last checkpoint; a run that was killed resumes from here with --resume)";
+  }
+  out << "\n";
+  return 0;
+}
+
 // walk --gait: a reference gait on a physics body, for S simulated seconds; no network.
 int gait_command(const HexapodCommand& cmd, std::ostream& out) {
   const HexapodRunConfig& r = cmd.run;
   const fs::path dir = !cmd.out.empty() ? fs::path(cmd.out)
                                         : fs::path("runs") / ("walk-" + r.body + "-" + cmd.gait + "-seed" +
                                                               std::to_string(r.seed));
-  fs::create_directories(dir);
+  open_run_folder(dir, cmd, false);
   write_json(dir / "config.json", json{{"format_version", 1}, {"body", r.body}, {"gait", cmd.gait},
                                        {"seconds", cmd.seconds}, {"seed", r.seed},
                                        {"randomize", randomize_text(r.randomize)}});
@@ -903,7 +1021,8 @@ int replay_command(const HexapodCommand& cmd, std::ostream& out, std::ostream& e
   }
   if (fs::exists(dir / "summary.json")) out << read_json(dir / "summary.json").dump(2) << "\n";
   if (cmd.no_plots) return 0;
-  const std::string command = "/usr/bin/python3 '" + std::string(GANGLION_HEXAPOD_PLOTS) + "' '" + dir.string() + "'";
+  const fs::path plots = runtime::find_data_file("plots.py", cmd.data_directory);
+  const std::string command = "/usr/bin/python3 '" + plots.string() + "' '" + dir.string() + "'";
   if (std::system(command.c_str()) != 0) {
     err << "ganglion-hexapod replay: the plots could not be made (" << command << " failed)\n";
     return 3;
@@ -914,8 +1033,8 @@ int replay_command(const HexapodCommand& cmd, std::ostream& out, std::ostream& e
 
 int sweep_command(const HexapodCommand& cmd, std::ostream& out, std::ostream& err) {
   const fs::path dir = cmd.out.empty() ? fs::path("runs/sweep") : fs::path(cmd.out);
-  fs::create_directories(dir);
-  const auto profiles = default_profiles();
+  open_run_folder(dir, cmd, false);
+  const auto profiles = default_profiles(cmd);
   const bool tty = ::isatty(STDERR_FILENO) == 1 && !cmd.quiet;
   const auto runs = run_sweep(cmd.sweep, [&](std::size_t done, std::size_t total) {
     if (!tty) return;
@@ -1008,6 +1127,7 @@ int hexapod_main(const std::vector<std::string>& args, std::ostream& out, std::o
   }
   try {
     if (cmd.subcommand == "replay") return replay_command(cmd, out, err);
+    if (cmd.subcommand == "status") return status_command(cmd, out);
     if (cmd.subcommand == "sweep") return sweep_command(cmd, out, err);
     if (cmd.subcommand == "walk" && !cmd.gait.empty()) return gait_command(cmd, out);
     if (cmd.subcommand == "calibrate") return calibrate_command(cmd, out);
@@ -1017,6 +1137,9 @@ int hexapod_main(const std::vector<std::string>& args, std::ostream& out, std::o
     err << "ganglion-hexapod " << cmd.subcommand << ": robot stopped: " << e.what() << "\n";
     return robot_stop_exit_code(e.stop());
 #endif
+  } catch (const UsageError& e) {  // found only once the command runs: an --out folder in use, a changed config
+    err << "ganglion-hexapod " << cmd.subcommand << ": " << e.what() << "\n";
+    return 2;
   } catch (const std::exception& e) {
     err << "ganglion-hexapod " << cmd.subcommand << ": " << e.what() << "\n";
     return 1;

@@ -3,6 +3,7 @@
 
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstdlib>
@@ -11,6 +12,8 @@
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "apps/hexapod/hexapod_cli.h"
 #include "apps/hexapod/hexapod_loop.h"
@@ -265,6 +268,59 @@ TEST(HexapodCli, LearnResumedAfterAKillWritesTheSameRunFolder) {
     EXPECT_EQ(slurp(unbroken / file), slurp(killed / file)) << file;
   }
   EXPECT_FALSE(slurp(unbroken / "ticks.csv").empty());
+}
+
+
+TEST(HexapodCli, OutIntoANonEmptyFolderIsRefusedWithExit2AndLeavesItAlone) {
+  const fs::path dir = fresh_dir("busy");
+  fs::create_directories(dir / "plots");
+  { std::ofstream(dir / "plots" / "old.png") << "old"; }
+  std::ostringstream out, err;
+  EXPECT_EQ(hexapod_main({"learn", "--body", "paper", "--ticks", "5", "--quiet", "--out", dir.string()}, out, err), 2);
+  EXPECT_EQ(err.str(), "ganglion-hexapod learn: --out " + dir.string() +
+                           ": the folder exists and is not empty; give --force to start afresh (removes what is in "
+                           "it) or --resume " + dir.string() + " to go on\n");
+  EXPECT_EQ(slurp(dir / "plots" / "old.png"), "old");
+  EXPECT_FALSE(fs::exists(dir / "ticks.csv"));
+  EXPECT_EQ(run_binary("sweep --body paper --seeds 1 --lr 0.5 --rule paper --ticks 5 --quiet --out " + dir.string()), 2);
+  EXPECT_EQ(run_binary("learn --body paper --ticks 5 --quiet --force --resume " + dir.string()), 2);
+}
+
+TEST(HexapodCli, ForceStartsAfreshWithoutTheOldRunsPlots) {
+  const fs::path dir = fresh_dir("force");
+  ASSERT_EQ(run_binary("learn --body paper --seed 2 --ticks 40 --quiet --out " + dir.string()), 0);
+  fs::create_directories(dir / "plots");
+  { std::ofstream(dir / "plots" / "old.png") << "old"; }
+  ASSERT_EQ(run_binary("learn --body paper --seed 2 --ticks 7 --quiet --force --out " + dir.string()), 0);
+  EXPECT_FALSE(fs::exists(dir / "plots"));
+  EXPECT_FALSE(fs::exists(dir / "weights" / "tick_40.csv"));
+  const std::string ticks = slurp(dir / "ticks.csv");
+  EXPECT_EQ(std::count(ticks.begin(), ticks.end(), '\n'), 8);  // the header and ticks 0..6
+  EXPECT_EQ(nlohmann::json::parse(slurp(dir / "summary.json")).at("ticks"), 7);
+}
+
+TEST(HexapodCli, StatusSaysWhereAFinishedAndAKilledRunStand) {
+  const fs::path finished = fresh_dir("status-finished");
+  ASSERT_EQ(run_binary("learn --body paper --seed 3 --ticks 30 --quiet --out " + finished.string()), 0);
+  const auto status = nlohmann::json::parse(slurp(finished / "status.json"));
+  const auto summary = nlohmann::json::parse(slurp(finished / "summary.json"));
+  EXPECT_EQ(status.at("state"), "finished");
+  EXPECT_EQ(status.at("tick"), 30);
+  EXPECT_EQ(status.at("ticks"), 30);
+  EXPECT_EQ(status.at("cumulative_reward"), summary.at("cumulative_reward"));
+  EXPECT_EQ(status.at("converged"), summary.at("converged"));
+  std::ostringstream out, err;
+  EXPECT_EQ(hexapod_main({"status", finished.string()}, out, err), 0);
+  EXPECT_EQ(out.str().rfind(finished.string() + ": finished at tick 30 of 30, cumulative reward ", 0), 0u) << out.str();
+
+  const fs::path killed = fresh_dir("status-killed");
+  ASSERT_EQ(run_binary("learn --body paper --seed 3 --ticks 350 --checkpoint-every 100 --quiet --abort-after 170 --out " +
+                       killed.string()),
+            75);
+  EXPECT_EQ(nlohmann::json::parse(slurp(killed / "status.json")).at("state"), "running");
+  EXPECT_EQ(nlohmann::json::parse(slurp(killed / "status.json")).at("tick"), 100);
+  std::ostringstream none_out, none_err;
+  EXPECT_EQ(hexapod_main({"status", (killed / "nothing").string()}, none_out, none_err), 1);
 }
 
 }  // namespace

@@ -27,8 +27,8 @@
 //   from the seed before bring-up; draws() says what was drawn. The attitude error is measured against the
 //   direction of gravity, which a tilted floor turns away from the floor's normal.
 //   make_mujoco_body(name, seed, randomize): "mujoco" (rendered camera) and "mujoco-fast" (pose camera);
-//   nullptr for any other name. The default model is devices/sim/mujoco/raspclaws.xml of the source tree
-//   (GANGLION_MUJOCO_MODEL); the environment is never read.
+//   nullptr for any other name. An empty model_path is the shipped model, mujoco/raspclaws.xml in the
+//   shipped-data directories (runtime/data_directory.h; devices/sim/mujoco/raspclaws.xml in the source tree).
 #pragma once
 
 #include <chrono>
@@ -55,10 +55,11 @@
 
 namespace ganglion::devices::sim::mujoco {
 
+// The shipped model's path; throws ConfigError naming the folders searched when it is not found.
 std::string default_model_path();
 
 struct MujocoBodyParameters {
-  std::string model_path = default_model_path();
+  std::string model_path;           // empty: default_model_path()
   std::uint64_t seed = 1;
   bool render = true;               // front camera through OSMesa; false: PoseFrameSource
   int camera_width = 160;
