@@ -87,6 +87,7 @@ struct HexapodLiteralRule {
   static constexpr const char* kName = "hexapod_literal";
   using Params = HexapodRuleParams;
   static void validate(const Params& p, std::string_view where) { kernels::validate(p, where); }
+  static runtime::WeightBounds weight_bounds(const Params& p) { return {p.weight_min, p.weight_max}; }
   static runtime::LearnResult learn_row(const Params& p, const runtime::LearnRow& row) {
     return detail::hexapod_learn_row<false>(p, row, row.modulators[p.reward], 0.0);
   }
@@ -96,6 +97,7 @@ struct HexapodPaperRule {
   static constexpr const char* kName = "hexapod_paper";
   using Params = HexapodRuleParams;
   static void validate(const Params& p, std::string_view where) { kernels::validate(p, where); }
+  static runtime::WeightBounds weight_bounds(const Params& p) { return {p.weight_min, p.weight_max}; }
   static runtime::LearnResult learn_row(const Params& p, const runtime::LearnRow& row) {
     return detail::hexapod_learn_row<true>(p, row, row.modulators[p.reward], row.modulators[p.reward_unfired]);
   }
@@ -105,6 +107,7 @@ struct HexapodImprovedRule {
   static constexpr const char* kName = "hexapod_improved";
   using Params = HexapodRuleParams;
   static void validate(const Params& p, std::string_view where) { kernels::validate(p, where); }
+  static runtime::WeightBounds weight_bounds(const Params& p) { return {p.weight_min, p.weight_max}; }
   static runtime::LearnResult learn_row(const Params& p, const runtime::LearnRow& row) {
     const double lost_legs = row.modulators[p.lost_legs];
     const double fired = row.modulators[p.reward] + (lost_legs == 3.0 ? p.lost_three_legs_fired : 0.0);

@@ -77,6 +77,7 @@ struct PairStdp {
   using Params = StdpParams;
   static void validate(const Params& p, std::string_view where) { kernels::validate(p, where); }
   static bool learn_every_row(const Params&, std::span<const double>, bool any_post_spiked) { return any_post_spiked; }
+  static runtime::WeightBounds weight_bounds(const Params& p) { return {p.w_min, p.w_max}; }
   static runtime::LearnResult learn_row(const Params& p, const runtime::LearnRow& row) {
     runtime::LearnResult result;
     for (std::size_t k = 0; k < row.targets.size(); ++k) {
@@ -109,6 +110,7 @@ struct RewardStdp {
   static bool learn_every_row(const Params& p, std::span<const double> modulators, bool any_post_spiked) {
     return any_post_spiked || modulators[p.reward] != 0.0;
   }
+  static runtime::WeightBounds weight_bounds(const Params& p) { return {p.stdp.w_min, p.stdp.w_max}; }
   static runtime::LearnResult learn_row(const Params& p, const runtime::LearnRow& row) {
     const double reward = row.modulators[p.reward];
     const double t = static_cast<double>(row.tick);

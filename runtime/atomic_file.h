@@ -15,7 +15,5 @@ namespace ganglion::runtime {
 
 void write_file_atomically(const std::filesystem::path& path, std::span<const std::byte> bytes);
 void write_file_atomically(const std::filesystem::path& path, std::string_view text);
-// Reads a whole file; throws std::runtime_error naming the path if it cannot.
-std::vector<std::byte> read_file(const std::filesystem::path& path);
 
 }  // namespace ganglion::runtime

@@ -89,8 +89,10 @@ void CheckpointReader::finish() {
   if (position_ != end_) fail(std::to_string(end_ - position_) + " unread bytes at the end");
 }
 
-void CheckpointReader::fail(const std::string& what) const {
-  throw ConfigError("checkpoint " + name_, "contents", what);
+void CheckpointReader::fail(const std::string& what) const { fail("contents", what); }
+
+void CheckpointReader::fail(const std::string& field, const std::string& what) const {
+  throw ConfigError("checkpoint " + name_, field, what);
 }
 
 }  // namespace ganglion::runtime

@@ -4,6 +4,8 @@
 // fixed-width integers, IEEE floats as their bits, length-prefixed vectors and strings), then a u64
 // FNV-1a checksum of everything before it. The reader checks magic, version, checksum and every
 // length before it allocates, so a truncated, corrupt or foreign file is a clear error, never a crash.
+// The checksum only catches damage; the Simulator checks what every field means (docs/reliability.md).
+// Version 2 added the run identity (RunIdentity) after the structure hash.
 #pragma once
 
 #include <cstdint>
@@ -20,7 +22,26 @@
 namespace ganglion::runtime {
 
 inline constexpr char kCheckpointMagic[8] = {'G', 'N', 'G', 'L', 'C', 'K', 'P', 'T'};
-inline constexpr std::uint32_t kCheckpointVersion = 1;
+inline constexpr std::uint32_t kCheckpointVersion = 2;
+
+// The largest tick a checkpoint may hold (2^40 ticks: 35 years at 1 kHz); flags that set a run's length
+// are bounded by it too.
+inline constexpr Tick kMaxCheckpointTick = Tick{1} << 40;
+
+// Which run a checkpoint belongs to. A resume refuses a checkpoint whose identity differs, naming the
+// first field that does, so a checkpoint copied from another run of the same network is not taken.
+struct RunIdentity {
+  std::uint64_t seed = 0;
+  std::uint64_t config_digest = 0;  // fnv1a of the run's configuration as the app writes it
+  std::string run_id;               // the run folder's own id (its config.json "run_id")
+  bool operator==(const RunIdentity&) const = default;
+};
+
+// What Simulator::load_checkpoint checks a checkpoint against, beyond its network.
+struct CheckpointExpectation {
+  RunIdentity identity;
+  Tick max_tick = kMaxCheckpointTick;  // the run's length: a checkpoint past it is refused
+};
 
 std::uint64_t fnv1a(std::span<const std::byte> bytes);
 
@@ -84,6 +105,8 @@ class CheckpointReader {
   // Fails unless every byte before the checksum was read.
   void finish();
   [[noreturn]] void fail(const std::string& what) const;
+  // The same naming the field: "checkpoint <name>: field '<field>': <what>".
+  [[noreturn]] void fail(const std::string& field, const std::string& what) const;
 
  private:
   template <class T>

@@ -1,18 +1,16 @@
 #include "runtime/energy_profile.h"
 
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
-#include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <set>
-#include <sstream>
 #include <system_error>
 #include <utility>
 
+#include "runtime/bounded_file.h"
 #include "runtime/check.h"
 #include "runtime/types.h"
 
@@ -380,7 +378,8 @@ class ProfileReader {
     json::sax_parse(text_, &checker);
     if (checker.error()) fail(checker.error()->offset, checker.error()->field, checker.error()->what);
 
-    const json document = json::parse(text_);
+    // The depth cap comes before JsonPositions, whose cost grows with the nesting.
+    const json document = parse_bounded_json(text_, file_.string());
     const JsonPositions positions(text_);
     if (const auto& duplicate = positions.first_duplicate()) {
       const auto first = line_column(text_, duplicate->first_offset);
@@ -511,21 +510,6 @@ class ProfileReader {
   std::string text_;
 };
 
-std::string read_file(const std::filesystem::path& file) {
-  std::error_code error;
-  if (std::filesystem::is_directory(file, error)) {
-    throw ConfigError(file.string() + ": cannot read energy profile: is a directory");
-  }
-  std::ifstream in(file, std::ios::binary);
-  if (!in) {
-    throw ConfigError(file.string() + ": cannot read energy profile: " + std::strerror(errno));
-  }
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  if (in.bad()) throw ConfigError(file.string() + ": cannot read energy profile: read failed");
-  return std::move(buffer).str();
-}
-
 }  // namespace
 
 std::span<const CountKind> count_kinds() { return kAllCountKinds; }
@@ -557,7 +541,7 @@ const EnergyPrice* EnergyProfile::price(CountKind kind) const {
 }
 
 EnergyProfile load_energy_profile(const std::filesystem::path& file) {
-  return ProfileReader(file, read_file(file)).read();
+  return ProfileReader(file, read_bounded_file(file, kEnergyProfileFileBound)).read();
 }
 
 std::vector<std::filesystem::path> energy_profile_search_path() {

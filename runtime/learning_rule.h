@@ -25,11 +25,16 @@
 //                            rows that carried a spike; row.pre_spiked says which did. Rows are then
 //                            visited in row order, otherwise in delivery order.
 // Rules without them see only the rows that carried a spike: pre_spiked is always true, synapse_state empty.
+//   R::weight_bounds(params) -> WeightBounds
+//                            the clip range [low, high] every weight of the projection stays in. The builder
+//                            refuses initial weights outside it, set_weights() too, and a checkpoint whose
+//                            weights leave it is refused (docs/reliability.md).
 #pragma once
 
 #include <concepts>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string_view>
 
@@ -53,6 +58,12 @@ struct LearnRow {
   std::uint32_t state_stride = 0;              // doubles per synapse in synapse_state
 };
 
+// The clip range of a rule's weights.
+struct WeightBounds {
+  float low = 0.0f;
+  float high = 0.0f;
+};
+
 // What learn_row did to one row.
 struct LearnResult {
   std::uint64_t changed = 0;  // weights changed
@@ -73,6 +84,11 @@ template <class R>
 concept RuleWithSynapseState = requires { { R::kSynapseState } -> std::convertible_to<std::size_t>; };
 
 template <class R>
+concept RuleWithWeightBounds = requires(const typename R::Params& params) {
+  { R::weight_bounds(params) } -> std::same_as<WeightBounds>;
+};
+
+template <class R>
 concept RuleLearningEveryRow = requires(const typename R::Params& params, std::span<const double> modulators) {
   { R::learn_every_row(params, modulators, true) } -> std::convertible_to<bool>;
 };
@@ -89,6 +105,8 @@ class LearningRuleBase {
   // Whether the rule may ever ask for every row (R::learn_every_row exists), and whether it does now.
   virtual bool may_learn_every_row() const { return false; }
   virtual bool learn_every_row(std::span<const double>, bool) const { return false; }
+  // R::weight_bounds(params), empty when the rule declares none.
+  virtual std::optional<WeightBounds> weight_bounds() const { return std::nullopt; }
 };
 
 template <LearningRule R>
@@ -124,6 +142,13 @@ class LearningRuleHolder final : public LearningRuleBase {
       return R::learn_every_row(params_, modulators, any_post_spiked);
     } else {
       return false;
+    }
+  }
+  std::optional<WeightBounds> weight_bounds() const override {
+    if constexpr (RuleWithWeightBounds<R>) {
+      return R::weight_bounds(params_);
+    } else {
+      return std::nullopt;
     }
   }
   const typename R::Params& params() const { return params_; }

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
+#include <sstream>
 #include <tuple>
 
 #include "runtime/check.h"
@@ -119,12 +121,49 @@ std::vector<float> Network::weights(ProjectionId projection) const {
   return out;
 }
 
+namespace {
+
+// Why `w` cannot be a weight of `p`, or empty.
+std::string weight_problem(const Projection& p, float w) {
+  std::ostringstream out;
+  out.precision(9);
+  if (!std::isfinite(w)) {
+    out << "weight " << w << " is not finite";
+  } else if (const auto bounds = p.rule ? p.rule->weight_bounds() : std::nullopt;
+             bounds && (w < bounds->low || w > bounds->high)) {
+    out << "weight " << w << " is outside rule '" << p.rule->name() << "''s clip range [" << bounds->low << ", "
+        << bounds->high << "]";
+  }
+  return out.str();
+}
+
+}  // namespace
+
+std::string Network::weight_violation(CoreId core_id) const {
+  const Core& core = cores_.at(core_id);
+  for (std::size_t r = 0; r < core.rows(); ++r) {
+    const Projection& p = projections_[core.row_projection[r]];
+    for (std::uint32_t k = core.row_begin[r]; k < core.row_begin[r + 1]; ++k) {
+      if (std::string problem = weight_problem(p, core.weight[k]); !problem.empty()) {
+        return projection_where(p.spec.name) + " synapse " +
+               std::to_string(core.row_first_synapse[r] + (k - core.row_begin[r])) + ": " + problem;
+      }
+    }
+  }
+  return {};
+}
+
 void Network::set_weights(ProjectionId projection, const std::vector<float>& weights) {
   const auto& p = projections_.at(projection);
   if (weights.size() != p.synapse_count) {
     throw ConfigError(projection_where(p.spec.name), "weights",
                       "expected " + std::to_string(p.synapse_count) + " weights, got " +
                           std::to_string(weights.size()));
+  }
+  for (std::size_t s = 0; s < weights.size(); ++s) {
+    if (std::string problem = weight_problem(p, weights[s]); !problem.empty()) {
+      throw ConfigError(projection_where(p.spec.name), "weights", "synapse " + std::to_string(s) + ": " + problem);
+    }
   }
   for (Core& core : cores_) {
     for (std::size_t r = 0; r < core.rows(); ++r) {
@@ -377,6 +416,11 @@ Network NetworkBuilder::build() && {
         Projection{projections_[p], tally.synapses_per_projection[p], it == rules_.end() ? nullptr : it->second});
   }
   complete_routes(net);
+  // A plastic projection's initial weights must lie in its rule's clip range: a checkpoint is checked
+  // against the same range, so every state a run can reach is one it can resume from.
+  for (CoreId c = 0; c < net.cores_.size(); ++c) {
+    if (std::string problem = net.weight_violation(c); !problem.empty()) throw ConfigError("network build: " + problem);
+  }
   net.modulator_names_ = modulators_;
   for (auto& init : initialisers_) init(config_.seed);
   net.groups_ = std::move(groups_);

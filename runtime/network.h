@@ -213,7 +213,12 @@ class Network {
   float weight(ProjectionId projection, std::uint32_t synapse) const;
   // All weights of a projection by synapse id, and (pre, post) group-local indices by synapse id.
   std::vector<float> weights(ProjectionId projection) const;
+  // Refuses (ConfigError naming the projection and synapse) a weight that is not finite, or outside the
+  // clip range of the projection's rule (LearningRuleBase::weight_bounds); the network is left unchanged.
   void set_weights(ProjectionId projection, const std::vector<float>& weights);
+  // The first weight of core `core` that set_weights() would refuse, described ("projection 'p' synapse 3:
+  // weight nan is not finite"); empty when every weight is finite and inside its rule's clip range.
+  std::string weight_violation(CoreId core) const;
   struct SynapseEnds {
     std::uint32_t pre;
     std::uint32_t post;

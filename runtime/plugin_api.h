@@ -21,7 +21,8 @@ namespace ganglion::runtime {
 class Registry;
 // 2: GroupBase::update_range consumes its input. 3: update_range and learn_rows take the core's
 // NumericalWarnings; UpdateResult, BatchUpdateResult and LearnResult report numerical trouble.
-inline constexpr std::uint32_t kPluginApiVersion = 3;
+// 4: LearningRuleBase::weight_bounds().
+inline constexpr std::uint32_t kPluginApiVersion = 4;
 inline constexpr const char* kPluginEntrySymbol = "ganglion_plugin_v1";
 }  // namespace ganglion::runtime
 

@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "runtime/atomic_file.h"
+#include "runtime/bounded_file.h"
 #include "runtime/check.h"
 #include "runtime/checkpoint_format.h"
 #include "runtime/random.h"
@@ -361,6 +362,7 @@ void Simulator::worker_loop(unsigned thread) {
 
 RunResult Simulator::run(Tick ticks, TickSource& source) {
   GANGLION_CHECK(!running_, "Simulator::run() called during a run (from a hook)");
+  GANGLION_CHECK(!damaged_, "Simulator::run() after a refused checkpoint left the state partly overwritten");
   if (ticks <= 0) return {};
   running_ = true;
   source_ = &source;
@@ -466,9 +468,14 @@ std::uint64_t structure_hash(const Network& net) {
 
 }  // namespace
 
-void Simulator::save_checkpoint(const std::filesystem::path& path, std::span<const std::byte> user) const {
+void Simulator::save_checkpoint(const std::filesystem::path& path, std::span<const std::byte> user,
+                                const RunIdentity& identity) const {
+  GANGLION_CHECK(!damaged_, "Simulator::save_checkpoint() after a refused checkpoint left the state partly overwritten");
   CheckpointWriter out;
   out.u64(structure_hash(network_));
+  out.u64(identity.seed);
+  out.u64(identity.config_digest);
+  out.string(identity.run_id);
   out.i64(tick_);
   out.u8(learn_pending_ ? 1 : 0);
   out.u64(barriers_);
@@ -502,16 +509,63 @@ void Simulator::save_checkpoint(const std::filesystem::path& path, std::span<con
   write_file_atomically(path, out.finish());
 }
 
-std::vector<std::byte> Simulator::load_checkpoint(const std::filesystem::path& path) {
+std::vector<std::byte> Simulator::load_checkpoint(const std::filesystem::path& path, const CheckpointExpectation& expected) {
   GANGLION_CHECK(!running_, "Simulator::load_checkpoint() called during a run (from a hook)");
-  CheckpointReader in(read_file(path), path.string());
+  return load_checkpoint_image(read_bounded_bytes(path, kCheckpointFileBound), path.string(), expected);
+}
+
+namespace {
+
+// The first element of `values` that is not finite, as "<what>[i] = nan"; empty when all are.
+template <class T>
+std::string first_non_finite(const std::vector<T>& values, const std::string& what) {
+  const auto it = std::find_if(values.begin(), values.end(), [](T v) { return !std::isfinite(v); });
+  if (it == values.end()) return {};
+  return what + "[" + std::to_string(it - values.begin()) + "] = " + std::to_string(*it) + " is not finite";
+}
+
+void refuse_identity(const CheckpointReader& in, const RunIdentity& stored, const RunIdentity& expected) {
+  const auto differs = [&](const std::string& field, const std::string& found, const std::string& wanted) {
+    in.fail(field, "it belongs to another run: " + found + " stored, this run's is " + wanted);
+  };
+  if (stored.seed != expected.seed) differs("seed", std::to_string(stored.seed), std::to_string(expected.seed));
+  if (stored.config_digest != expected.config_digest) {
+    differs("config_digest", std::to_string(stored.config_digest), std::to_string(expected.config_digest));
+  }
+  if (stored.run_id != expected.run_id) differs("run_id", "'" + stored.run_id + "'", "'" + expected.run_id + "'");
+}
+
+}  // namespace
+
+std::vector<std::byte> Simulator::load_checkpoint_image(std::vector<std::byte> image, const std::string& name,
+                                                        const CheckpointExpectation& expected) {
+  GANGLION_CHECK(!running_, "Simulator::load_checkpoint() called during a run (from a hook)");
+  CheckpointReader in(std::move(image), name);
   if (in.u64() != structure_hash(network_)) {
     in.fail("it was saved from a different network (structure hash differs)");
   }
+  RunIdentity identity;
+  identity.seed = in.u64();
+  identity.config_digest = in.u64();
+  identity.run_id = in.string();
+  if (identity != expected.identity) refuse_identity(in, identity, expected.identity);
   const Tick tick = in.i64();
-  const bool pending = in.u8() != 0;
+  if (tick < 0 || tick > expected.max_tick) {
+    in.fail("tick", std::to_string(tick) + " is outside the run's ticks [0, " +
+            std::to_string(expected.max_tick) + "]");
+  }
+  const std::uint8_t pending = in.u8();
+  if (pending > 1 || (pending == 1 && tick == 0)) {
+    in.fail("learn_pending", std::to_string(pending) + " at tick " + std::to_string(tick) + " (0 or 1, and 0 at tick 0)");
+  }
   const std::uint64_t barriers = in.u64();
+  if (barriers != static_cast<std::uint64_t>(tick)) {
+    in.fail("barriers", std::to_string(barriers) + ", but the tick is " + std::to_string(tick));
+  }
+  // From here on the live state is overwritten; a refusal leaves it damaged until a checkpoint loads.
+  damaged_ = true;
   in.vector_exact(modulators_, "modulators");
+  if (std::string bad = first_non_finite(modulators_, "modulator"); !bad.empty()) in.fail("modulators", bad);
   for (std::size_t g = 0; g < network_.group_count(); ++g) {
     auto& group = network_.group(static_cast<GroupId>(g));
     StateReader reader(in, group.name());
@@ -521,41 +575,58 @@ std::vector<std::byte> Simulator::load_checkpoint(const std::filesystem::path& p
   for (CoreId c = 0; c < cores_; ++c) {
     Core& core = network_.mutable_cores()[c];
     CoreState& state = core_state_[c];
-    in.vector_exact(core.weight, "core " + std::to_string(c) + " weights");
-    in.vector_exact(state.accumulators, "core " + std::to_string(c) + " accumulators");
-    in.vector_bounded(state.spiked, core.local_count, "core " + std::to_string(c) + " spikes");
-    in.vector_exact(state.spiked_flag, "core " + std::to_string(c) + " spike flags");
+    const std::string where = "core " + std::to_string(c);
+    in.vector_exact(core.weight, where + " weights");
+    if (std::string bad = network_.weight_violation(c); !bad.empty()) in.fail("weights", where + ": " + bad);
+    in.vector_exact(state.accumulators, where + " accumulators");
+    in.vector_bounded(state.spiked, core.local_count, where + " spikes");
+    in.vector_exact(state.spiked_flag, where + " spike flags");
     // update() clears only the flags of the listed spikes: the two must agree exactly.
     bool flags_agree = static_cast<std::size_t>(std::count(state.spiked_flag.begin(), state.spiked_flag.end(), 1)) ==
                            state.spiked.size() &&
                        std::all_of(state.spiked_flag.begin(), state.spiked_flag.end(), [](std::uint8_t f) { return f <= 1; });
     for (std::uint32_t local : state.spiked) flags_agree = flags_agree && local < core.local_count && state.spiked_flag[local] == 1;
-    if (!flags_agree) in.fail("core " + std::to_string(c) + " spikes and spike flags disagree");
-    in.vector_bounded(state.arrived_rows, state.arrived_rows.capacity(), "core " + std::to_string(c) + " rows");
-    if (state_stride_ > 0) in.vector_exact(state.synapse_state, "core " + std::to_string(c) + " rule state");
+    if (!flags_agree) in.fail(where + " spikes and spike flags disagree");
+    in.vector_bounded(state.arrived_rows, state.arrived_rows.capacity(), where + " rows");
+    for (std::uint32_t row : state.arrived_rows) {
+      if (row >= core.rows() || !plastic_[core.row_projection[row]]) {
+        in.fail(where + " rows: row " + std::to_string(row) + " is not a plastic row of the core");
+      }
+    }
+    if (state_stride_ > 0) {
+      in.vector_exact(state.synapse_state, where + " rule state");
+      if (std::string bad = first_non_finite(state.synapse_state, where + " rule state"); !bad.empty()) {
+        in.fail("rule_state", bad);
+      }
+    }
     state.counts = in.counts();
     const unsigned parity = static_cast<unsigned>((tick - 1) & 1);
     for (CoreId to = 0; to < cores_; ++to) {
-      const std::string where = "core " + std::to_string(c) + " outbox to core " + std::to_string(to);
-      in.vector_bounded(rows, core.routes_to_core[to], where);
+      const std::string box_where = where + " outbox to core " + std::to_string(to);
+      in.vector_bounded(rows, core.routes_to_core[to], box_where);
       outbox(parity ^ 1u, c, to).clear();
       auto& box = outbox(parity, c, to);
       box.clear();
       for (std::uint32_t row : rows) {
-        if (row >= network_.cores()[to].rows()) in.fail(where + ": no row " + std::to_string(row));
+        if (row >= network_.cores()[to].rows()) in.fail(box_where + ": no row " + std::to_string(row));
         box.push_back(network_.row_message(to, row));
       }
     }
   }
-  ingress_.set_entry_tick(in.i64());
+  const Tick entry_tick = in.i64();
+  if (entry_tick != tick) {
+    in.fail("ingress_tick", std::to_string(entry_tick) + ", but the tick is " + std::to_string(tick));
+  }
   std::vector<std::uint64_t> sequences;
   in.vector_bounded(sequences, ingress_.source_count(), "ingress sequence numbers");
-  ingress_.restore_sequence_numbers(sequences);
   std::vector<std::byte> user = in.bytes();
   in.finish();
+  ingress_.set_entry_tick(entry_tick);
+  ingress_.restore_sequence_numbers(sequences);
   tick_ = tick;
-  learn_pending_ = pending;
+  learn_pending_ = pending == 1;
   barriers_ = barriers;
+  damaged_ = false;
   return user;
 }
 

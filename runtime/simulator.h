@@ -56,6 +56,7 @@
 #include <thread>
 #include <vector>
 
+#include "runtime/checkpoint_format.h"
 #include "runtime/energy_ledger.h"
 #include "runtime/ingress.h"
 #include "runtime/network.h"
@@ -146,10 +147,22 @@ class Simulator {
   SpikeMonitor& add_spike_monitor(GroupId group, Tick begin = 0, Tick end = kForever);
   StateProbe& add_state_probe(GroupId group, std::string field, std::vector<std::uint32_t> neurons);
 
-  // Whole-state checkpoint; `user` is an opaque section the app saves beside it (its own loop state).
-  void save_checkpoint(const std::filesystem::path& path, std::span<const std::byte> user = {}) const;
-  // Restores a checkpoint made from the same network description; returns the user section.
-  std::vector<std::byte> load_checkpoint(const std::filesystem::path& path);
+  // Whole-state checkpoint; `user` is an opaque section the app saves beside it (its own loop state), and
+  // `identity` names the run it belongs to. The bytes are a function of the state alone (no padding, no
+  // time), so the same state always gives the same file.
+  void save_checkpoint(const std::filesystem::path& path, std::span<const std::byte> user = {},
+                       const RunIdentity& identity = {}) const;
+  // Restores a checkpoint made from the same network description and run; returns the user section.
+  // The file is read through read_bounded_file (kCheckpointFileBound) and every field is checked: the
+  // identity equals `expected.identity`; 0 <= tick <= expected.max_tick, and the tick, barrier count and
+  // ingress tick agree; modulators, weights and rule state are finite, weights inside their rule's clip
+  // range; spike lists, delivered rows and in-flight rows name neurons and rows that exist. A refusal is a
+  // ConfigError naming the file and the field; it leaves the state partly overwritten, so the Simulator
+  // then refuses to run or save (an abort) until a checkpoint loads.
+  std::vector<std::byte> load_checkpoint(const std::filesystem::path& path, const CheckpointExpectation& expected = {});
+  // The same from a checkpoint image in memory; `name` stands in for the file name in errors.
+  std::vector<std::byte> load_checkpoint_image(std::vector<std::byte> image, const std::string& name,
+                                               const CheckpointExpectation& expected = {});
 
   static constexpr Tick kForever = std::numeric_limits<Tick>::max();
 
@@ -207,6 +220,7 @@ class Simulator {
   Tick tick_ = 0;
   bool learn_pending_ = false;
   bool running_ = false;  // inside run(): hooks may not start another run or change the hook lists
+  bool damaged_ = false;  // a refused checkpoint left the state partly overwritten
   std::uint64_t barriers_ = 0;
 
   // Run control, written only in the io phase (ordered by the barrier).

@@ -2,10 +2,10 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include <fstream>
 #include <set>
-#include <sstream>
 #include <system_error>
+
+#include "runtime/bounded_file.h"
 
 namespace ganglion::circuit {
 namespace fs = std::filesystem;
@@ -112,22 +112,11 @@ Node parse_text(const std::string& text, const std::string& name, const Document
 
 std::string read_bounded(const fs::path& path, const DocumentLimits& limits, const SourceLocation& from,
                          const std::string& field) {
-  std::error_code ec;
-  const auto status = fs::status(path, ec);
-  if (ec || !fs::exists(status)) fail(from, field, "cannot read circuit file '" + path.string() + "': no such file");
-  if (!fs::is_regular_file(status)) fail(from, field, "'" + path.string() + "' is not a regular file");
-  const auto size = fs::file_size(path, ec);
-  if (ec) fail(from, field, "cannot read circuit file '" + path.string() + "': " + ec.message());
-  if (size > limits.max_file_bytes) {
-    fail(from, field, "circuit file '" + path.string() + "' is " + std::to_string(size) + " bytes, over the limit of " +
-                          std::to_string(limits.max_file_bytes));
+  try {
+    return runtime::read_bounded_file(path, runtime::FileBound{"circuit file", limits.max_file_bytes});
+  } catch (const ConfigError& e) {
+    fail(from, field, e.what());
   }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) fail(from, field, "cannot open circuit file '" + path.string() + "'");
-  std::string text(static_cast<std::size_t>(size), '\0');
-  in.read(text.data(), static_cast<std::streamsize>(size));
-  text.resize(static_cast<std::size_t>(in.gcount()));
-  return text;
 }
 
 const std::set<std::string, std::less<>> kListSections = {"groups", "inputs", "connections", "modulators", "recorders", "plugins"};

@@ -222,7 +222,7 @@ TEST_F(IncludeFiles, RejectsMissingAndOversizedFiles) {
     FAIL();
   } catch (const ConfigError& e) {
     EXPECT_EQ(e.where(), (dir_ / "a.yaml").string() + ":2:11");
-    EXPECT_NE(std::string(e.what()).find("no such file"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("No such file or directory"), std::string::npos) << e.what();
   }
   write("big.yaml", kHead + "# " + std::string(5u << 20, 'x') + "\n");
   try {

@@ -1,0 +1,226 @@
+// Checkpoints whose checksum is right but whose content is forged or foreign (runtime/simulator.h,
+// load_checkpoint): each is a ConfigError naming the file and the field, never a crash.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <limits>
+
+#include "kernels/stdp.h"
+#include "runtime/atomic_file.h"
+#include "runtime/bounded_file.h"
+#include "runtime/checkpoint_format.h"
+#include "runtime/simulator.h"
+#include "test_networks_support.h"
+
+namespace ganglion {
+namespace {
+
+namespace fs = std::filesystem;
+using runtime::CheckpointExpectation;
+using runtime::RunIdentity;
+using runtime::Simulator;
+
+// Byte offsets of the fixed fields at the head of a version-2 checkpoint.
+constexpr std::size_t kRunIdOffset = 8 + 4 + 8 + 8 + 8;  // magic, version, structure hash, seed, digest
+
+std::size_t tick_offset(const std::string& run_id) { return kRunIdOffset + 8 + run_id.size(); }
+
+std::size_t first_core_with_synapses(const runtime::Network& net) {
+  for (std::size_t c = 0; c < net.cores().size(); ++c) {
+    if (net.cores()[c].weight.size() >= 4) return c;
+  }
+  ADD_FAILURE() << "no core with 4 synapses";
+  return 0;
+}
+
+class CheckpointValidation : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("ganglion_ckpt_validation_" + std::to_string(::getpid()));
+    fs::create_directories(dir_);
+    path_ = dir_ / "state.ckpt";
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  std::vector<std::byte> image() const { return runtime::read_bounded_bytes(path_, runtime::kCheckpointFileBound); }
+  // Writes `bytes` back with a valid checksum, as a forger would.
+  void write_forged(std::vector<std::byte> bytes) const {
+    bytes.resize(bytes.size() - 8);
+    const std::uint64_t sum = runtime::fnv1a(bytes);
+    const auto* p = reinterpret_cast<const std::byte*>(&sum);
+    bytes.insert(bytes.end(), p, p + 8);
+    runtime::write_file_atomically(path_, bytes);
+  }
+  template <class T>
+  void forge(std::size_t offset, T value) const {
+    std::vector<std::byte> bytes = image();
+    std::memcpy(bytes.data() + offset, &value, sizeof value);
+    write_forged(std::move(bytes));
+  }
+  // The offset of the first occurrence of `needle` in the checkpoint.
+  std::size_t find(std::span<const std::byte> needle) const {
+    const std::vector<std::byte> bytes = image();
+    const auto it = std::search(bytes.begin(), bytes.end(), needle.begin(), needle.end());
+    EXPECT_NE(it, bytes.end());
+    return static_cast<std::size_t>(it - bytes.begin());
+  }
+  std::string load_error(Simulator& sim, const CheckpointExpectation& expected = {}) const {
+    try {
+      sim.load_checkpoint(path_, expected);
+    } catch (const ConfigError& e) {
+      return e.what();
+    }
+    return "(loaded)";
+  }
+  std::string prefix() const { return "checkpoint " + path_.string() + ": field "; }
+
+  fs::path dir_;
+  fs::path path_;
+};
+
+TEST_F(CheckpointValidation, NegativeTickIsRefusedNamingTheField) {
+  auto net = testing::make_recurrent_network(3);
+  Simulator sim(net);
+  sim.run(20);
+  sim.save_checkpoint(path_);
+  forge<std::int64_t>(tick_offset(""), -5);
+  EXPECT_EQ(load_error(sim), prefix() + "'tick': -5 is outside the run's ticks [0, 1099511627776]");
+}
+
+TEST_F(CheckpointValidation, HugeTickAndTickPastTheRunAreRefused) {
+  auto net = testing::make_recurrent_network(3);
+  Simulator sim(net);
+  sim.run(20);
+  sim.save_checkpoint(path_);
+  EXPECT_EQ(load_error(sim, {.identity = {}, .max_tick = 10}), prefix() + "'tick': 20 is outside the run's ticks [0, 10]");
+  forge<std::int64_t>(tick_offset(""), std::int64_t{1} << 62);
+  EXPECT_EQ(load_error(sim), prefix() + "'tick': 4611686018427387904 is outside the run's ticks [0, 1099511627776]");
+}
+
+TEST_F(CheckpointValidation, TickThatDisagreesWithTheBarrierCountIsRefused) {
+  auto net = testing::make_recurrent_network(3);
+  Simulator sim(net);
+  sim.run(20);
+  sim.save_checkpoint(path_);
+  forge<std::int64_t>(tick_offset(""), 19);
+  EXPECT_EQ(load_error(sim), prefix() + "'barriers': 20, but the tick is 19");
+}
+
+TEST_F(CheckpointValidation, NanModulatorIsRefused) {
+  auto net = testing::make_recurrent_network(3);
+  Simulator sim(net);
+  sim.run(20);
+  sim.save_checkpoint(path_);
+  // tick, learn_pending, barriers, then the modulator vector's length and its first value.
+  forge(tick_offset("") + 8 + 1 + 8 + 8, std::numeric_limits<double>::quiet_NaN());
+  EXPECT_EQ(load_error(sim), prefix() + "'modulators': modulator[0] = nan is not finite");
+}
+
+TEST_F(CheckpointValidation, NanWeightIsRefusedNamingCoreProjectionAndSynapse) {
+  auto net = testing::make_recurrent_network(3);
+  Simulator sim(net);
+  sim.run(20);
+  sim.save_checkpoint(path_);
+  const runtime::Core& core = net.cores()[first_core_with_synapses(net)];
+  const std::size_t at = find(std::as_bytes(std::span(core.weight.data(), 4)));
+  forge(at, std::numeric_limits<float>::quiet_NaN());
+  EXPECT_EQ(load_error(sim), prefix() + "'weights': core " + std::to_string(first_core_with_synapses(net)) +
+                                 ": projection '" + net.projections()[core.row_projection[0]].spec.name + "' synapse " +
+                                 std::to_string(core.row_first_synapse[0]) + ": weight nan is not finite");
+}
+
+runtime::Network make_stdp_network() {
+  runtime::NetworkConfig config;
+  config.seed = 5;
+  runtime::NetworkBuilder b(config);
+  b.add_group<kernels::PoissonSource>("drive", 20, {0.3, 0});
+  b.add_group<kernels::PaperLif>("lif", 10, {1.2, 1.0, 0.0, 1});
+  const auto p = b.connect({"drive->lif", 0, 1, runtime::Connectivity::all_to_all(),
+                            runtime::WeightInit::uniform(0.2f, 0.8f), 1, 0});
+  b.set_learning_rule<kernels::PairStdp>(p, {});
+  return std::move(b).build();
+}
+
+TEST_F(CheckpointValidation, WeightOutsideTheRulesClipRangeIsRefused) {
+  auto net = make_stdp_network();
+  Simulator sim(net);
+  sim.run(20);
+  sim.save_checkpoint(path_);
+  const std::size_t c = first_core_with_synapses(net);
+  const runtime::Core& core = net.cores()[c];
+  forge(find(std::as_bytes(std::span(core.weight.data(), 4))), 5.0f);
+  EXPECT_EQ(load_error(sim), prefix() + "'weights': core " + std::to_string(c) + ": projection 'drive->lif' synapse " +
+                                 std::to_string(core.row_first_synapse[0]) +
+                                 ": weight 5 is outside rule 'pair_stdp''s clip range [0, 1]");
+}
+
+TEST_F(CheckpointValidation, BuilderRefusesInitialWeightsOutsideTheRulesClipRange) {
+  runtime::NetworkBuilder b(runtime::NetworkConfig{});
+  b.add_group<kernels::PoissonSource>("drive", 2, {0.3, 0});
+  b.add_group<kernels::PaperLif>("lif", 1, {1.2, 1.0, 0.0, 1});
+  const auto p = b.connect({"drive->lif", 0, 1, runtime::Connectivity::all_to_all(), runtime::WeightInit::constant(1.5f), 1, 0});
+  b.set_learning_rule<kernels::PairStdp>(p, {});
+  try {
+    std::move(b).build();
+    FAIL() << "expected ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_STREQ(e.what(), "network build: projection 'drive->lif' synapse 0: weight 1.5 is outside rule "
+                           "'pair_stdp''s clip range [0, 1]");
+  }
+}
+
+TEST_F(CheckpointValidation, ForeignRunIsRefusedByTheFieldThatDiffers) {
+  auto net = testing::make_recurrent_network(3);
+  Simulator sim(net);
+  sim.run(20);
+  const RunIdentity mine{7, 0x1234, "run-a"};
+  sim.save_checkpoint(path_, {}, mine);
+  EXPECT_EQ(load_error(sim, {.identity = {8, 0x1234, "run-a"}}),
+            prefix() + "'seed': it belongs to another run: 7 stored, this run's is 8");
+  EXPECT_EQ(load_error(sim, {.identity = {7, 0x99, "run-a"}}),
+            prefix() + "'config_digest': it belongs to another run: 4660 stored, this run's is 153");
+  EXPECT_EQ(load_error(sim, {.identity = {7, 0x1234, "run-b"}}),
+            prefix() + "'run_id': it belongs to another run: 'run-a' stored, this run's is 'run-b'");
+  EXPECT_EQ(load_error(sim, {.identity = mine}), "(loaded)");
+}
+
+TEST_F(CheckpointValidation, SameStateGivesTheSameCheckpointBytes) {
+  std::vector<std::vector<std::byte>> images;
+  for (unsigned threads : {1u, 2u}) {
+    auto net = testing::make_recurrent_network(3);
+    Simulator sim(net, {threads});
+    sim.run(50);
+    sim.save_checkpoint(path_, {}, {3, 42, "run"});
+    images.push_back(image());
+  }
+  EXPECT_EQ(images[0], images[1]);
+}
+
+TEST_F(CheckpointValidation, RunAfterARefusedCheckpointAborts) {
+  GTEST_FLAG_SET(death_test_style, GANGLION_DEATH_TEST_STYLE);
+  auto net = testing::make_recurrent_network(3);
+  Simulator sim(net);
+  sim.run(20);
+  sim.save_checkpoint(path_);
+  const std::vector<float>& weights = net.cores()[first_core_with_synapses(net)].weight;
+  forge(find(std::as_bytes(std::span(weights.data(), 4))), std::numeric_limits<float>::infinity());
+  EXPECT_THROW(sim.load_checkpoint(path_), ConfigError);
+  EXPECT_DEATH(sim.run(1), "after a refused checkpoint");
+}
+
+TEST_F(CheckpointValidation, DirectoryAndFifoAsCheckpointAreRefusedWithoutBlocking) {
+  auto net = testing::make_recurrent_network(3);
+  Simulator sim(net);
+  path_ = dir_ / "folder";
+  fs::create_directories(path_);
+  EXPECT_EQ(load_error(sim), path_.string() + ": cannot read checkpoint: is a directory, not a regular file");
+  path_ = dir_ / "fifo";
+  ASSERT_EQ(::mkfifo(path_.c_str(), 0600), 0);
+  EXPECT_EQ(load_error(sim), path_.string() + ": cannot read checkpoint: is a FIFO, not a regular file");
+}
+
+}  // namespace
+}  // namespace ganglion
