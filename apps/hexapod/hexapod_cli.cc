@@ -20,6 +20,7 @@
 #include "apps/hexapod/robot_commands.h"  // --body robot, probe, servo
 #endif
 #include "runtime/atomic_file.h"
+#include "runtime/bounded_file.h"
 #include "runtime/energy_report.h"
 
 #ifndef GANGLION_VERSION
@@ -495,15 +496,7 @@ HexapodRunConfig config_from_json(const json& j, const std::string& file) {
   }
 }
 
-json read_json(const fs::path& file) {
-  std::ifstream in(file);
-  if (!in) throw ConfigError(file.string() + ": cannot open");
-  try {
-    return json::parse(in);
-  } catch (const json::exception& e) {
-    throw ConfigError(file.string() + ": " + e.what());
-  }
-}
+json read_json(const fs::path& file) { return runtime::read_bounded_json(file, runtime::kRunConfigFileBound); }
 
 void write_json(const fs::path& file, const json& j) { runtime::write_file_atomically(file, j.dump(2) + "\n"); }
 
@@ -567,6 +560,51 @@ struct Offsets {
   std::uint64_t ticks = 0;
   std::uint64_t spikes = 0;
 };
+
+// The checkpoint's byte offsets into ticks.csv and spikes.csv, each within its file as it is now: a resume
+// cuts the files there, and an offset past the end would pad them with NUL bytes.
+Offsets read_offsets(std::span<const std::byte> extra, const fs::path& dir) {
+  const std::string where = "checkpoint " + (dir / "checkpoint.bin").string();
+  if (extra.size() != sizeof(Offsets)) throw ConfigError(where, "offsets", "the file offsets section has the wrong size");
+  Offsets offsets;
+  std::memcpy(&offsets, extra.data(), sizeof offsets);
+  for (const auto& [name, offset] : {std::pair{"ticks.csv", offsets.ticks}, std::pair{"spikes.csv", offsets.spikes}}) {
+    std::error_code error;
+    const std::uintmax_t size = fs::file_size(dir / name, error);
+    if (error) throw ConfigError((dir / name).string() + ": cannot resume: " + error.message());
+    if (offset > size) {
+      throw ConfigError(where, std::string("offsets.") + name,
+                        std::to_string(offset) + " bytes, past the end of the file (" + std::to_string(size) + " bytes)");
+    }
+  }
+  return offsets;
+}
+
+// The id of a new run: a digest of its configuration and of what its body measured when it was calibrated.
+// It holds no time and no path, so the same command gives the same run folder, checkpoint.bin included; two
+// robot runs differ by their calibration.
+std::string new_run_id(const json& config_file, const json& calibration) {
+  const std::string text = config_file.dump() + "\n" + calibration.dump();
+  char id[17];
+  std::snprintf(id, sizeof id, "%016llx",
+                static_cast<unsigned long long>(runtime::fnv1a(std::as_bytes(std::span(text.data(), text.size())))));
+  return id;
+}
+
+// The identity a run folder's checkpoints must carry: the seed, a digest of config.json (without its
+// run_id) and the run_id.
+runtime::RunIdentity run_identity(json config_file, const fs::path& file) {
+  if (!config_file.contains("run_id") || !config_file["run_id"].is_string()) {
+    throw ConfigError(file.string(), "run_id", "missing: the folder was made by an older ganglion-hexapod; start a new run");
+  }
+  runtime::RunIdentity identity;
+  identity.run_id = config_file["run_id"].get<std::string>();
+  config_file.erase("run_id");
+  identity.seed = config_file.at("seed").get<std::uint64_t>();
+  const std::string text = config_file.dump();
+  identity.config_digest = runtime::fnv1a(std::as_bytes(std::span(text.data(), text.size())));
+  return identity;
+}
 
 json outcome_json(const HexapodRunConfig& config, const RunOutcome& o, const std::vector<runtime::EnergyProfile>& profiles) {
   json energy = json::object();
@@ -657,15 +695,21 @@ int run_loop_command(const HexapodCommand& cmd, std::ostream& out, std::ostream&
                                           : fs::path("runs") / (cmd.subcommand + "-" + cmd.run.body + "-" +
                                                                 rule_label(cmd.run) +
                                                                 "-seed" + std::to_string(cmd.run.seed));
-  HexapodRunConfig config = resume ? config_from_json(read_json(dir / "config.json"), (dir / "config.json").string())
-                                   : cmd.run;
+  json resumed_config = resume ? read_json(dir / "config.json") : json();
+  HexapodRunConfig config = resume ? config_from_json(resumed_config, (dir / "config.json").string()) : cmd.run;
+  runtime::RunIdentity identity = resume ? run_identity(resumed_config, dir / "config.json") : runtime::RunIdentity{};
   const auto profiles = default_profiles();
   fs::create_directories(dir / "weights");
+  if (resume) {
+    // What a killed run left half-written (runtime/atomic_file.h) goes before anything is written again.
+    for (const fs::path& folder : {dir, dir / "weights", dir / "circuit"}) runtime::remove_stale_temporaries(folder);
+  }
   // A MuJoCo body cannot restore its drivers' timers and state from a checkpoint. Its run is deterministic,
   // so a resume rebuilds it and replays the leg sets of the ticks before the checkpoint (ticks.csv).
   Tick replay_ticks = 0;
   if (resume && resume_replays_body(config.body)) {
     HexapodLoop probe(config);  // only to learn the checkpoint's tick
+    probe.set_run_identity(identity);
     probe.load_checkpoint(dir / "checkpoint.bin");
     replay_ticks = probe.tick();
   }
@@ -693,14 +737,17 @@ int run_loop_command(const HexapodCommand& cmd, std::ostream& out, std::ostream&
 #endif
   Offsets offsets;
   if (resume) {
+    loop.set_run_identity(identity);
     const std::vector<std::byte> extra = loop.load_checkpoint(
         dir / "checkpoint.bin", replay_ticks > 0 ? HexapodLoop::BodyRestore::kVerify : HexapodLoop::BodyRestore::kRestore);
-    if (extra.size() != sizeof(Offsets)) throw ConfigError((dir / "checkpoint.bin").string() + ": bad file offsets section");
-    std::memcpy(&offsets, extra.data(), sizeof offsets);
+    offsets = read_offsets(extra, dir);
   } else {
     if (!cmd.weights.empty()) loop.set_weight_matrix(read_weights_csv(cmd.weights));
     json config_file = config_json(loop.config());
     if (const circuit::Circuit* c = loop.circuit()) config_file["circuit"]["resolved"] = c->resolved_json();
+    config_file["run_id"] = new_run_id(config_file, prepared.calibration);
+    identity = run_identity(config_file, dir / "config.json");
+    loop.set_run_identity(identity);
     write_json(dir / "config.json", config_file);
     if (!prepared.calibration.is_null()) write_json(dir / "calibration.json", prepared.calibration);
     runtime::write_file_atomically(dir / "weights" / "initial.csv", weights_csv(loop.weight_matrix()));

@@ -3,11 +3,11 @@
 #include "apps/hexapod/hexapod_bodies.h"
 #include "kernels/builtin_registry.h"
 #include "kernels/circuit/plugin_loader.h"
+#include "runtime/bounded_file.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <fstream>
 #include <limits>
 #include <sstream>
 #include <type_traits>
@@ -17,9 +17,11 @@ namespace {
 
 constexpr std::uint64_t kUserMagic = 0x3130504F4C584548ULL;  // "HEXLOOP01"
 
+// Only types without padding bytes go in whole, so the same state always gives the same bytes.
 template <class T>
 void put(std::vector<std::byte>& out, const T& v) {
-  static_assert(std::is_trivially_copyable_v<T>);
+  static_assert(std::has_unique_object_representations_v<T> || std::is_floating_point_v<T>,
+                "a type with padding would write uninitialised bytes: put its fields one by one");
   const auto* p = reinterpret_cast<const std::byte*>(&v);
   out.insert(out.end(), p, p + sizeof(T));
 }
@@ -31,6 +33,15 @@ T get(std::span<const std::byte> in, std::size_t& at, const std::string& file) {
   std::memcpy(&v, in.data() + at, sizeof(T));
   at += sizeof(T);
   return v;
+}
+
+// Every count of `part` is at most the same count of `whole`.
+bool within(const runtime::Counts& part, const runtime::Counts& whole) {
+  bool ok = true;
+#define GANGLION_COUNT_WITHIN(field, kind) ok = ok && part.field <= whole.field;
+  GANGLION_ENERGY_COUNTS(GANGLION_COUNT_WITHIN)
+#undef GANGLION_COUNT_WITHIN
+  return ok;
 }
 
 }  // namespace
@@ -351,28 +362,75 @@ void HexapodLoop::set_weight_matrix(const std::vector<std::vector<float>>& m) {
 void HexapodLoop::save_checkpoint(const std::filesystem::path& path, std::span<const std::byte> extra) const {
   std::vector<std::byte> user;
   put(user, kUserMagic);
-  LoopState state = state_;
-  state.convergence = convergence_.snapshot();
-  put(user, state);
+  const auto convergence = convergence_.snapshot();
+  put(user, state_.cumulative_reward);
+  put(user, state_.cpg_spikes);
+  put(user, state_.cpg_spikes_before_tick);
+  put(user, state_.window_spikes);
+  put(user, state_.counts_before_tick);
+  put(user, state_.window_counts);
+  put(user, convergence.window_start);
+  put(user, convergence.window_length);
+  put(user, convergence.last_legs);
+  put(user, convergence.last_tick);
+  put(user, state_.commanded);
+  put(user, state_.commanded_tick);
   const std::vector<std::byte> body = body_->save_state();
   put(user, static_cast<std::uint64_t>(body.size()));
   user.insert(user.end(), body.begin(), body.end());
   put(user, static_cast<std::uint64_t>(extra.size()));
   user.insert(user.end(), extra.begin(), extra.end());
-  simulator_->save_checkpoint(path, user);
+  simulator_->save_checkpoint(path, user, identity_);
+}
+
+void HexapodLoop::check_restored(const LoopState& s, const std::string& file) const {
+  const Tick tick = simulator_->tick();
+  const Tick last = tick - 1;  // the last tick run, −1 before the first
+  const auto refuse = [&](const std::string& field, const std::string& what) {
+    throw ConfigError("checkpoint " + file, field, what + " (the checkpoint is at tick " + std::to_string(tick) + ")");
+  };
+  const auto& c = s.convergence;
+  if (!std::isfinite(s.cumulative_reward)) refuse("cumulative_reward", "not finite");
+  if (s.cpg_spikes_before_tick != s.cpg_spikes || s.window_spikes > s.cpg_spikes) {
+    refuse("cpg_spikes", "the spike counts disagree");
+  }
+  if (s.counts_before_tick != simulator_->counts() || !within(s.window_counts, s.counts_before_tick)) {
+    refuse("counts", "the loop's ledger disagrees with the network's");
+  }
+  if (c.last_tick != last || c.last_legs > 0x3F) refuse("convergence", "last tick or legs out of range");
+  if (c.window_length < 0 || c.window_length > tick ||
+      c.window_start != (c.window_length == 0 ? -1 : c.last_tick - c.window_length + 1)) {
+    refuse("convergence", "window [" + std::to_string(c.window_start) + ", +" + std::to_string(c.window_length) +
+                              ") does not end at the last tick");
+  }
+  if (s.commanded_tick != last || s.commanded > 0x3F) refuse("commanded", "tick or legs out of range");
 }
 
 std::vector<std::byte> HexapodLoop::load_checkpoint(const std::filesystem::path& path, BodyRestore restore) {
-  const std::vector<std::byte> user = simulator_->load_checkpoint(path);
+  const std::vector<std::byte> user = simulator_->load_checkpoint(path, {identity_, config_.ticks});
   const std::string file = path.string();
   std::size_t at = 0;
   if (get<std::uint64_t>(user, at, file) != kUserMagic) {
     throw ConfigError(file + ": not a hexapod loop checkpoint (user section magic differs)");
   }
-  state_ = get<LoopState>(user, at, file);
+  LoopState state;
+  state.cumulative_reward = get<double>(user, at, file);
+  state.cpg_spikes = get<std::uint64_t>(user, at, file);
+  state.cpg_spikes_before_tick = get<std::uint64_t>(user, at, file);
+  state.window_spikes = get<std::uint64_t>(user, at, file);
+  state.counts_before_tick = get<runtime::Counts>(user, at, file);
+  state.window_counts = get<runtime::Counts>(user, at, file);
+  state.convergence.window_start = get<Tick>(user, at, file);
+  state.convergence.window_length = get<std::int64_t>(user, at, file);
+  state.convergence.last_legs = get<std::uint8_t>(user, at, file);
+  state.convergence.last_tick = get<Tick>(user, at, file);
+  state.commanded = get<std::uint8_t>(user, at, file);
+  state.commanded_tick = get<Tick>(user, at, file);
+  check_restored(state, file);
+  state_ = state;
   convergence_.restore(state_.convergence);
   const auto body_size = get<std::uint64_t>(user, at, file);
-  if (at + body_size > user.size()) throw ConfigError(file + ": checkpoint body section is truncated");
+  if (body_size > user.size() - at) throw ConfigError(file + ": checkpoint body section is truncated");
   const auto body_state = std::span<const std::byte>(user).subspan(at, body_size);
   if (restore == BodyRestore::kRestore) {
     body_->restore_state(body_state);
@@ -382,7 +440,7 @@ std::vector<std::byte> HexapodLoop::load_checkpoint(const std::filesystem::path&
   }
   at += body_size;
   const auto extra_size = get<std::uint64_t>(user, at, file);
-  if (at + extra_size != user.size()) throw ConfigError(file + ": checkpoint extra section has the wrong size");
+  if (extra_size != user.size() - at) throw ConfigError(file + ": checkpoint extra section has the wrong size");
   return {user.begin() + static_cast<std::ptrdiff_t>(at), user.end()};
 }
 
@@ -400,8 +458,7 @@ std::string weights_csv(const std::vector<std::vector<float>>& m) {
 }
 
 std::vector<std::vector<float>> read_weights_csv(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  if (!in) throw ConfigError(file.string() + ": cannot open weights file");
+  std::istringstream in(runtime::read_bounded_file(file, runtime::kWeightsFileBound));
   std::vector<std::vector<float>> m(8, std::vector<float>(kernels::kHexapodLegs, std::numeric_limits<float>::quiet_NaN()));
   auto index = [](std::string_view name) -> int {
     for (std::size_t r = 0; r < 8; ++r) {

@@ -145,8 +145,13 @@ class HexapodLoop {
   // MuJoCo body rebuilt by replaying its movements, whose drivers a restore could not set): ConfigError when
   // its save_state() differs from the checkpoint's.
   enum class BodyRestore { kRestore, kVerify };
+  // The loop state is written field by field (no padding bytes), and a load checks it against the restored
+  // network and tick (counts, spike totals, convergence window, commanded legs), naming the field it refuses.
+  // The checkpoint carries `identity` (set_run_identity) and its tick must lie within config().ticks.
   void save_checkpoint(const std::filesystem::path& path, std::span<const std::byte> extra = {}) const;
   std::vector<std::byte> load_checkpoint(const std::filesystem::path& path, BodyRestore body = BodyRestore::kRestore);
+  // The run this loop's checkpoints belong to (default: all zero); a load refuses another run's.
+  void set_run_identity(runtime::RunIdentity identity) { identity_ = std::move(identity); }
 
  private:
   struct LoopState {
@@ -163,6 +168,7 @@ class HexapodLoop {
 
   void build_builtin();
   void build_from_circuit();
+  void check_restored(const LoopState& state, const std::string& file) const;
   void on_output(runtime::IoPhase& phase);
   void on_input(runtime::IoPhase& phase);
 
@@ -188,6 +194,7 @@ class HexapodLoop {
   std::unique_ptr<circuit::CircuitSession> session_;   // its recorders, constant inputs, modulator sources
   kernels::TripodConvergence convergence_;
   LoopState state_;
+  runtime::RunIdentity identity_;
   std::function<void(const TickRecord&)> observer_;
 };
 

@@ -222,5 +222,18 @@ TEST_F(CheckpointValidation, DirectoryAndFifoAsCheckpointAreRefusedWithoutBlocki
   EXPECT_EQ(load_error(sim), path_.string() + ": cannot read checkpoint: is a FIFO, not a regular file");
 }
 
+TEST_F(CheckpointValidation, StaleTemporariesOfGoneProcessesAreRemovedAndLiveOnesKept) {
+  // No process 4194305 exists: the kernel's pid_max is 4194304 at most.
+  const fs::path gone = dir_ / "checkpoint.bin.tmp-4194305";
+  const fs::path live = dir_ / ("summary.json.tmp-" + std::to_string(::getpid()));
+  const fs::path other = dir_ / "notes.tmp-abc";
+  for (const fs::path& file : {gone, live, other}) runtime::write_file_atomically(file, std::string_view("x"));
+  EXPECT_EQ(runtime::remove_stale_temporaries(dir_), std::vector<fs::path>{gone});
+  EXPECT_FALSE(fs::exists(gone));
+  EXPECT_TRUE(fs::exists(live));
+  EXPECT_TRUE(fs::exists(other));
+  EXPECT_TRUE(runtime::remove_stale_temporaries(dir_ / "missing").empty());
+}
+
 }  // namespace
 }  // namespace ganglion

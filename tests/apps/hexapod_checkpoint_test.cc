@@ -1,0 +1,224 @@
+// Hexapod checkpoints from someone else: forged, foreign or left half-written (docs/reliability.md).
+// Each is refused with a ConfigError naming the file and the field, and nothing in the run folder changes.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <limits>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "app_test_support.h"
+#include "apps/hexapod/hexapod_cli.h"
+#include "apps/hexapod/hexapod_loop.h"
+#include "runtime/atomic_file.h"
+#include "runtime/bounded_file.h"
+#include "runtime/checkpoint_format.h"
+
+namespace ganglion::apps::hexapod {
+namespace {
+namespace fs = std::filesystem;
+using test_support::slurp;
+fs::path fresh_dir(const std::string& name) { return test_support::fresh_dir("hexapod-checkpoint-test", name); }
+
+std::vector<std::byte> read_image(const fs::path& file) {
+  return runtime::read_bounded_bytes(file, runtime::kCheckpointFileBound);
+}
+
+// Writes `bytes` back with a valid checksum, as a forger would.
+void write_forged(const fs::path& file, std::vector<std::byte> bytes) {
+  bytes.resize(bytes.size() - 8);
+  const std::uint64_t sum = runtime::fnv1a(bytes);
+  const auto* p = reinterpret_cast<const std::byte*>(&sum);
+  bytes.insert(bytes.end(), p, p + 8);
+  runtime::write_file_atomically(file, bytes);
+}
+
+template <class T>
+void forge(const fs::path& file, std::size_t offset, T value) {
+  std::vector<std::byte> bytes = read_image(file);
+  ASSERT_LE(offset + sizeof value, bytes.size());
+  std::memcpy(bytes.data() + offset, &value, sizeof value);
+  write_forged(file, std::move(bytes));
+}
+
+std::size_t find(const std::vector<std::byte>& haystack, std::span<const std::byte> needle) {
+  const auto it = std::search(haystack.begin(), haystack.end(), needle.begin(), needle.end());
+  EXPECT_NE(it, haystack.end());
+  return static_cast<std::size_t>(it - haystack.begin());
+}
+
+HexapodRunConfig paper_config() {
+  HexapodRunConfig c;
+  c.rule = kernels::HexapodRuleKind::kImproved;
+  c.body = "paper";
+  c.seed = 5;
+  c.ticks = 400;
+  return c;
+}
+
+std::string load_error(const fs::path& file) {
+  HexapodLoop loop(paper_config());
+  try {
+    loop.load_checkpoint(file);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "(loaded)";
+}
+
+class HexapodCheckpoint : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fresh_dir("loop");
+    fs::create_directories(dir_);
+    file_ = dir_ / "checkpoint.bin";
+    HexapodLoop loop(paper_config());
+    loop.set_observer([](const TickRecord&) {});
+    loop.run(137);
+    loop.save_checkpoint(file_);
+    weights_ = loop.network().cores().front().weight;
+  }
+  std::string prefix() const { return "checkpoint " + file_.string() + ": field "; }
+  // The loop's own section: after its magic come cumulative_reward, three spike totals, two ledgers, the
+  // convergence window (start, length, last legs, last tick), then the commanded legs and tick.
+  std::size_t loop_offset() const {
+    const std::uint64_t magic = 0x3130504F4C584548ULL;
+    return find(read_image(file_), std::as_bytes(std::span(&magic, 1))) + 8;
+  }
+  fs::path dir_;
+  fs::path file_;
+  std::vector<float> weights_;
+};
+
+constexpr std::size_t kTickOffset = 8 + 4 + 8 + 8 + 8 + 8;  // magic, version, hash, seed, digest, empty run id
+
+TEST_F(HexapodCheckpoint, ForgedNegativeHugeAndPastTheRunTicksAreRefusedNamingTheField) {
+  for (const std::int64_t tick : {std::int64_t{-1}, std::int64_t{990}, std::int64_t{5000}, std::int64_t{1} << 62}) {
+    SetUp();
+    forge(file_, kTickOffset, tick);
+    EXPECT_EQ(load_error(file_), prefix() + "'tick': " + std::to_string(tick) + " is outside the run's ticks [0, 400]");
+  }
+}
+
+TEST_F(HexapodCheckpoint, ForgedNanWeightIsRefusedNamingTheField) {
+  ASSERT_GE(weights_.size(), 4u);
+  forge(file_, find(read_image(file_), std::as_bytes(std::span(weights_.data(), 4))),
+        std::numeric_limits<float>::quiet_NaN());
+  const std::string error = load_error(file_);
+  EXPECT_EQ(error.rfind(prefix() + "'weights': core 0: projection '", 0), 0u) << error;
+  EXPECT_NE(error.find("synapse 0: weight nan is not finite"), std::string::npos) << error;
+}
+
+TEST_F(HexapodCheckpoint, ForgedWeightOutsideTheClipRangeIsRefused) {
+  forge(file_, find(read_image(file_), std::as_bytes(std::span(weights_.data(), 4))), 7.5f);
+  const std::string error = load_error(file_);
+  EXPECT_NE(error.find("weight 7.5 is outside rule 'hexapod_improved''s clip range [-2, 2]"), std::string::npos) << error;
+}
+
+TEST_F(HexapodCheckpoint, ForgedLoopStateIsRefusedNamingTheField) {
+  const std::size_t at = loop_offset();
+  forge(file_, at, std::numeric_limits<double>::quiet_NaN());
+  EXPECT_EQ(load_error(file_), prefix() + "'cumulative_reward': not finite (the checkpoint is at tick 137)");
+  SetUp();
+  forge(file_, at + 8, std::uint64_t{1} << 40);
+  EXPECT_EQ(load_error(file_), prefix() + "'cpg_spikes': the spike counts disagree (the checkpoint is at tick 137)");
+  SetUp();
+  const std::size_t window = at + 8 + 3 * 8 + 2 * sizeof(runtime::Counts);
+  forge(file_, window + 8, std::int64_t{1} << 50);  // window length
+  EXPECT_EQ(load_error(file_).rfind(prefix() + "'convergence': window [", 0), 0u);
+  SetUp();
+  forge(file_, window + 8 + 8 + 1, std::int64_t{-7});  // last tick
+  EXPECT_EQ(load_error(file_),
+            prefix() + "'convergence': last tick or legs out of range (the checkpoint is at tick 137)");
+  SetUp();
+  forge(file_, window + 8 + 8 + 1 + 8 + 1, std::int64_t{-9});  // commanded tick
+  EXPECT_EQ(load_error(file_), prefix() + "'commanded': tick or legs out of range (the checkpoint is at tick 137)");
+}
+
+TEST_F(HexapodCheckpoint, SameStateGivesTheSameCheckpointBytes) {
+  const std::vector<std::byte> first = read_image(file_);
+  SetUp();
+  EXPECT_EQ(read_image(file_), first);
+}
+
+// ---- the program: foreign checkpoints, file offsets and stale temporaries --------------------------------
+
+int hexapod(const std::vector<std::string>& args, std::string& error) {
+  std::ostringstream out, err;
+  const int code = hexapod_main(args, out, err);
+  error = err.str();
+  return code;
+}
+
+std::vector<std::string> learn(const fs::path& dir, const std::string& seed) {
+  return {"learn", "--body", "paper", "--rule", "paper", "--seed", seed, "--ticks", "120", "--checkpoint-every", "50",
+          "--quiet", "--out", dir.string()};
+}
+
+TEST(HexapodCheckpointCli, ForeignCheckpointOfTheSameNetworkIsRefusedByName) {
+  const fs::path mine = fresh_dir("mine");
+  const fs::path other = fresh_dir("other");
+  std::string error;
+  ASSERT_EQ(hexapod(learn(mine, "3"), error), 0) << error;
+  ASSERT_EQ(hexapod(learn(other, "4"), error), 0) << error;
+  const std::string ticks_before = slurp(mine / "ticks.csv");
+  fs::copy_file(other / "checkpoint.bin", mine / "checkpoint.bin", fs::copy_options::overwrite_existing);
+  EXPECT_EQ(hexapod({"learn", "--quiet", "--resume", mine.string()}, error), 1);
+  EXPECT_EQ(error, "ganglion-hexapod learn: checkpoint " + (mine / "checkpoint.bin").string() +
+                       ": field 'seed': it belongs to another run: 4 stored, this run's is 3\n");
+  EXPECT_EQ(slurp(mine / "ticks.csv"), ticks_before);
+}
+
+TEST(HexapodCheckpointCli, EditedConfigurationIsRefusedByItsDigest) {
+  const fs::path dir = fresh_dir("edited");
+  std::string error;
+  ASSERT_EQ(hexapod(learn(dir, "3"), error), 0) << error;
+  std::string config = slurp(dir / "config.json");
+  const auto at = config.find("\"ticks\": 120");
+  ASSERT_NE(at, std::string::npos);
+  config.replace(at, 12, "\"ticks\": 121");
+  runtime::write_file_atomically(dir / "config.json", config);
+  EXPECT_EQ(hexapod({"learn", "--quiet", "--resume", dir.string()}, error), 1);
+  EXPECT_NE(error.find(": field 'config_digest': it belongs to another run: "), std::string::npos) << error;
+}
+
+TEST(HexapodCheckpointCli, FileOffsetPastTheEndIsRefusedAndNothingIsPadded) {
+  const fs::path dir = fresh_dir("offsets");
+  std::string error;
+  ASSERT_EQ(hexapod(learn(dir, "3"), error), 0) << error;
+  const fs::path file = dir / "checkpoint.bin";
+  const std::size_t size = read_image(file).size();
+  forge(file, size - 8 - 16, std::uint64_t{1'000'000'000});  // the ticks.csv offset
+  const std::string ticks_before = slurp(dir / "ticks.csv");
+  EXPECT_EQ(hexapod({"learn", "--quiet", "--resume", dir.string()}, error), 1);
+  EXPECT_EQ(error, "ganglion-hexapod learn: checkpoint " + file.string() + ": field 'offsets.ticks.csv': 1000000000 "
+                   "bytes, past the end of the file (" + std::to_string(ticks_before.size()) + " bytes)\n");
+  EXPECT_EQ(slurp(dir / "ticks.csv"), ticks_before);
+}
+
+TEST(HexapodCheckpointCli, ResumeRemovesStaleTemporariesAndWritesTheSameCheckpoint) {
+  const fs::path unbroken = fresh_dir("unbroken");
+  const fs::path killed = fresh_dir("killed");
+  std::string error;
+  ASSERT_EQ(hexapod(learn(unbroken, "3"), error), 0) << error;
+  std::string killed_args;
+  for (const std::string& arg : learn(killed, "3")) killed_args += (killed_args.empty() ? "" : " ") + arg;
+  ASSERT_EQ(test_support::run_binary(killed_args + " --abort-after 70"), 75);  // its checkpoint is at tick 50
+  // What a killed writer leaves half-written; no process 4194305 exists (the kernel's pid_max is 4194304 at most).
+  const fs::path stale = killed / "checkpoint.bin.tmp-4194305";
+  const fs::path stale_weights = killed / "weights" / "tick_100.csv.tmp-4194305";
+  runtime::write_file_atomically(stale, std::string_view("half"));
+  runtime::write_file_atomically(stale_weights, std::string_view("half"));
+  ASSERT_EQ(hexapod({"learn", "--quiet", "--resume", killed.string()}, error), 0) << error;
+  EXPECT_FALSE(fs::exists(stale));
+  EXPECT_FALSE(fs::exists(stale_weights));
+  EXPECT_EQ(slurp(unbroken / "checkpoint.bin"), slurp(killed / "checkpoint.bin"));
+  EXPECT_EQ(slurp(unbroken / "config.json"), slurp(killed / "config.json"));
+}
+
+}  // namespace
+}  // namespace ganglion::apps::hexapod
