@@ -8,6 +8,10 @@ add_executable(circuit_loader_fuzz circuit_loader_fuzz.cc)
 target_link_libraries(circuit_loader_fuzz PRIVATE ganglion::circuit ganglion::kernels ganglion::runtime)
 target_link_options(circuit_loader_fuzz PRIVATE -fsanitize=fuzzer)
 
+add_executable(checkpoint_reader_fuzz checkpoint_reader_fuzz.cc)
+target_link_libraries(checkpoint_reader_fuzz PRIVATE ganglion::kernels ganglion::runtime)
+target_link_options(checkpoint_reader_fuzz PRIVATE -fsanitize=fuzzer)
+
 if(TARGET ganglion::nir)
   add_executable(nir_import_fuzz nir_import_fuzz.cc)
   target_link_libraries(nir_import_fuzz PRIVATE ganglion::nir ganglion::kernels ganglion::runtime)

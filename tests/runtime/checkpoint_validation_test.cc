@@ -14,6 +14,7 @@
 #include "runtime/checkpoint_format.h"
 #include "runtime/simulator.h"
 #include "test_networks_support.h"
+#include "tests/fuzz/checkpoint_fuzz_network.h"
 
 namespace ganglion {
 namespace {
@@ -233,6 +234,40 @@ TEST_F(CheckpointValidation, StaleTemporariesOfGoneProcessesAreRemovedAndLiveOne
   EXPECT_TRUE(fs::exists(live));
   EXPECT_TRUE(fs::exists(other));
   EXPECT_TRUE(runtime::remove_stale_temporaries(dir_ / "missing").empty());
+}
+
+// The fuzz target's seeds (tests/fuzz/checkpoint_corpus) are the checkpoints of its network at ticks 0, 7
+// and 40 without their checksum. When the format changes, this fails and writes the new seeds to the
+// build folder, to be copied over the committed ones.
+TEST(CheckpointFuzzSeeds, CommittedSeedsAreTheFuzzNetworksCheckpointsAndLoad) {
+  const fs::path committed = fs::path(GANGLION_SOURCE_DIR) / "tests" / "fuzz" / "checkpoint_corpus";
+  const fs::path fresh = fs::path(GANGLION_BINARY_DIR) / "checkpoint_corpus";
+  fs::create_directories(fresh);
+  for (const Tick tick : {0, 7, 40}) {
+    auto net = fuzz::make_checkpoint_fuzz_network();
+    Simulator sim(net);
+    sim.run(tick);
+    const fs::path name = "tick_" + std::to_string(tick) + ".ckpt";
+    sim.save_checkpoint(fresh / name);
+    std::vector<std::byte> image = runtime::read_bounded_bytes(fresh / name, runtime::kCheckpointFileBound);
+    image.resize(image.size() - 8);
+    runtime::write_file_atomically(fresh / name, image);
+    if (!fs::exists(committed / name)) {
+      ADD_FAILURE() << "copy " << (fresh / name) << " to " << committed;
+      continue;
+    }
+    std::vector<std::byte> seed = runtime::read_bounded_bytes(committed / name, runtime::kCheckpointFileBound);
+    EXPECT_EQ(seed, image) << "the format changed: copy " << (fresh / name) << " to " << committed;
+    // As the fuzz target takes it: the checksum appended, loaded into a fresh simulator, then run.
+    const std::uint64_t sum = runtime::fnv1a(seed);
+    const auto* p = reinterpret_cast<const std::byte*>(&sum);
+    seed.insert(seed.end(), p, p + sizeof sum);
+    auto other = fuzz::make_checkpoint_fuzz_network();
+    Simulator resumed(other);
+    resumed.load_checkpoint_image(std::move(seed), name.string(), {{}, 1000});
+    EXPECT_EQ(resumed.tick(), tick);
+    resumed.run(2);
+  }
 }
 
 }  // namespace
