@@ -210,6 +210,7 @@ int main(int argc, char** argv) {
     circuit::CircuitOptions copts;
     copts.document.overrides = o.overrides;
     copts.seed = o.seed;
+    copts.reserved_files = {"config.json", "energy.json"};
     circuit = circuit::load_circuit(o.circuit, registry, copts);
     // The circuit's own `plugins:` are loaded by now; list those --plugin did not name.
     for (const auto& path : circuit.plugins) {

@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "kernels/circuit/plugin_loader.h"
+#include "kernels/circuit/run_folder.h"
 #include "kernels/loihi_lif.h"
 #include "runtime/random.h"
 
@@ -164,13 +165,13 @@ ParamMap param_map(const Node* node, const std::string& path, const SourceLocati
   return map;
 }
 
-// Recorder and output files stay inside the run folder.
+// Recorder and output files stay inside the run folder: the normal form of a relative name (run_folder.h).
 std::string checked_file(const Node& n, const std::string& path) {
-  const fs::path p(n.scalar);
-  bool ok = !n.scalar.empty() && p.is_relative();
-  for (const auto& part : p) ok = ok && part != "..";
-  if (!ok) fail(n.location, path, "expected a relative file name inside the run folder, got '" + n.scalar + "'");
-  return n.scalar;
+  const auto normal = normal_run_file(n.scalar);
+  if (!normal) {
+    fail(n.location, path, "expected a relative file name inside the run folder, got '" + n.scalar + "'");
+  }
+  return *normal;
 }
 
 // A plug-in a circuit names under `plugins:`, with its path resolved against the directory of the file
@@ -783,7 +784,9 @@ class Builder {
 
   void recorders(const Node& node) {
     expect_list(node, "recorders", "recorders");
-    std::set<std::string> files;
+    RunFolderNames files;
+    for (const std::string& reserved : options_.reserved_files) files.claim(reserved, "the runner's own file", false);
+    files.claim("actuators.csv", "the actuator log", false);
     for (std::size_t i = 0; i < node.items.size(); ++i) {
       const std::string path = item_path("recorders", i);
       MapReader r(node.items[i], path, "a recorder");
@@ -795,7 +798,7 @@ class Builder {
       if (kind.scalar == "spikes") {
         SpikeRecorder rec;
         rec.group = group_node.scalar;
-        file = file_node ? checked_file(*file_node, path + ".file") : group_node.scalar + "_spikes.csv";
+        file = file_node ? checked_file(*file_node, path + ".file") : file_name_part(group_node.scalar) + "_spikes.csv";
         rec.file = file;
         rec.npy = format_is_npy(r, file);
         rec.begin = r.integer("begin", 0, 0, std::numeric_limits<std::int64_t>::max());
@@ -806,7 +809,8 @@ class Builder {
         rec.group = group_node.scalar;
         rec.field = r.text("field");
         rec.neurons = neuron_list(r.get("neurons"), path + ".neurons", group.size, 1u << 16);
-        file = file_node ? checked_file(*file_node, path + ".file") : group_node.scalar + "_" + rec.field + ".csv";
+        file = file_node ? checked_file(*file_node, path + ".file")
+                         : file_name_part(group_node.scalar) + "_" + file_name_part(rec.field) + ".csv";
         rec.file = file;
         rec.npy = format_is_npy(r, file);
         // The field must exist; StateProbe checks it against the built group at attach time too.
@@ -814,7 +818,11 @@ class Builder {
       } else {
         fail(kind.location, path + ".kind", "expected spikes or state, got '" + kind.scalar + "'");
       }
-      if (!files.insert(file).second) fail(file_node ? file_node->location : node.items[i].location, path + ".file", "another recorder already writes '" + file + "'");
+      if (const auto earlier = files.claim(file, path + ".file", true)) {
+        fail(file_node ? file_node->location : node.items[i].location, path + ".file",
+             "'" + file + "' or its sidecar '" + file + ".json' is the same file as " + *earlier +
+                 " (names in the run folder are compared after resolving './' and without case)");
+      }
       r.reject_unknown();
     }
   }

@@ -42,6 +42,9 @@ struct CircuitOptions {
   CircuitLimits limits{};
   std::optional<std::uint64_t> seed;  // overrides network.seed
   bool plastic = true;                // false: rules are checked as usual, then left off (static weights)
+  // Files the runner itself writes into the run folder (ganglion-run: config.json, energy.json); a recorder
+  // whose file or sidecar collides with one, or with another recorder's, is refused when the circuit loads.
+  std::vector<std::string> reserved_files;
 };
 
 struct SpikeRecorder {

@@ -18,6 +18,14 @@ void write_recorded(const fs::path& dir, const std::vector<Recorder>& recorders,
   for (std::size_t i = 0; i < outputs.size(); ++i) {
     const Recorder& rec = recorders[i];
     const fs::path path = dir / rec.file;
+    // The loader kept rec.file inside the folder by name; a symbolic link already in the folder could still
+    // lead out of it, so the resolved path is checked too.
+    const fs::path root = fs::weakly_canonical(dir);
+    const fs::path resolved = fs::weakly_canonical(path);
+    if (std::mismatch(root.begin(), root.end(), resolved.begin(), resolved.end()).first != root.end()) {
+      throw std::runtime_error(path.string() + ": resolves to " + resolved.string() + ", outside the run folder " +
+                               root.string());
+    }
     if (path.has_parent_path()) fs::create_directories(path.parent_path());
     if (rec.npy) {
       outputs[i]->write_npy(path);
