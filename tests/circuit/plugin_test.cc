@@ -1,10 +1,12 @@
 // The example Izhikevich plug-in loads, runs with its known regular-spiking behaviour, and a plug-in
 // built for another API version is rejected. A circuit's `plugins:` load relative to the file naming them.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <vector>
 
 #include "kernels/builtin_registry.h"
@@ -100,6 +102,43 @@ TEST(Plugin, RejectsMissingLibraryAndNonPlugin) {
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("cannot be loaded"), std::string::npos) << e.what();
   }
+}
+
+// A plug-in file that is not whole is refused before dlopen maps it (a truncated one was a SIGBUS).
+TEST(Plugin, TruncatedOrNonElfPluginIsRefusedBeforeItIsMapped) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("ganglion_plugin_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  std::string image;
+  {
+    std::ifstream in(kPluginDir + "libizhikevich_plugin.so", std::ios::binary);
+    image.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  ASSERT_GT(image.size(), 8192u);
+  const auto error_of = [&](const std::string& name, const std::string& bytes) {
+    std::ofstream(dir / name, std::ios::binary) << bytes;
+    runtime::Registry registry;
+    try {
+      circuit::load_plugin(dir / name, registry);
+    } catch (const ConfigError& e) {
+      EXPECT_EQ(registry.find_model("izhikevich"), nullptr);
+      return std::string(e.what());
+    }
+    return std::string("(loaded)");
+  };
+  const std::string where = "plug-in '" + (dir / "").string();
+  EXPECT_EQ(error_of("half.so", image.substr(0, 8192)),
+            where + "half.so': field 'path': is truncated: 8192 bytes, its ELF headers need " +
+                std::to_string(image.size()));
+  EXPECT_EQ(error_of("text.so", "not a library\n"),
+            where + "text.so': field 'path': is not an ELF file (14 bytes, no ELF header)");
+  EXPECT_EQ(error_of("empty.so", ""), where + "empty.so': field 'path': is not an ELF file (0 bytes, no ELF header)");
+  std::string foreign = image;
+  foreign[18] = static_cast<char>(0xB7);  // e_machine = EM_AARCH64 (or x86-64's 62 on an aarch64 host)
+  foreign[19] = 0;
+  if (image[18] == static_cast<char>(0xB7)) foreign[18] = 62;
+  EXPECT_NE(error_of("foreign.so", foreign).find("is an ELF file for another machine"), std::string::npos);
+  EXPECT_EQ(error_of("whole.so", image), "(loaded)");
+  std::filesystem::remove_all(dir);
 }
 
 // A folder with a circuit that names the Izhikevich plug-in by a path relative to itself, and an
