@@ -20,6 +20,10 @@ if(GANGLION_BUILD_TESTS)
   set_tests_properties(ganglion_cuba.rejects_bad_seconds PROPERTIES
     LABELS apps
     PASS_REGULAR_EXPRESSION "--seconds")
+  add_test(NAME ganglion_cuba.rejects_threads_past_the_bound COMMAND ganglion_cuba --threads 100000)
+  set_tests_properties(ganglion_cuba.rejects_threads_past_the_bound PROPERTIES
+    LABELS apps
+    PASS_REGULAR_EXPRESSION "--threads: expected an integer in \\[1, 256\\], got '100000'")
   # Exit status 2 on a usage error (PASS_REGULAR_EXPRESSION alone ignores the status).
   # A cross build runs the program through its emulator (qemu), which the script cannot find by itself.
   string(JOIN " " cuba_emulator ${CMAKE_CROSSCOMPILING_EMULATOR})

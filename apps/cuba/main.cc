@@ -19,6 +19,7 @@
 #include <exception>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -27,6 +28,7 @@
 #include "kernels/cuba_network.h"
 #include "runtime/energy_profile.h"
 #include "runtime/energy_report.h"
+#include "runtime/integer_flag.h"
 #include "runtime/simulator.h"
 
 namespace {
@@ -75,14 +77,9 @@ struct Options {
 };
 
 template <class T>
-T parse_integer(std::string_view flag, std::string_view text, T min) {
-  T value{};
-  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
-  if (error != std::errc{} || end != text.data() + text.size() || value < min) {
-    throw UsageError(std::string(flag) + ": expected an integer >= " + std::to_string(min) + ", got '" +
-                     std::string(text) + "'");
-  }
-  return value;
+T parse_integer(std::string_view flag, std::string_view text, T min, T max) {
+  if (const auto value = runtime::parse_integer_flag<T>(text, min, max)) return *value;
+  throw UsageError(runtime::integer_flag_message(flag, text, min, max));
 }
 
 double parse_seconds(std::string_view flag, std::string_view text) {
@@ -118,11 +115,11 @@ Options parse_options(int argc, char** argv) {
     } else if (flag == "--seconds") {
       options.seconds = parse_seconds(flag, take());
     } else if (flag == "--threads") {
-      options.threads = parse_integer<unsigned>(flag, take(), 1);
+      options.threads = parse_integer<unsigned>(flag, take(), 1, runtime::kMaxThreads);
     } else if (flag == "--seed") {
-      options.seed = parse_integer<std::uint64_t>(flag, take(), 0);
+      options.seed = parse_integer<std::uint64_t>(flag, take(), 0, std::numeric_limits<std::uint64_t>::max());
     } else if (flag == "--core-size") {
-      options.core_size = parse_integer<std::uint32_t>(flag, take(), 0);
+      options.core_size = parse_integer<std::uint32_t>(flag, take(), 0, std::numeric_limits<std::uint32_t>::max());
     } else if (flag == "--spikes") {
       options.spikes_file = std::string(take());
       if (options.spikes_file.empty()) throw UsageError("--spikes: needs a file name");

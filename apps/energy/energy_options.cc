@@ -2,9 +2,15 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdint>
+
+#include "runtime/integer_flag.h"
 
 namespace ganglion::apps::energy {
 namespace {
+
+// Neurons of a cuba or random workload: 2^24 needed over 4 GB, so the bound is a quarter of that.
+constexpr std::uint64_t kMaxWorkloadSize = std::uint64_t{1} << 22;
 
 constexpr std::string_view kUsage =
     "usage: ganglion-energy --workload hexapod|cuba|random|circuit:FILE [--size N] [--seeds K]\n"
@@ -16,8 +22,8 @@ constexpr std::string_view kUsage =
     "  --workload W     hexapod: the CPG learning to walk on the paper body (median over seeds);\n"
     "                   cuba: the CUBA benchmark (Brette et al. 2007); random: random sparse networks at\n"
     "                   a fixed activity, 10^3..10^6 neurons unless --size is given; circuit:FILE: a circuit\n"
-    "  --size N         neurons (cuba, random)\n"
-    "  --seeds K        runs with seeds 1..K; the report is the median run's (default 1)\n"
+    "  --size N         neurons (cuba, random), at most 4194304\n"
+    "  --seeds K        runs with seeds 1..K (K <= 100000); the report is the median run's (default 1)\n"
     "  --profile P      energy profile name (loihi, truenorth, spinnaker, spinnaker2, paper) or .json file;\n"
     "                   may repeat; default every shipped profile\n"
     "  --json OUT       write the report as JSON to OUT (plot it with apps/energy/plot_energy.py)\n"
@@ -35,14 +41,9 @@ constexpr std::string_view kUsage =
     "not in this build; 2 bad flags or values, or a profile, circuit file or plug-in that is unreadable or invalid.\n";
 
 template <class T>
-T parse_integer(std::string_view flag, std::string_view text, T min) {
-  T value{};
-  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
-  if (text.empty() || error != std::errc{} || end != text.data() + text.size() || value < min) {
-    throw UsageError(std::string(flag) + ": expected an integer >= " + std::to_string(min) + ", got '" +
-                     std::string(text) + "'");
-  }
-  return value;
+T parse_integer(std::string_view flag, std::string_view text, T min, T max) {
+  if (const auto value = runtime::parse_integer_flag<T>(text, min, max)) return *value;
+  throw UsageError(runtime::integer_flag_message(flag, text, min, max));
 }
 
 double parse_number(std::string_view flag, std::string_view text) {
@@ -90,11 +91,11 @@ EnergyOptions parse_energy_options(std::span<const std::string_view> args) {
       }
       have_workload = true;
     } else if (flag == "--size") {
-      o.workload.size = parse_integer<std::uint64_t>(flag, value(), 1);
+      o.workload.size = parse_integer<std::uint64_t>(flag, value(), 1, kMaxWorkloadSize);
     } else if (flag == "--seeds") {
-      o.workload.seeds = parse_integer<std::uint64_t>(flag, value(), 1);
+      o.workload.seeds = parse_integer<std::uint64_t>(flag, value(), 1, runtime::kMaxSeedsPerSweep);
     } else if (flag == "--ticks") {
-      o.workload.ticks = parse_integer<Tick>(flag, value(), 1);
+      o.workload.ticks = parse_integer<Tick>(flag, value(), 1, runtime::kMaxTicks);
     } else if (flag == "--profile") {
       const std::string_view p = value();
       if (p.empty()) throw UsageError("--profile: expected a profile name or file, got ''");

@@ -21,6 +21,7 @@
 #endif
 #include "runtime/atomic_file.h"
 #include "runtime/bounded_file.h"
+#include "runtime/integer_flag.h"
 #include "runtime/energy_report.h"
 
 #ifndef GANGLION_VERSION
@@ -102,14 +103,13 @@ double parse_number(const std::string& flag, const std::string& text) {
   return v;
 }
 
-std::int64_t parse_integer(const std::string& flag, const std::string& text, std::int64_t min) {
-  std::int64_t v = 0;
-  const char* end = text.data() + text.size();
-  auto [ptr, ec] = std::from_chars(text.data(), end, v);
-  if (ec != std::errc() || ptr != end) throw UsageError("flag " + flag + ": '" + text + "' is not an integer");
-  if (v < min) throw UsageError("flag " + flag + ": " + text + " is below the minimum " + std::to_string(min));
-  return v;
+template <class T>
+T parse_integer(const std::string& flag, const std::string& text, T min, T max) {
+  if (const auto value = runtime::parse_integer_flag<T>(text, min, max)) return *value;
+  throw UsageError("flag " + runtime::integer_flag_message(flag, text, min, max));
 }
+
+constexpr std::int64_t kMaxSeed = std::numeric_limits<std::int64_t>::max();
 
 std::vector<std::string> split_list(const std::string& flag, const std::string& text) {
   std::vector<std::string> items;
@@ -156,21 +156,21 @@ void apply_flag(HexapodCommand& c, const std::string& flag, const std::string& v
         if (r.rule_params.learning_rate <= 0) throw UsageError("flag --lr: the learning rate must be > 0");
       }
     } else if (flag == "--seed") {
-      r.seed = static_cast<std::uint64_t>(parse_integer(flag, value, 0));
+      r.seed = static_cast<std::uint64_t>(parse_integer<std::int64_t>(flag, value, 0, kMaxSeed));
     } else if (flag == "--seeds") {
-      c.sweep.seeds = static_cast<std::uint64_t>(parse_integer(flag, value, 1));
+      c.sweep.seeds = parse_integer<std::uint64_t>(flag, value, 1, runtime::kMaxSeedsPerSweep);
     } else if (flag == "--first-seed") {
-      c.sweep.first_seed = static_cast<std::uint64_t>(parse_integer(flag, value, 0));
+      c.sweep.first_seed = static_cast<std::uint64_t>(parse_integer<std::int64_t>(flag, value, 0, kMaxSeed));
     } else if (flag == "--threads") {
-      c.sweep.threads = static_cast<unsigned>(parse_integer(flag, value, 0));
+      c.sweep.threads = parse_integer<unsigned>(flag, value, 0, runtime::kMaxThreads);
     } else if (flag == "--ticks") {
-      r.ticks = parse_integer(flag, value, 1);
+      r.ticks = parse_integer<Tick>(flag, value, 1, runtime::kMaxTicks);
     } else if (flag == "--alpha") {
       r.cpg.neuron.alpha = parse_number(flag, value);
     } else if (flag == "--threshold") {
       r.cpg.neuron.threshold = parse_number(flag, value);
     } else if (flag == "--refractory") {
-      r.cpg.neuron.refractory = static_cast<std::int32_t>(parse_integer(flag, value, 0));
+      r.cpg.neuron.refractory = parse_integer<std::int32_t>(flag, value, 0, std::numeric_limits<std::int32_t>::max());
     } else if (flag == "--weight-low") {
       r.cpg.weight_low = static_cast<float>(parse_number(flag, value));
     } else if (flag == "--weight-high") {
@@ -181,7 +181,7 @@ void apply_flag(HexapodCommand& c, const std::string& flag, const std::string& v
       r.rule_params.weight_min = static_cast<float>(-clip);
       r.rule_params.weight_max = static_cast<float>(clip);
     } else if (flag == "--window") {
-      r.window_ticks = parse_integer(flag, value, 1);
+      r.window_ticks = parse_integer<std::int64_t>(flag, value, 1, runtime::kMaxTicks);
     } else if (flag == "--ramp-ticks") {
       r.reward.ramp_ticks = parse_number(flag, value);
     } else if (flag == "--free-fall") {
@@ -206,7 +206,7 @@ void apply_flag(HexapodCommand& c, const std::string& flag, const std::string& v
     } else if (flag == "--out") {
       c.out = value;
     } else if (flag == "--checkpoint-every") {
-      c.checkpoint_every = parse_integer(flag, value, 1);
+      c.checkpoint_every = parse_integer<Tick>(flag, value, 1, runtime::kMaxTicks);
     } else if (flag == "--resume") {
       c.resume = value;
     } else if (flag == "--weights") {
@@ -225,7 +225,7 @@ void apply_flag(HexapodCommand& c, const std::string& flag, const std::string& v
     } else if (flag == "--frames") {
       c.frames = value;
     } else if (flag == "--abort-after") {
-      c.abort_after = parse_integer(flag, value, 0);
+      c.abort_after = parse_integer<Tick>(flag, value, 0, runtime::kMaxTicks);
     } else if (flag == "--config") {
       c.robot_config = value;
     } else if (flag == "--fake-fault") {
@@ -371,6 +371,11 @@ HexapodCommand parse_hexapod_args(const std::vector<std::string>& args) {
   if (c.subcommand == "sweep") {
     (void)sweep_has_body;
     c.sweep.base = c.run;
+    // Every seed of the sweep must be one learn --seed accepts.
+    if (c.sweep.first_seed > static_cast<std::uint64_t>(kMaxSeed) - (c.sweep.seeds - 1)) {
+      throw UsageError("flag --first-seed: " + std::to_string(c.sweep.first_seed) + " + " +
+                       std::to_string(c.sweep.seeds) + " seeds passes the largest seed " + std::to_string(kMaxSeed));
+    }
   }
   if (c.subcommand != "replay") {
     try {

@@ -220,5 +220,30 @@ TEST(HexapodCheckpointCli, ResumeRemovesStaleTemporariesAndWritesTheSameCheckpoi
   EXPECT_EQ(slurp(unbroken / "config.json"), slurp(killed / "config.json"));
 }
 
+// ---- flags: bounded before anything is allocated, with no narrowing after the check --------------------
+
+std::string usage_error(const std::vector<std::string>& args) {
+  std::string error;
+  EXPECT_EQ(hexapod(args, error), 2) << error;
+  return error;
+}
+
+TEST(HexapodFlagBounds, CountsTicksAndSeedsAreBoundedAndNeverNarrowed) {
+  EXPECT_EQ(usage_error({"learn", "--refractory", "4294967297"}),
+            "ganglion-hexapod: flag --refractory: expected an integer in [0, 2147483647], got '4294967297'\n");
+  EXPECT_EQ(usage_error({"sweep", "--seeds", "1000000000000"}),
+            "ganglion-hexapod: flag --seeds: expected an integer in [1, 100000], got '1000000000000'\n");
+  EXPECT_EQ(usage_error({"learn", "--ticks", "1000000000000000"}),
+            "ganglion-hexapod: flag --ticks: expected an integer in [1, 1099511627776], got '1000000000000000'\n");
+  EXPECT_EQ(usage_error({"sweep", "--first-seed", "9223372036854775808"}),
+            "ganglion-hexapod: flag --first-seed: expected an integer in [0, 9223372036854775807], got "
+            "'9223372036854775808'\n");
+  EXPECT_EQ(usage_error({"sweep", "--first-seed", "9223372036854775807", "--seeds", "2"}),
+            "ganglion-hexapod: flag --first-seed: 9223372036854775807 + 2 seeds passes the largest seed "
+            "9223372036854775807\n");
+  EXPECT_EQ(usage_error({"sweep", "--threads", "100000"}),
+            "ganglion-hexapod: flag --threads: expected an integer in [0, 256], got '100000'\n");
+}
+
 }  // namespace
 }  // namespace ganglion::apps::hexapod

@@ -62,13 +62,23 @@ TEST(EnergyOptions, HelpAndVersionNeedNoWorkload) {
   EXPECT_TRUE(parse({"--version"}).version);
 }
 
+TEST(EnergyOptions, SizeSeedsAndTicksAreBoundedBeforeAnythingIsAllocated) {
+  EXPECT_EQ(error_of({"--workload", "random", "--size", "16777216"}),
+            "--size: expected an integer in [1, 4194304], got '16777216'");
+  EXPECT_EQ(error_of({"--workload", "hexapod", "--seeds", "1000000000000"}),
+            "--seeds: expected an integer in [1, 100000], got '1000000000000'");
+  EXPECT_EQ(error_of({"--workload", "random", "--ticks", "1000000000000000"}),
+            "--ticks: expected an integer in [1, 1099511627776], got '1000000000000000'");
+  EXPECT_EQ(parse({"--workload", "random", "--size", "4194304"}).workload.size, 4194304u);
+}
+
 TEST(EnergyOptions, RejectsBadFlagsNamingTheFlag) {
   EXPECT_EQ(error_of({"--workload", "random", "--sise", "3"}), "unknown flag '--sise'");
   EXPECT_EQ(error_of({}), "--workload: required (hexapod, cuba, random or circuit:FILE)");
   EXPECT_EQ(error_of({"--workload", "walk"}), "--workload: expected hexapod, cuba, random or circuit:FILE, got 'walk'");
-  EXPECT_EQ(error_of({"--workload", "random", "--size", "ten"}), "--size: expected an integer >= 1, got 'ten'");
-  EXPECT_EQ(error_of({"--workload", "random", "--size", "0"}), "--size: expected an integer >= 1, got '0'");
-  EXPECT_EQ(error_of({"--workload", "random", "--seeds", "-1"}), "--seeds: expected an integer >= 1, got '-1'");
+  EXPECT_EQ(error_of({"--workload", "random", "--size", "ten"}), "--size: expected an integer in [1, 4194304], got 'ten'");
+  EXPECT_EQ(error_of({"--workload", "random", "--size", "0"}), "--size: expected an integer in [1, 4194304], got '0'");
+  EXPECT_EQ(error_of({"--workload", "random", "--seeds", "-1"}), "--seeds: expected an integer in [1, 100000], got '-1'");
   EXPECT_EQ(error_of({"--workload", "random", "--ticks"}), "--ticks: missing value");
   EXPECT_EQ(error_of({"--workload", "random", "--activity", "1.5"}), "--activity: expected a number in [0, 1], got '1.5'");
   EXPECT_EQ(error_of({"--workload", "random", "--activity", "lots"}), "--activity: expected a number, got 'lots'");
