@@ -9,7 +9,8 @@
 #include <cstring>
 #include <stdexcept>
 #include <string>
-#include <utility>
+
+#include "runtime/file_descriptor.h"
 
 namespace ganglion::runtime {
 namespace {
@@ -18,28 +19,13 @@ namespace {
   throw std::runtime_error(path.string() + ": " + call + " failed: " + std::strerror(errno));
 }
 
-class Fd {
- public:
-  explicit Fd(int fd) : fd_(fd) {}
-  ~Fd() {
-    if (fd_ >= 0) ::close(fd_);
-  }
-  Fd(const Fd&) = delete;
-  Fd& operator=(const Fd&) = delete;
-  int get() const { return fd_; }
-  int release() { return std::exchange(fd_, -1); }
-
- private:
-  int fd_;
-};
-
 }  // namespace
 
 void write_file_atomically(const std::filesystem::path& path, std::span<const std::byte> bytes) {
   const std::filesystem::path dir = path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
   const std::filesystem::path tmp = path.string() + ".tmp-" + std::to_string(::getpid());
   {
-    Fd fd(::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644));
+    FileDescriptor fd(::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644));
     if (fd.get() < 0) fail(tmp, "open");
     const std::byte* data = bytes.data();
     std::size_t left = bytes.size();
@@ -63,7 +49,7 @@ void write_file_atomically(const std::filesystem::path& path, std::span<const st
     ::unlink(tmp.c_str());
     fail(path, "rename");
   }
-  Fd dir_fd(::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC));
+  FileDescriptor dir_fd(::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC));
   if (dir_fd.get() < 0) fail(dir, "open");
   if (::fsync(dir_fd.get()) != 0) fail(dir, "fsync");
 }

@@ -7,6 +7,7 @@
 #include <cerrno>
 #include <cstring>
 
+#include "runtime/file_descriptor.h"
 #include "runtime/types.h"
 
 namespace ganglion::runtime {
@@ -25,24 +26,10 @@ const char* type_name(mode_t mode) {
   return "not a regular file";
 }
 
-class Descriptor {
- public:
-  explicit Descriptor(int fd) : fd_(fd) {}
-  ~Descriptor() {
-    if (fd_ >= 0) ::close(fd_);
-  }
-  Descriptor(const Descriptor&) = delete;
-  Descriptor& operator=(const Descriptor&) = delete;
-  int get() const { return fd_; }
-
- private:
-  int fd_;
-};
-
 template <class Buffer>
 Buffer read_into(const std::filesystem::path& path, const FileBound& bound) {
   // O_NONBLOCK: opening a FIFO for reading would otherwise wait for a writer.
-  Descriptor fd(::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY));
+  FileDescriptor fd(::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY));
   if (fd.get() < 0) refuse(path, bound, std::strerror(errno));
   struct stat status {};
   if (::fstat(fd.get(), &status) != 0) refuse(path, bound, std::strerror(errno));

@@ -613,8 +613,10 @@ std::vector<std::byte> Simulator::load_checkpoint_image(std::vector<std::byte> i
       }
     }
   }
+  // The io phase drains the ingress, which moves its tick on to the next; a hook that ended the run before
+  // the drain leaves it one behind.
   const Tick entry_tick = in.i64();
-  if (entry_tick != tick) {
+  if (entry_tick != tick && entry_tick != std::max<Tick>(tick - 1, 0)) {
     in.fail("ingress_tick", std::to_string(entry_tick) + ", but the tick is " + std::to_string(tick));
   }
   std::vector<std::uint64_t> sequences;

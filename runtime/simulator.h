@@ -154,8 +154,8 @@ class Simulator {
                        const RunIdentity& identity = {}) const;
   // Restores a checkpoint made from the same network description and run; returns the user section.
   // The file is read through read_bounded_file (kCheckpointFileBound) and every field is checked: the
-  // identity equals `expected.identity`; 0 <= tick <= expected.max_tick, and the tick, barrier count and
-  // ingress tick agree; modulators, weights and rule state are finite, weights inside their rule's clip
+  // identity equals `expected.identity`; 0 <= tick <= expected.max_tick, the barrier count equals the tick and
+  // the ingress tick is the tick or the one before; modulators, weights and rule state are finite, weights inside their rule's clip
   // range; spike lists, delivered rows and in-flight rows name neurons and rows that exist. A refusal is a
   // ConfigError naming the file and the field; it leaves the state partly overwritten, so the Simulator
   // then refuses to run or save (an abort) until a checkpoint loads.

@@ -994,6 +994,10 @@ int sweep_command(const HexapodCommand& cmd, std::ostream& out, std::ostream& er
 
 }  // namespace
 
+runtime::RunIdentity run_folder_identity(const fs::path& dir) {
+  return run_identity(read_json(dir / "config.json"), dir / "config.json");
+}
+
 int hexapod_main(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
 #if GANGLION_HAVE_ROBOT
   if (auto code = robot_main(args, out, err)) return *code;  // probe, servo (apps/hexapod/robot_commands.h)

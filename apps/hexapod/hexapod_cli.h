@@ -8,6 +8,7 @@
 //   UsageError naming the flag for anything it cannot accept.
 #pragma once
 
+#include <filesystem>
 #include <iosfwd>
 #include <optional>
 #include <stdexcept>
@@ -15,6 +16,7 @@
 #include <vector>
 
 #include "apps/hexapod/hexapod_sweep.h"
+#include "runtime/checkpoint_format.h"
 
 namespace ganglion::apps::hexapod {
 
@@ -48,6 +50,11 @@ struct HexapodCommand {
 
 HexapodCommand parse_hexapod_args(const std::vector<std::string>& args);
 std::string hexapod_usage();
+
+// The identity the checkpoints of run folder `dir` carry (docs/reliability.md): the seed, the digest of
+// its config.json without the run_id, and the run_id. ConfigError when config.json is unreadable or has
+// no run_id.
+runtime::RunIdentity run_folder_identity(const std::filesystem::path& dir);
 
 int hexapod_main(int argc, char** argv);
 int hexapod_main(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);

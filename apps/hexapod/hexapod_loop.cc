@@ -362,19 +362,9 @@ void HexapodLoop::set_weight_matrix(const std::vector<std::vector<float>>& m) {
 void HexapodLoop::save_checkpoint(const std::filesystem::path& path, std::span<const std::byte> extra) const {
   std::vector<std::byte> user;
   put(user, kUserMagic);
-  const auto convergence = convergence_.snapshot();
-  put(user, state_.cumulative_reward);
-  put(user, state_.cpg_spikes);
-  put(user, state_.cpg_spikes_before_tick);
-  put(user, state_.window_spikes);
-  put(user, state_.counts_before_tick);
-  put(user, state_.window_counts);
-  put(user, convergence.window_start);
-  put(user, convergence.window_length);
-  put(user, convergence.last_legs);
-  put(user, convergence.last_tick);
-  put(user, state_.commanded);
-  put(user, state_.commanded_tick);
+  LoopState state = state_;
+  state.convergence = convergence_.snapshot();
+  LoopState::for_each_field(state, [&](const auto& field) { put(user, field); });
   const std::vector<std::byte> body = body_->save_state();
   put(user, static_cast<std::uint64_t>(body.size()));
   user.insert(user.end(), body.begin(), body.end());
@@ -389,15 +379,20 @@ void HexapodLoop::check_restored(const LoopState& s, const std::string& file) co
   const auto refuse = [&](const std::string& field, const std::string& what) {
     throw ConfigError("checkpoint " + file, field, what + " (the checkpoint is at tick " + std::to_string(tick) + ")");
   };
+  // A robot stop can end the run inside the io phase: after on_output of the last tick, before on_input
+  // (apps/hexapod/safe_stop.h). Its checkpoint then holds the spike total of that tick, but its ledger
+  // snapshot and convergence window are still those of the tick before.
   const auto& c = s.convergence;
   if (!std::isfinite(s.cumulative_reward)) refuse("cumulative_reward", "not finite");
-  if (s.cpg_spikes_before_tick != s.cpg_spikes || s.window_spikes > s.cpg_spikes) {
+  if (s.cpg_spikes_before_tick > s.cpg_spikes || s.window_spikes > s.cpg_spikes_before_tick) {
     refuse("cpg_spikes", "the spike counts disagree");
   }
-  if (s.counts_before_tick != simulator_->counts() || !within(s.window_counts, s.counts_before_tick)) {
+  if (!within(s.counts_before_tick, simulator_->counts()) || !within(s.window_counts, s.counts_before_tick)) {
     refuse("counts", "the loop's ledger disagrees with the network's");
   }
-  if (c.last_tick != last || c.last_legs > 0x3F) refuse("convergence", "last tick or legs out of range");
+  if (c.last_tick < last - 1 || c.last_tick > last || c.last_legs > 0x3F) {
+    refuse("convergence", "last tick or legs out of range");
+  }
   if (c.window_length < 0 || c.window_length > tick ||
       c.window_start != (c.window_length == 0 ? -1 : c.last_tick - c.window_length + 1)) {
     refuse("convergence", "window [" + std::to_string(c.window_start) + ", +" + std::to_string(c.window_length) +
@@ -414,18 +409,7 @@ std::vector<std::byte> HexapodLoop::load_checkpoint(const std::filesystem::path&
     throw ConfigError(file + ": not a hexapod loop checkpoint (user section magic differs)");
   }
   LoopState state;
-  state.cumulative_reward = get<double>(user, at, file);
-  state.cpg_spikes = get<std::uint64_t>(user, at, file);
-  state.cpg_spikes_before_tick = get<std::uint64_t>(user, at, file);
-  state.window_spikes = get<std::uint64_t>(user, at, file);
-  state.counts_before_tick = get<runtime::Counts>(user, at, file);
-  state.window_counts = get<runtime::Counts>(user, at, file);
-  state.convergence.window_start = get<Tick>(user, at, file);
-  state.convergence.window_length = get<std::int64_t>(user, at, file);
-  state.convergence.last_legs = get<std::uint8_t>(user, at, file);
-  state.convergence.last_tick = get<Tick>(user, at, file);
-  state.commanded = get<std::uint8_t>(user, at, file);
-  state.commanded_tick = get<Tick>(user, at, file);
+  LoopState::for_each_field(state, [&](auto& field) { field = get<std::remove_reference_t<decltype(field)>>(user, at, file); });
   check_restored(state, file);
   state_ = state;
   convergence_.restore(state_.convergence);

@@ -164,6 +164,22 @@ class HexapodLoop {
     kernels::TripodConvergence::Snapshot convergence{};
     std::uint8_t commanded = 0;
     Tick commanded_tick = -1;
+    // Calls f on every field, in checkpoint order (each written on its own, so no padding is saved).
+    template <class Self, class F>
+    static void for_each_field(Self& s, F&& f) {
+      f(s.cumulative_reward);
+      f(s.cpg_spikes);
+      f(s.cpg_spikes_before_tick);
+      f(s.window_spikes);
+      f(s.counts_before_tick);
+      f(s.window_counts);
+      f(s.convergence.window_start);
+      f(s.convergence.window_length);
+      f(s.convergence.last_legs);
+      f(s.convergence.last_tick);
+      f(s.commanded);
+      f(s.commanded_tick);
+    }
   };
 
   void build_builtin();

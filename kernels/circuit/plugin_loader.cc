@@ -13,6 +13,7 @@
 #include <cstring>
 #include <system_error>
 
+#include "runtime/file_descriptor.h"
 #include "runtime/plugin_api.h"
 
 namespace ganglion::circuit {
@@ -40,18 +41,15 @@ constexpr std::uint16_t kHostMachine = EM_386;
 // Refuses, before dlopen maps it, a file that is not a complete ELF shared object for this machine: dlopen
 // maps the file's segments, and touching a segment that a truncated file does not hold is a SIGBUS.
 void check_shared_object(const std::filesystem::path& path, const std::string& where) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY);
-  if (fd < 0) throw ConfigError(where, "path", std::string("cannot be loaded: ") + std::strerror(errno));
-  const auto refuse = [&](const std::string& what) {
-    ::close(fd);
-    throw ConfigError(where, "path", what);
-  };
+  const runtime::FileDescriptor fd(::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY));
+  if (fd.get() < 0) throw ConfigError(where, "path", std::string("cannot be loaded: ") + std::strerror(errno));
+  const auto refuse = [&](const std::string& what) { throw ConfigError(where, "path", what); };
   struct stat status {};
-  if (::fstat(fd, &status) != 0 || !S_ISREG(status.st_mode)) refuse("is not a regular file");
+  if (::fstat(fd.get(), &status) != 0 || !S_ISREG(status.st_mode)) refuse("is not a regular file");
   const auto size = static_cast<std::uint64_t>(status.st_size);
   const auto read_at = [&](void* into, std::size_t n, std::uint64_t offset) {
     return offset <= size && n <= size - offset &&
-           ::pread(fd, into, n, static_cast<off_t>(offset)) == static_cast<ssize_t>(n);
+           ::pread(fd.get(), into, n, static_cast<off_t>(offset)) == static_cast<ssize_t>(n);
   };
   ElfW(Ehdr) header{};
   if (!read_at(&header, sizeof header, 0) || std::memcmp(header.e_ident, ELFMAG, SELFMAG) != 0) {
@@ -79,7 +77,6 @@ void check_shared_object(const std::filesystem::path& path, const std::string& w
   if (needed > size) {
     refuse("is truncated: " + std::to_string(size) + " bytes, its ELF headers need " + std::to_string(needed));
   }
-  ::close(fd);
 }
 
 }  // namespace

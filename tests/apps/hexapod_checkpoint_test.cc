@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "app_test_support.h"
+#include "tests/runtime/checkpoint_forgery_support.h"
 #include "apps/hexapod/hexapod_cli.h"
 #include "apps/hexapod/hexapod_loop.h"
 #include "runtime/atomic_file.h"
@@ -24,31 +25,11 @@ namespace fs = std::filesystem;
 using test_support::slurp;
 fs::path fresh_dir(const std::string& name) { return test_support::fresh_dir("hexapod-checkpoint-test", name); }
 
-std::vector<std::byte> read_image(const fs::path& file) {
-  return runtime::read_bounded_bytes(file, runtime::kCheckpointFileBound);
-}
-
-// Writes `bytes` back with a valid checksum, as a forger would.
-void write_forged(const fs::path& file, std::vector<std::byte> bytes) {
-  bytes.resize(bytes.size() - 8);
-  const std::uint64_t sum = runtime::fnv1a(bytes);
-  const auto* p = reinterpret_cast<const std::byte*>(&sum);
-  bytes.insert(bytes.end(), p, p + 8);
-  runtime::write_file_atomically(file, bytes);
-}
+using testing::read_checkpoint_image;
 
 template <class T>
 void forge(const fs::path& file, std::size_t offset, T value) {
-  std::vector<std::byte> bytes = read_image(file);
-  ASSERT_LE(offset + sizeof value, bytes.size());
-  std::memcpy(bytes.data() + offset, &value, sizeof value);
-  write_forged(file, std::move(bytes));
-}
-
-std::size_t find(const std::vector<std::byte>& haystack, std::span<const std::byte> needle) {
-  const auto it = std::search(haystack.begin(), haystack.end(), needle.begin(), needle.end());
-  EXPECT_NE(it, haystack.end());
-  return static_cast<std::size_t>(it - haystack.begin());
+  testing::forge_checkpoint(file, offset, value);
 }
 
 HexapodRunConfig paper_config() {
@@ -87,7 +68,7 @@ class HexapodCheckpoint : public ::testing::Test {
   // convergence window (start, length, last legs, last tick), then the commanded legs and tick.
   std::size_t loop_offset() const {
     const std::uint64_t magic = 0x3130504F4C584548ULL;
-    return find(read_image(file_), std::as_bytes(std::span(&magic, 1))) + 8;
+    return testing::find_in_checkpoint(file_, std::as_bytes(std::span(&magic, 1))) + 8;
   }
   fs::path dir_;
   fs::path file_;
@@ -106,7 +87,7 @@ TEST_F(HexapodCheckpoint, ForgedNegativeHugeAndPastTheRunTicksAreRefusedNamingTh
 
 TEST_F(HexapodCheckpoint, ForgedNanWeightIsRefusedNamingTheField) {
   ASSERT_GE(weights_.size(), 4u);
-  forge(file_, find(read_image(file_), std::as_bytes(std::span(weights_.data(), 4))),
+  forge(file_, testing::find_in_checkpoint(file_, std::as_bytes(std::span(weights_.data(), 4))),
         std::numeric_limits<float>::quiet_NaN());
   const std::string error = load_error(file_);
   EXPECT_EQ(error.rfind(prefix() + "'weights': core 0: projection '", 0), 0u) << error;
@@ -114,7 +95,7 @@ TEST_F(HexapodCheckpoint, ForgedNanWeightIsRefusedNamingTheField) {
 }
 
 TEST_F(HexapodCheckpoint, ForgedWeightOutsideTheClipRangeIsRefused) {
-  forge(file_, find(read_image(file_), std::as_bytes(std::span(weights_.data(), 4))), 7.5f);
+  forge(file_, testing::find_in_checkpoint(file_, std::as_bytes(std::span(weights_.data(), 4))), 7.5f);
   const std::string error = load_error(file_);
   EXPECT_NE(error.find("weight 7.5 is outside rule 'hexapod_improved''s clip range [-2, 2]"), std::string::npos) << error;
 }
@@ -124,7 +105,7 @@ TEST_F(HexapodCheckpoint, ForgedLoopStateIsRefusedNamingTheField) {
   forge(file_, at, std::numeric_limits<double>::quiet_NaN());
   EXPECT_EQ(load_error(file_), prefix() + "'cumulative_reward': not finite (the checkpoint is at tick 137)");
   SetUp();
-  forge(file_, at + 8, std::uint64_t{1} << 40);
+  forge(file_, at + 16, std::uint64_t{1} << 40);  // the spikes before the last tick, more than the total
   EXPECT_EQ(load_error(file_), prefix() + "'cpg_spikes': the spike counts disagree (the checkpoint is at tick 137)");
   SetUp();
   const std::size_t window = at + 8 + 3 * 8 + 2 * sizeof(runtime::Counts);
@@ -140,9 +121,9 @@ TEST_F(HexapodCheckpoint, ForgedLoopStateIsRefusedNamingTheField) {
 }
 
 TEST_F(HexapodCheckpoint, SameStateGivesTheSameCheckpointBytes) {
-  const std::vector<std::byte> first = read_image(file_);
+  const std::vector<std::byte> first = read_checkpoint_image(file_);
   SetUp();
-  EXPECT_EQ(read_image(file_), first);
+  EXPECT_EQ(read_checkpoint_image(file_), first);
 }
 
 // ---- the program: foreign checkpoints, file offsets and stale temporaries --------------------------------
@@ -191,7 +172,7 @@ TEST(HexapodCheckpointCli, FileOffsetPastTheEndIsRefusedAndNothingIsPadded) {
   std::string error;
   ASSERT_EQ(hexapod(learn(dir, "3"), error), 0) << error;
   const fs::path file = dir / "checkpoint.bin";
-  const std::size_t size = read_image(file).size();
+  const std::size_t size = read_checkpoint_image(file).size();
   forge(file, size - 8 - 16, std::uint64_t{1'000'000'000});  // the ticks.csv offset
   const std::string ticks_before = slurp(dir / "ticks.csv");
   EXPECT_EQ(hexapod({"learn", "--quiet", "--resume", dir.string()}, error), 1);

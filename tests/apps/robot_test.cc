@@ -72,6 +72,8 @@ HexapodRunConfig robot_run(Tick ticks) {
 
 Tick checkpoint_tick(const fs::path& file, Tick ticks) {
   HexapodLoop loop(robot_run(ticks), std::make_unique<NullBody>());
+  // A checkpoint the program wrote carries its run folder's identity.
+  if (fs::exists(file.parent_path() / "config.json")) loop.set_run_identity(run_folder_identity(file.parent_path()));
   loop.load_checkpoint(file);
   return loop.tick();
 }

@@ -7,12 +7,15 @@
 #include <cstring>
 #include <filesystem>
 #include <limits>
+#include <memory>
 
 #include "kernels/stdp.h"
 #include "runtime/atomic_file.h"
 #include "runtime/bounded_file.h"
 #include "runtime/checkpoint_format.h"
 #include "runtime/simulator.h"
+
+#include "checkpoint_forgery_support.h"
 #include "test_networks_support.h"
 #include "tests/fuzz/checkpoint_fuzz_network.h"
 
@@ -46,27 +49,18 @@ class CheckpointValidation : public ::testing::Test {
   }
   void TearDown() override { fs::remove_all(dir_); }
 
-  std::vector<std::byte> image() const { return runtime::read_bounded_bytes(path_, runtime::kCheckpointFileBound); }
-  // Writes `bytes` back with a valid checksum, as a forger would.
-  void write_forged(std::vector<std::byte> bytes) const {
-    bytes.resize(bytes.size() - 8);
-    const std::uint64_t sum = runtime::fnv1a(bytes);
-    const auto* p = reinterpret_cast<const std::byte*>(&sum);
-    bytes.insert(bytes.end(), p, p + 8);
-    runtime::write_file_atomically(path_, bytes);
-  }
+  std::vector<std::byte> image() const { return testing::read_checkpoint_image(path_); }
   template <class T>
   void forge(std::size_t offset, T value) const {
-    std::vector<std::byte> bytes = image();
-    std::memcpy(bytes.data() + offset, &value, sizeof value);
-    write_forged(std::move(bytes));
+    testing::forge_checkpoint(path_, offset, value);
   }
-  // The offset of the first occurrence of `needle` in the checkpoint.
-  std::size_t find(std::span<const std::byte> needle) const {
-    const std::vector<std::byte> bytes = image();
-    const auto it = std::search(bytes.begin(), bytes.end(), needle.begin(), needle.end());
-    EXPECT_NE(it, bytes.end());
-    return static_cast<std::size_t>(it - bytes.begin());
+  std::size_t find(std::span<const std::byte> needle) const { return testing::find_in_checkpoint(path_, needle); }
+  // The recurrent test network, run for `ticks` and checkpointed; sim_ is left at that tick.
+  Simulator& run_and_save(Tick ticks, const RunIdentity& identity = {}) {
+    sim_ = std::make_unique<Simulator>(net_);
+    sim_->run(ticks);
+    sim_->save_checkpoint(path_, {}, identity);
+    return *sim_;
   }
   std::string load_error(Simulator& sim, const CheckpointExpectation& expected = {}) const {
     try {
@@ -80,56 +74,43 @@ class CheckpointValidation : public ::testing::Test {
 
   fs::path dir_;
   fs::path path_;
+  runtime::Network net_ = testing::make_recurrent_network(3);
+  std::unique_ptr<Simulator> sim_;
 };
 
 TEST_F(CheckpointValidation, NegativeTickIsRefusedNamingTheField) {
-  auto net = testing::make_recurrent_network(3);
-  Simulator sim(net);
-  sim.run(20);
-  sim.save_checkpoint(path_);
+  Simulator& sim = run_and_save(20);
   forge<std::int64_t>(tick_offset(""), -5);
   EXPECT_EQ(load_error(sim), prefix() + "'tick': -5 is outside the run's ticks [0, 1099511627776]");
 }
 
 TEST_F(CheckpointValidation, HugeTickAndTickPastTheRunAreRefused) {
-  auto net = testing::make_recurrent_network(3);
-  Simulator sim(net);
-  sim.run(20);
-  sim.save_checkpoint(path_);
+  Simulator& sim = run_and_save(20);
   EXPECT_EQ(load_error(sim, {.identity = {}, .max_tick = 10}), prefix() + "'tick': 20 is outside the run's ticks [0, 10]");
   forge<std::int64_t>(tick_offset(""), std::int64_t{1} << 62);
   EXPECT_EQ(load_error(sim), prefix() + "'tick': 4611686018427387904 is outside the run's ticks [0, 1099511627776]");
 }
 
 TEST_F(CheckpointValidation, TickThatDisagreesWithTheBarrierCountIsRefused) {
-  auto net = testing::make_recurrent_network(3);
-  Simulator sim(net);
-  sim.run(20);
-  sim.save_checkpoint(path_);
+  Simulator& sim = run_and_save(20);
   forge<std::int64_t>(tick_offset(""), 19);
   EXPECT_EQ(load_error(sim), prefix() + "'barriers': 20, but the tick is 19");
 }
 
 TEST_F(CheckpointValidation, NanModulatorIsRefused) {
-  auto net = testing::make_recurrent_network(3);
-  Simulator sim(net);
-  sim.run(20);
-  sim.save_checkpoint(path_);
+  Simulator& sim = run_and_save(20);
   // tick, learn_pending, barriers, then the modulator vector's length and its first value.
   forge(tick_offset("") + 8 + 1 + 8 + 8, std::numeric_limits<double>::quiet_NaN());
   EXPECT_EQ(load_error(sim), prefix() + "'modulators': modulator[0] = nan is not finite");
 }
 
 TEST_F(CheckpointValidation, NanWeightIsRefusedNamingCoreProjectionAndSynapse) {
-  auto net = testing::make_recurrent_network(3);
-  Simulator sim(net);
-  sim.run(20);
-  sim.save_checkpoint(path_);
-  const runtime::Core& core = net.cores()[first_core_with_synapses(net)];
+  Simulator& sim = run_and_save(20);
+  const runtime::Core& core = net_.cores()[first_core_with_synapses(net_)];
   const std::size_t at = find(std::as_bytes(std::span(core.weight.data(), 4)));
   forge(at, std::numeric_limits<float>::quiet_NaN());
-  EXPECT_EQ(load_error(sim), prefix() + "'weights': core " + std::to_string(first_core_with_synapses(net)) +
-                                 ": projection '" + net.projections()[core.row_projection[0]].spec.name + "' synapse " +
+  EXPECT_EQ(load_error(sim), prefix() + "'weights': core " + std::to_string(first_core_with_synapses(net_)) +
+                                 ": projection '" + net_.projections()[core.row_projection[0]].spec.name + "' synapse " +
                                  std::to_string(core.row_first_synapse[0]) + ": weight nan is not finite");
 }
 
@@ -174,11 +155,8 @@ TEST_F(CheckpointValidation, BuilderRefusesInitialWeightsOutsideTheRulesClipRang
 }
 
 TEST_F(CheckpointValidation, ForeignRunIsRefusedByTheFieldThatDiffers) {
-  auto net = testing::make_recurrent_network(3);
-  Simulator sim(net);
-  sim.run(20);
   const RunIdentity mine{7, 0x1234, "run-a"};
-  sim.save_checkpoint(path_, {}, mine);
+  Simulator& sim = run_and_save(20, mine);
   EXPECT_EQ(load_error(sim, {.identity = {8, 0x1234, "run-a"}}),
             prefix() + "'seed': it belongs to another run: 7 stored, this run's is 8");
   EXPECT_EQ(load_error(sim, {.identity = {7, 0x99, "run-a"}}),
@@ -202,19 +180,15 @@ TEST_F(CheckpointValidation, SameStateGivesTheSameCheckpointBytes) {
 
 TEST_F(CheckpointValidation, RunAfterARefusedCheckpointAborts) {
   GTEST_FLAG_SET(death_test_style, GANGLION_DEATH_TEST_STYLE);
-  auto net = testing::make_recurrent_network(3);
-  Simulator sim(net);
-  sim.run(20);
-  sim.save_checkpoint(path_);
-  const std::vector<float>& weights = net.cores()[first_core_with_synapses(net)].weight;
+  Simulator& sim = run_and_save(20);
+  const std::vector<float>& weights = net_.cores()[first_core_with_synapses(net_)].weight;
   forge(find(std::as_bytes(std::span(weights.data(), 4))), std::numeric_limits<float>::infinity());
   EXPECT_THROW(sim.load_checkpoint(path_), ConfigError);
   EXPECT_DEATH(sim.run(1), "after a refused checkpoint");
 }
 
 TEST_F(CheckpointValidation, DirectoryAndFifoAsCheckpointAreRefusedWithoutBlocking) {
-  auto net = testing::make_recurrent_network(3);
-  Simulator sim(net);
+  Simulator sim(net_);
   path_ = dir_ / "folder";
   fs::create_directories(path_);
   EXPECT_EQ(load_error(sim), path_.string() + ": cannot read checkpoint: is a directory, not a regular file");
@@ -259,9 +233,7 @@ TEST(CheckpointFuzzSeeds, CommittedSeedsAreTheFuzzNetworksCheckpointsAndLoad) {
     std::vector<std::byte> seed = runtime::read_bounded_bytes(committed / name, runtime::kCheckpointFileBound);
     EXPECT_EQ(seed, image) << "the format changed: copy " << (fresh / name) << " to " << committed;
     // As the fuzz target takes it: the checksum appended, loaded into a fresh simulator, then run.
-    const std::uint64_t sum = runtime::fnv1a(seed);
-    const auto* p = reinterpret_cast<const std::byte*>(&sum);
-    seed.insert(seed.end(), p, p + sizeof sum);
+    seed = testing::with_checksum(std::move(seed));
     auto other = fuzz::make_checkpoint_fuzz_network();
     Simulator resumed(other);
     resumed.load_checkpoint_image(std::move(seed), name.string(), {{}, 1000});
