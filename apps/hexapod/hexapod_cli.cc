@@ -20,7 +20,9 @@
 #include "apps/hexapod/robot_commands.h"  // --body robot, probe, servo
 #endif
 #include "runtime/atomic_file.h"
+#include "runtime/bounded_file.h"
 #include "runtime/data_directory.h"
+#include "runtime/integer_flag.h"
 #include "runtime/energy_report.h"
 #include "runtime/run_folder.h"
 
@@ -104,14 +106,13 @@ double parse_number(const std::string& flag, const std::string& text) {
   return v;
 }
 
-std::int64_t parse_integer(const std::string& flag, const std::string& text, std::int64_t min) {
-  std::int64_t v = 0;
-  const char* end = text.data() + text.size();
-  auto [ptr, ec] = std::from_chars(text.data(), end, v);
-  if (ec != std::errc() || ptr != end) throw UsageError("flag " + flag + ": '" + text + "' is not an integer");
-  if (v < min) throw UsageError("flag " + flag + ": " + text + " is below the minimum " + std::to_string(min));
-  return v;
+template <class T>
+T parse_integer(const std::string& flag, const std::string& text, T min, T max) {
+  if (const auto value = runtime::parse_integer_flag<T>(text, min, max)) return *value;
+  throw UsageError("flag " + runtime::integer_flag_message(flag, text, min, max));
 }
+
+constexpr std::int64_t kMaxSeed = std::numeric_limits<std::int64_t>::max();
 
 std::vector<std::string> split_list(const std::string& flag, const std::string& text) {
   std::vector<std::string> items;
@@ -158,21 +159,21 @@ void apply_flag(HexapodCommand& c, const std::string& flag, const std::string& v
         if (r.rule_params.learning_rate <= 0) throw UsageError("flag --lr: the learning rate must be > 0");
       }
     } else if (flag == "--seed") {
-      r.seed = static_cast<std::uint64_t>(parse_integer(flag, value, 0));
+      r.seed = static_cast<std::uint64_t>(parse_integer<std::int64_t>(flag, value, 0, kMaxSeed));
     } else if (flag == "--seeds") {
-      c.sweep.seeds = static_cast<std::uint64_t>(parse_integer(flag, value, 1));
+      c.sweep.seeds = parse_integer<std::uint64_t>(flag, value, 1, runtime::kMaxSeedsPerSweep);
     } else if (flag == "--first-seed") {
-      c.sweep.first_seed = static_cast<std::uint64_t>(parse_integer(flag, value, 0));
+      c.sweep.first_seed = static_cast<std::uint64_t>(parse_integer<std::int64_t>(flag, value, 0, kMaxSeed));
     } else if (flag == "--threads") {
-      c.sweep.threads = static_cast<unsigned>(parse_integer(flag, value, 0));
+      c.sweep.threads = parse_integer<unsigned>(flag, value, 0, runtime::kMaxThreads);
     } else if (flag == "--ticks") {
-      r.ticks = parse_integer(flag, value, 1);
+      r.ticks = parse_integer<Tick>(flag, value, 1, runtime::kMaxTicks);
     } else if (flag == "--alpha") {
       r.cpg.neuron.alpha = parse_number(flag, value);
     } else if (flag == "--threshold") {
       r.cpg.neuron.threshold = parse_number(flag, value);
     } else if (flag == "--refractory") {
-      r.cpg.neuron.refractory = static_cast<std::int32_t>(parse_integer(flag, value, 0));
+      r.cpg.neuron.refractory = parse_integer<std::int32_t>(flag, value, 0, std::numeric_limits<std::int32_t>::max());
     } else if (flag == "--weight-low") {
       r.cpg.weight_low = static_cast<float>(parse_number(flag, value));
     } else if (flag == "--weight-high") {
@@ -183,7 +184,7 @@ void apply_flag(HexapodCommand& c, const std::string& flag, const std::string& v
       r.rule_params.weight_min = static_cast<float>(-clip);
       r.rule_params.weight_max = static_cast<float>(clip);
     } else if (flag == "--window") {
-      r.window_ticks = parse_integer(flag, value, 1);
+      r.window_ticks = parse_integer<std::int64_t>(flag, value, 1, runtime::kMaxTicks);
     } else if (flag == "--ramp-ticks") {
       r.reward.ramp_ticks = parse_number(flag, value);
     } else if (flag == "--free-fall") {
@@ -210,7 +211,7 @@ void apply_flag(HexapodCommand& c, const std::string& flag, const std::string& v
     } else if (flag == "--out") {
       c.out = value;
     } else if (flag == "--checkpoint-every") {
-      c.checkpoint_every = parse_integer(flag, value, 1);
+      c.checkpoint_every = parse_integer<Tick>(flag, value, 1, runtime::kMaxTicks);
     } else if (flag == "--resume") {
       c.resume = value;
     } else if (flag == "--weights") {
@@ -229,7 +230,7 @@ void apply_flag(HexapodCommand& c, const std::string& flag, const std::string& v
     } else if (flag == "--frames") {
       c.frames = value;
     } else if (flag == "--abort-after") {
-      c.abort_after = parse_integer(flag, value, 0);
+      c.abort_after = parse_integer<Tick>(flag, value, 0, runtime::kMaxTicks);
     } else if (flag == "--config") {
       c.robot_config = value;
     } else if (flag == "--data-dir") {
@@ -398,6 +399,11 @@ HexapodCommand parse_hexapod_args(const std::vector<std::string>& args) {
   if (c.subcommand == "sweep") {
     (void)sweep_has_body;
     c.sweep.base = c.run;
+    // Every seed of the sweep must be one learn --seed accepts.
+    if (c.sweep.first_seed > static_cast<std::uint64_t>(kMaxSeed) - (c.sweep.seeds - 1)) {
+      throw UsageError("flag --first-seed: " + std::to_string(c.sweep.first_seed) + " + " +
+                       std::to_string(c.sweep.seeds) + " seeds passes the largest seed " + std::to_string(kMaxSeed));
+    }
   }
   if (c.subcommand != "replay" && c.subcommand != "status") {
     try {
@@ -527,15 +533,7 @@ HexapodRunConfig config_from_json(const json& j, const std::string& file) {
   }
 }
 
-json read_json(const fs::path& file) {
-  std::ifstream in(file);
-  if (!in) throw ConfigError(file.string() + ": cannot open");
-  try {
-    return json::parse(in);
-  } catch (const json::exception& e) {
-    throw ConfigError(file.string() + ": " + e.what());
-  }
-}
+json read_json(const fs::path& file) { return runtime::read_bounded_json(file, runtime::kRunConfigFileBound); }
 
 // --out: a fresh folder, or an emptied one with --force (runtime/run_folder.h); RunFolderInUse exits 2.
 void open_run_folder(const fs::path& dir, const HexapodCommand& cmd, bool resumable) {
@@ -617,6 +615,51 @@ struct Offsets {
   std::uint64_t ticks = 0;
   std::uint64_t spikes = 0;
 };
+
+// The checkpoint's byte offsets into ticks.csv and spikes.csv, each within its file as it is now: a resume
+// cuts the files there, and an offset past the end would pad them with NUL bytes.
+Offsets read_offsets(std::span<const std::byte> extra, const fs::path& dir) {
+  const std::string where = "checkpoint " + (dir / "checkpoint.bin").string();
+  if (extra.size() != sizeof(Offsets)) throw ConfigError(where, "offsets", "the file offsets section has the wrong size");
+  Offsets offsets;
+  std::memcpy(&offsets, extra.data(), sizeof offsets);
+  for (const auto& [name, offset] : {std::pair{"ticks.csv", offsets.ticks}, std::pair{"spikes.csv", offsets.spikes}}) {
+    std::error_code error;
+    const std::uintmax_t size = fs::file_size(dir / name, error);
+    if (error) throw ConfigError((dir / name).string() + ": cannot resume: " + error.message());
+    if (offset > size) {
+      throw ConfigError(where, std::string("offsets.") + name,
+                        std::to_string(offset) + " bytes, past the end of the file (" + std::to_string(size) + " bytes)");
+    }
+  }
+  return offsets;
+}
+
+// The id of a new run: a digest of its configuration and of what its body measured when it was calibrated.
+// It holds no time and no path, so the same command gives the same run folder, checkpoint.bin included; two
+// robot runs differ by their calibration.
+std::string new_run_id(const json& config_file, const json& calibration) {
+  const std::string text = config_file.dump() + "\n" + calibration.dump();
+  char id[17];
+  std::snprintf(id, sizeof id, "%016llx",
+                static_cast<unsigned long long>(runtime::fnv1a(std::as_bytes(std::span(text.data(), text.size())))));
+  return id;
+}
+
+// The identity a run folder's checkpoints must carry: the seed, a digest of config.json (without its
+// run_id) and the run_id.
+runtime::RunIdentity run_identity(json config_file, const fs::path& file) {
+  if (!config_file.contains("run_id") || !config_file["run_id"].is_string()) {
+    throw ConfigError(file.string(), "run_id", "missing: the folder was made by an older ganglion-hexapod; start a new run");
+  }
+  runtime::RunIdentity identity;
+  identity.run_id = config_file["run_id"].get<std::string>();
+  config_file.erase("run_id");
+  identity.seed = config_file.at("seed").get<std::uint64_t>();
+  const std::string text = config_file.dump();
+  identity.config_digest = runtime::fnv1a(std::as_bytes(std::span(text.data(), text.size())));
+  return identity;
+}
 
 json outcome_json(const HexapodRunConfig& config, const RunOutcome& o, const std::vector<runtime::EnergyProfile>& profiles) {
   json energy = json::object();
@@ -740,16 +783,22 @@ int run_loop_command(const HexapodCommand& cmd, std::ostream& out, std::ostream&
                                           : fs::path("runs") / (cmd.subcommand + "-" + cmd.run.body + "-" +
                                                                 rule_label(cmd.run) +
                                                                 "-seed" + std::to_string(cmd.run.seed));
-  HexapodRunConfig config = resume ? config_from_json(read_json(dir / "config.json"), (dir / "config.json").string())
-                                   : cmd.run;
+  json resumed_config = resume ? read_json(dir / "config.json") : json();
+  HexapodRunConfig config = resume ? config_from_json(resumed_config, (dir / "config.json").string()) : cmd.run;
+  runtime::RunIdentity identity = resume ? run_identity(resumed_config, dir / "config.json") : runtime::RunIdentity{};
   const auto profiles = default_profiles(cmd);
   if (!resume) open_run_folder(dir, cmd, true);
   fs::create_directories(dir / "weights");
+  if (resume) {
+    // What a killed run left half-written (runtime/atomic_file.h) goes before anything is written again.
+    for (const fs::path& folder : {dir, dir / "weights", dir / "circuit"}) runtime::remove_stale_temporaries(folder);
+  }
   // A MuJoCo body cannot restore its drivers' timers and state from a checkpoint. Its run is deterministic,
   // so a resume rebuilds it and replays the leg sets of the ticks before the checkpoint (ticks.csv).
   Tick replay_ticks = 0;
   if (resume && resume_replays_body(config.body)) {
     HexapodLoop probe(config);  // only to learn the checkpoint's tick
+    probe.set_run_identity(identity);
     probe.load_checkpoint(dir / "checkpoint.bin");
     replay_ticks = probe.tick();
   }
@@ -777,14 +826,17 @@ int run_loop_command(const HexapodCommand& cmd, std::ostream& out, std::ostream&
 #endif
   Offsets offsets;
   if (resume) {
+    loop.set_run_identity(identity);
     const std::vector<std::byte> extra = loop.load_checkpoint(
         dir / "checkpoint.bin", replay_ticks > 0 ? HexapodLoop::BodyRestore::kVerify : HexapodLoop::BodyRestore::kRestore);
-    if (extra.size() != sizeof(Offsets)) throw ConfigError((dir / "checkpoint.bin").string() + ": bad file offsets section");
-    std::memcpy(&offsets, extra.data(), sizeof offsets);
+    offsets = read_offsets(extra, dir);
   } else {
     if (!cmd.weights.empty()) loop.set_weight_matrix(read_weights_csv(cmd.weights));
     json config_file = config_json(loop.config());
     if (const circuit::Circuit* c = loop.circuit()) config_file["circuit"]["resolved"] = c->resolved_json();
+    config_file["run_id"] = new_run_id(config_file, prepared.calibration);
+    identity = run_identity(config_file, dir / "config.json");
+    loop.set_run_identity(identity);
     write_json(dir / "config.json", config_file);
     if (!prepared.calibration.is_null()) write_json(dir / "calibration.json", prepared.calibration);
     runtime::write_file_atomically(dir / "weights" / "initial.csv", weights_csv(loop.weight_matrix()));
@@ -1102,6 +1154,10 @@ int sweep_command(const HexapodCommand& cmd, std::ostream& out, std::ostream& er
 }
 
 }  // namespace
+
+runtime::RunIdentity run_folder_identity(const fs::path& dir) {
+  return run_identity(read_json(dir / "config.json"), dir / "config.json");
+}
 
 int hexapod_main(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
 #if GANGLION_HAVE_ROBOT

@@ -146,8 +146,13 @@ class HexapodLoop {
   // MuJoCo body rebuilt by replaying its movements, whose drivers a restore could not set): ConfigError when
   // its save_state() differs from the checkpoint's.
   enum class BodyRestore { kRestore, kVerify };
+  // The loop state is written field by field (no padding bytes), and a load checks it against the restored
+  // network and tick (counts, spike totals, convergence window, commanded legs), naming the field it refuses.
+  // The checkpoint carries `identity` (set_run_identity) and its tick must lie within config().ticks.
   void save_checkpoint(const std::filesystem::path& path, std::span<const std::byte> extra = {}) const;
   std::vector<std::byte> load_checkpoint(const std::filesystem::path& path, BodyRestore body = BodyRestore::kRestore);
+  // The run this loop's checkpoints belong to (default: all zero); a load refuses another run's.
+  void set_run_identity(runtime::RunIdentity identity) { identity_ = std::move(identity); }
 
  private:
   struct LoopState {
@@ -160,10 +165,27 @@ class HexapodLoop {
     kernels::TripodConvergence::Snapshot convergence{};
     std::uint8_t commanded = 0;
     Tick commanded_tick = -1;
+    // Calls f on every field, in checkpoint order (each written on its own, so no padding is saved).
+    template <class Self, class F>
+    static void for_each_field(Self& s, F&& f) {
+      f(s.cumulative_reward);
+      f(s.cpg_spikes);
+      f(s.cpg_spikes_before_tick);
+      f(s.window_spikes);
+      f(s.counts_before_tick);
+      f(s.window_counts);
+      f(s.convergence.window_start);
+      f(s.convergence.window_length);
+      f(s.convergence.last_legs);
+      f(s.convergence.last_tick);
+      f(s.commanded);
+      f(s.commanded_tick);
+    }
   };
 
   void build_builtin();
   void build_from_circuit();
+  void check_restored(const LoopState& state, const std::string& file) const;
   void on_output(runtime::IoPhase& phase);
   void on_input(runtime::IoPhase& phase);
 
@@ -189,6 +211,7 @@ class HexapodLoop {
   std::unique_ptr<circuit::CircuitSession> session_;   // its recorders, constant inputs, modulator sources
   kernels::TripodConvergence convergence_;
   LoopState state_;
+  runtime::RunIdentity identity_;
   std::function<void(const TickRecord&)> observer_;
 };
 
