@@ -22,6 +22,7 @@ option(GANGLION_BUILD_FUZZ "libFuzzer targets (clang; the fuzz preset)" OFF)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(GanglionWarnings)
+include(GanglionEmulator)
 include(GNUInstallDirs)
 include(GanglionData)      # ganglion_shipped_data(): data found at run time, in the build tree as installed
 

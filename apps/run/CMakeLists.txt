@@ -32,15 +32,16 @@ if(GANGLION_BUILD_TESTS)
   set_tests_properties(ganglion_run.plugin_model PROPERTIES LABELS apps PASS_REGULAR_EXPRESSION "total")
   # --out into a folder that holds something: refused with exit 2 and the folder untouched; --force empties it.
   set(busy ${CMAKE_CURRENT_BINARY_DIR}/runs/busy)
+  ganglion_host_command(ganglion_run run_command)  # sh -c starts it: through the emulator in a cross build
   list(GET example_circuits 0 busy_circuit)
   add_test(NAME ganglion_run.refuses_a_non_empty_out_folder_with_exit_2
            COMMAND sh -c "rm -rf '${busy}' && mkdir -p '${busy}' && touch '${busy}/old' && \
-'$<TARGET_FILE:ganglion_run>' '${busy_circuit}' --ticks 5 --quiet --out '${busy}'; echo \"exit=$? old=$(ls '${busy}')\"")
+'${run_command}' '${busy_circuit}' --ticks 5 --quiet --out '${busy}'; echo \"exit=$? old=$(ls '${busy}')\"")
   set_tests_properties(ganglion_run.refuses_a_non_empty_out_folder_with_exit_2 PROPERTIES LABELS apps
     PASS_REGULAR_EXPRESSION "busy: the folder exists and is not empty; give --force to start afresh \\(removes what is in it\\)\nexit=2 old=old\n")
   add_test(NAME ganglion_run.force_empties_the_out_folder_first
            COMMAND sh -c "rm -rf '${busy}-force' && mkdir -p '${busy}-force' && touch '${busy}-force/old' && \
-'$<TARGET_FILE:ganglion_run>' '${busy_circuit}' --ticks 5 --quiet --force --out '${busy}-force' && \
+'${run_command}' '${busy_circuit}' --ticks 5 --quiet --force --out '${busy}-force' && \
 test ! -e '${busy}-force/old' && test -f '${busy}-force/config.json' && echo fresh")
   set_tests_properties(ganglion_run.force_empties_the_out_folder_first PROPERTIES LABELS apps PASS_REGULAR_EXPRESSION "^fresh\n$")
 endif()

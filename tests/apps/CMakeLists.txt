@@ -6,17 +6,8 @@ file(GLOB apps_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test
 add_executable(ganglion_apps_tests ${apps_test_sources})
 target_link_libraries(ganglion_apps_tests PRIVATE ganglion_hexapod_app ganglion::devices_sim ganglion::kernels
   ganglion::runtime GTest::gtest GTest::gtest_main ganglion_warnings)
-# The tests start the program themselves. A cross build runs it through a host shell script that calls
-# the emulator (qemu), because the emulated test cannot exec a foreign binary on its own.
-if(CMAKE_CROSSCOMPILING_EMULATOR)
-  string(JOIN " " hexapod_emulator ${CMAKE_CROSSCOMPILING_EMULATOR})
-  set(hexapod_binary ${CMAKE_CURRENT_BINARY_DIR}/ganglion-hexapod-emulated)
-  file(GENERATE OUTPUT ${hexapod_binary}
-       CONTENT "#!/bin/sh\nexec ${hexapod_emulator} $<TARGET_FILE:ganglion-hexapod> \"$@\"\n"
-       FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE WORLD_READ WORLD_EXECUTE)
-else()
-  set(hexapod_binary $<TARGET_FILE:ganglion-hexapod>)
-endif()
+# The tests start the program themselves (through the emulator in a cross build: cmake/GanglionEmulator.cmake).
+ganglion_host_command(ganglion-hexapod hexapod_binary)
 target_compile_definitions(ganglion_apps_tests PRIVATE GANGLION_HEXAPOD_BINARY="${hexapod_binary}"
   GANGLION_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # hexapod_mujoco_test.cc reads the recorded frames and video back (OpenCV, through the MuJoCo target).

@@ -231,7 +231,11 @@ TEST(CheckpointFuzzSeeds, CommittedSeedsAreTheFuzzNetworksCheckpointsAndLoad) {
       continue;
     }
     std::vector<std::byte> seed = runtime::read_bounded_bytes(committed / name, runtime::kCheckpointFileBound);
+#if defined(__x86_64__)
+    // The seeds hold x86-64's floating-point state. An aarch64 build rounds the STDP traces differently in
+    // their last bits (fused multiply-adds, its libm), so there only the load below is checked.
     EXPECT_EQ(seed, image) << "the format changed: copy " << (fresh / name) << " to " << committed;
+#endif
     // As the fuzz target takes it: the checksum appended, loaded into a fresh simulator, then run.
     seed = testing::with_checksum(std::move(seed));
     auto other = fuzz::make_checkpoint_fuzz_network();
