@@ -104,7 +104,8 @@ std::string randomize_text(std::uint32_t randomize) {
 #if GANGLION_HAVE_MUJOCO
   return sim::mujoco::randomize_factors_text(randomize);
 #else
-  return randomize == 0 ? "none" : "0x" + std::to_string(randomize);
+  (void)randomize;  // parse_randomize gives only 0 without MuJoCo
+  return "none";
 #endif
 }
 

@@ -23,6 +23,7 @@
 #include "kernels/circuit/plugin_loader.h"
 #include "runtime/energy_profile.h"
 #include "runtime/energy_report.h"
+#include "runtime/integer_flag.h"
 #include "runtime/plugin_api.h"
 #include "runtime/run_folder.h"
 #include "runtime/simulator.h"
@@ -80,19 +81,8 @@ struct Options {
 };
 
 std::uint64_t parse_unsigned(const std::string& flag, const std::string& text, std::uint64_t min, std::uint64_t max) {
-  std::size_t used = 0;
-  std::uint64_t value = 0;
-  try {
-    if (text.empty() || text[0] == '-') throw std::invalid_argument(text);
-    value = std::stoull(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != text.size() || used == 0 || value < min || value > max) {
-    throw UsageError(flag + " expects an integer in [" + std::to_string(min) + ", " + std::to_string(max) + "], got '" +
-                     text + "'");
-  }
-  return value;
+  if (const auto value = runtime::parse_integer_flag<std::uint64_t>(text, min, max)) return *value;
+  throw UsageError(runtime::integer_flag_message(flag, text, min, max));
 }
 
 std::chrono::nanoseconds parse_period(const std::string& text) {

@@ -1,6 +1,5 @@
 #include "kernels/nir/run_nir.h"
 
-#include <charconv>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -13,6 +12,7 @@
 #include "runtime/atomic_file.h"
 #include "runtime/energy_profile.h"
 #include "runtime/energy_report.h"
+#include "runtime/integer_flag.h"
 #include "runtime/run_folder.h"
 #include "runtime/simulator.h"
 
@@ -68,13 +68,8 @@ struct Options {
 };
 
 std::uint64_t parse_unsigned(const std::string& flag, const std::string& text, std::uint64_t min, std::uint64_t max) {
-  std::uint64_t value = 0;
-  const char* last = text.data() + text.size();
-  const auto [end, error] = std::from_chars(text.data(), last, value);  // digits only: no sign, no spaces
-  if (text.empty() || error != std::errc() || end != last || value < min || value > max) {
-    throw UsageError(flag + " expects an integer in [" + std::to_string(min) + ", " + std::to_string(max) + "], got '" + text + "'");
-  }
-  return value;
+  if (const auto value = runtime::parse_integer_flag<std::uint64_t>(text, min, max)) return *value;
+  throw UsageError(runtime::integer_flag_message(flag, text, min, max));
 }
 
 std::optional<Options> parse(const std::vector<std::string>& args, std::ostream& out) {
