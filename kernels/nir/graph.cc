@@ -23,6 +23,11 @@ struct TypeSpec {
 
 const std::vector<TypeSpec>& type_specs() {
   using K = FieldKind;
+  // Conv1d and Conv2d share their fields; the shapes of the arrays differ, not their names.
+  static const std::vector<FieldSpec> convolution = {
+      {"input_shape", K::kInteger, false}, {"weight", K::kNumber, true},   {"stride", K::kInteger, true},
+      {"padding", K::kPadding, true},      {"dilation", K::kInteger, true}, {"groups", K::kInteger, true},
+      {"bias", K::kNumber, true}};
   static const std::vector<TypeSpec> specs = {
       {"Input", {{"shape", K::kInteger, true}}},
       {"Output", {{"shape", K::kInteger, true}}},
@@ -54,22 +59,8 @@ const std::vector<TypeSpec>& type_specs() {
         {"v_threshold", K::kNumber, true},
         {"v_reset", K::kNumber, false},
         {"w_in", K::kNumber, false}}},
-      {"Conv1d",
-       {{"input_shape", K::kInteger, false},
-        {"weight", K::kNumber, true},
-        {"stride", K::kInteger, true},
-        {"padding", K::kPadding, true},
-        {"dilation", K::kInteger, true},
-        {"groups", K::kInteger, true},
-        {"bias", K::kNumber, true}}},
-      {"Conv2d",
-       {{"input_shape", K::kInteger, false},
-        {"weight", K::kNumber, true},
-        {"stride", K::kInteger, true},
-        {"padding", K::kPadding, true},
-        {"dilation", K::kInteger, true},
-        {"groups", K::kInteger, true},
-        {"bias", K::kNumber, true}}},
+      {"Conv1d", convolution},
+      {"Conv2d", convolution},
       {"SumPool2d", {{"kernel_size", K::kInteger, true}, {"stride", K::kInteger, true}, {"padding", K::kInteger, true}}},
       {"AvgPool2d", {{"kernel_size", K::kInteger, true}, {"stride", K::kInteger, true}, {"padding", K::kInteger, true}}},
       {"Flatten", {{"start_dim", K::kInteger, false}, {"end_dim", K::kInteger, false}, {"input_type", K::kInteger, false}}},
