@@ -77,7 +77,14 @@ set(ganglion_deb_run_mujoco 0)
 if(TARGET ganglion::devices_mujoco AND NOT CMAKE_CROSSCOMPILING)
   set(ganglion_deb_run_mujoco 1)
 endif()
-if(GANGLION_BUILD_TESTS AND TARGET ganglion-hexapod AND TARGET ganglion::devices_robot)
+# Only a build that makes the package users get is tested: a sanitizer build's programs need the sanitizer
+# runtimes (libasan, libtsan) and their environment, so its package is not one anybody installs.
+if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=")
+  set(ganglion_deb_testable OFF)
+else()
+  set(ganglion_deb_testable ON)
+endif()
+if(GANGLION_BUILD_TESTS AND ganglion_deb_testable AND TARGET ganglion-hexapod AND TARGET ganglion::devices_robot)
   add_test(NAME ganglion.deb_package
            COMMAND ${PROJECT_SOURCE_DIR}/tests/install/deb_package_test.sh ${CMAKE_BINARY_DIR}
                    ${ganglion_deb_architecture} ${PROJECT_SOURCE_DIR} ${ganglion_deb_run_mujoco}

@@ -30,6 +30,7 @@
 #include "runtime/energy_report.h"
 #include "runtime/integer_flag.h"
 #include "runtime/simulator.h"
+#include "runtime/stop_signals.h"
 
 namespace {
 
@@ -186,14 +187,16 @@ int run(const Options& options) {
     });
   }
 
+  // SIGINT/SIGTERM: the report below covers the ticks run, and the exit code says it stopped.
+  runtime::stop_at_tick_boundary(simulator);
   const double cpu_start = process_cpu_seconds();
   const auto start = std::chrono::steady_clock::now();
-  simulator.run(ticks);
+  const ganglion::Tick ticks_run = simulator.run(ticks).ticks_run;
   const std::chrono::duration<double> elapsed = std::chrono::steady_clock::now() - start;
   const double cpu = process_cpu_seconds() - cpu_start;
 
   const runtime::Counts counts = simulator.counts();
-  const double model_seconds = static_cast<double>(ticks) * kTickSeconds;
+  const double model_seconds = static_cast<double>(ticks_run) * kTickSeconds;
   std::printf("spikes: %llu\n", static_cast<unsigned long long>(counts.spikes));
   std::printf("mean_rate_hz: %.6f\n",
               static_cast<double>(counts.spikes) / (static_cast<double>(network.neuron_count()) * model_seconds));
@@ -201,7 +204,7 @@ int run(const Options& options) {
   std::printf("simulation_seconds: %.6f\n", elapsed.count());
   std::printf("simulation_cpu_seconds: %.6f\n", cpu);
   std::printf("model_seconds: %.6f\n", model_seconds);
-  std::printf("ticks: %lld\n", static_cast<long long>(ticks));
+  std::printf("ticks: %lld\n", static_cast<long long>(ticks_run));
   std::printf("neurons: %zu\n", network.neuron_count());
   std::printf("synapses: %llu\n", static_cast<unsigned long long>(network.synapse_count()));
   std::printf("bytes_per_synapse: %.3f\n",
@@ -216,12 +219,18 @@ int run(const Options& options) {
   std::fflush(stdout);
 
   if (!options.spikes_file.empty()) write_spikes(options.spikes_file, spikes);
+  if (const int stop = runtime::stop_signal(); stop != 0) {
+    std::cerr << "ganglion-cuba: " << runtime::signal_name(stop) << ": stopped after " << ticks_run << " of " << ticks
+              << " ticks; the report above covers them\n";
+    return runtime::signal_exit_code(stop);
+  }
   return 0;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
+  runtime::install_stop_signals();
   Options options;
   try {
     options = parse_options(argc, argv);

@@ -20,11 +20,13 @@
 #include "apps/energy/energy_options.h"
 #include "apps/energy/workloads.h"
 #include "runtime/energy_profile.h"
+#include "runtime/stop_signals.h"
 
 namespace energy = ganglion::apps::energy;
 namespace runtime = ganglion::runtime;
 
 int main(int argc, char** argv) {
+  runtime::install_stop_signals();
   energy::EnergyOptions options;
   std::vector<runtime::EnergyProfile> profiles;
   try {
@@ -68,6 +70,11 @@ int main(int argc, char** argv) {
     return 1;
   }
 
+  if (const int stop = runtime::stop_signal(); stop != 0) {
+    std::cerr << "ganglion-energy: " << runtime::signal_name(stop) << ": stopped at a tick boundary; no report, "
+              << "since a workload cut short would be priced as if it had done less work than it names\n";
+    return runtime::signal_exit_code(stop);
+  }
   for (std::size_t i = 0; i < results.size(); ++i) {
     if (i > 0) std::cout << "\n";
     std::cout << energy::format_workload(results[i], profiles);

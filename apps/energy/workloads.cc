@@ -6,6 +6,7 @@
 #include "apps/energy/random_network.h"
 #include "kernels/cuba_network.h"
 #include "runtime/simulator.h"
+#include "runtime/stop_signals.h"
 
 #ifdef GANGLION_ENERGY_HAVE_CIRCUIT
 #include "kernels/builtin_registry.h"
@@ -46,10 +47,12 @@ void run_seeds(WorkloadResult& result, const WorkloadSpec& spec, Tick ticks, Hos
     const double build_start = monotonic_seconds();
     runtime::Network network = make(seed);
     runtime::Simulator simulator(network);
+    runtime::stop_at_tick_boundary(simulator);
     result.build_seconds += monotonic_seconds() - build_start;
     meter.start();
     simulator.run(ticks);
     const HostFigures host = meter.stop();
+    if (runtime::stop_signal() != 0) return;  // SIGINT/SIGTERM: main prints no report
     total.wall_seconds += host.wall_seconds;
     total.cpu_seconds += host.cpu_seconds;
     total.joules += host.joules;
@@ -136,6 +139,7 @@ WorkloadResult run_circuit(const WorkloadSpec& spec, HostMeter& meter) {
     circuit::Circuit c = circuit::load_circuit(spec.circuit_file, registry, options);
     runtime::Simulator simulator(*c.network);
     circuit::CircuitSession session(c, simulator);
+    runtime::stop_at_tick_boundary(simulator);
     result.build_seconds += monotonic_seconds() - build_start;
     if (s == 0) {
       result.description = "circuit " + (c.name.empty() ? spec.circuit_file.filename().string() : c.name) +
@@ -146,6 +150,7 @@ WorkloadResult run_circuit(const WorkloadSpec& spec, HostMeter& meter) {
     meter.start();
     simulator.run(result.ticks);
     const HostFigures host = meter.stop();
+    if (runtime::stop_signal() != 0) return result;  // SIGINT/SIGTERM: main prints no report
     total.wall_seconds += host.wall_seconds;
     total.cpu_seconds += host.cpu_seconds;
     total.joules += host.joules;

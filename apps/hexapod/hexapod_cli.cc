@@ -25,6 +25,7 @@
 #include "runtime/integer_flag.h"
 #include "runtime/energy_report.h"
 #include "runtime/run_folder.h"
+#include "runtime/stop_signals.h"
 
 #ifndef GANGLION_VERSION
 #define GANGLION_VERSION "0.0.0"
@@ -315,6 +316,7 @@ HexapodCommand parse_hexapod_args(const std::vector<std::string>& args) {
   c.subcommand = first;
   bool sweep_has_body = false, sweep_has_lr = false, sweep_has_rule = false;
   bool has_seconds = false, has_ticks = false;
+  std::set<std::string> given;  // the flags on the command line
   for (std::size_t i = 1; i < args.size(); ++i) {
     const std::string& a = args[i];
     if (a == "--help" || a == "-h") {
@@ -331,6 +333,7 @@ HexapodCommand parse_hexapod_args(const std::vector<std::string>& args) {
     const auto it = flag_table().find(a);
     if (it == flag_table().end()) throw UsageError("unknown flag " + a + " (see ganglion-hexapod --help)");
     if (!it->second.subcommands.count(c.subcommand)) throw UsageError("flag " + a + " does not apply to " + c.subcommand);
+    given.insert(a);
     if (it->second.takes_value) {
       if (i + 1 >= args.size() || args[i + 1].rfind("--", 0) == 0) throw UsageError("flag " + a + " needs a value");
       apply_flag(c, a, args[++i]);
@@ -358,6 +361,33 @@ HexapodCommand parse_hexapod_args(const std::vector<std::string>& args) {
   if (c.subcommand == "replay" && c.replay.empty()) throw UsageError("replay needs a run folder: replay DIR");
   if (c.subcommand == "status" && c.replay.empty()) throw UsageError("status needs a run folder: status DIR");
   if (c.force && !c.resume.empty()) throw UsageError("flag --force: give --force (a fresh start) or --resume, not both");
+  if (!c.resume.empty()) {
+    // The run folder's config.json is the run's configuration; a flag that would change it is not ignored.
+    static const std::set<std::string> resume_flags = {"--resume",   "--quiet",    "--raster",     "--data-dir",
+                                                       "--checkpoint-every", "--abort-after", "--config",
+                                                       "--fake-bus", "--fake-fault", "--adopt-config"};
+    for (const std::string& flag : given) {
+      if (!resume_flags.count(flag) && flag != "--circuit" && flag != "--record" && flag != "--frames" &&
+          flag != "--force") {
+        throw UsageError("flag " + flag + " does not apply to --resume: the run folder's config.json holds the "
+                         "run's configuration");
+      }
+    }
+  } else if (c.run.body != "robot") {
+    for (const char* flag : {"--fake-bus", "--fake-fault", "--config", "--adopt-config"}) {
+      if (given.count(flag)) throw UsageError(std::string("flag ") + flag + " applies to --body robot only");
+    }
+  }
+  if (!c.fake_fault.empty()) {
+    if (!c.fake_bus) throw UsageError("flag --fake-fault needs --fake-bus (it injects faults into the in-process bus)");
+#if GANGLION_HAVE_ROBOT
+    try {
+      (void)parse_fake_fault(c.fake_fault);
+    } catch (const ConfigError& e) {
+      throw UsageError(std::string("flag ") + e.what());
+    }
+#endif
+  }
   if (c.run.circuit.file.empty()) {
     if (!c.run.circuit.plugins.empty() || !c.run.circuit.overrides.empty()) {
       throw UsageError(std::string(c.run.circuit.plugins.empty() ? "flag --set" : "flag --plugin") + " needs --circuit FILE");
@@ -785,6 +815,10 @@ int run_loop_command(const HexapodCommand& cmd, std::ostream& out, std::ostream&
                                                                 "-seed" + std::to_string(cmd.run.seed));
   json resumed_config = resume ? read_json(dir / "config.json") : json();
   HexapodRunConfig config = resume ? config_from_json(resumed_config, (dir / "config.json").string()) : cmd.run;
+  if (resume && config.body != "robot" && (cmd.fake_bus || !cmd.robot_config.empty() || cmd.adopt_config)) {
+    throw UsageError("flags --fake-bus, --fake-fault, --config and --adopt-config apply to --body robot only; " +
+                     (dir / "config.json").string() + " is a run on body '" + config.body + "'");
+  }
   runtime::RunIdentity identity = resume ? run_identity(resumed_config, dir / "config.json") : runtime::RunIdentity{};
   const auto profiles = default_profiles(cmd);
   if (!resume) open_run_folder(dir, cmd, true);
@@ -904,6 +938,9 @@ int run_loop_command(const HexapodCommand& cmd, std::ostream& out, std::ostream&
   // agrees, and the resumed run is the unbroken one.
   const bool tick_by_tick = config.body == "robot";
   if (tick_by_tick && !resume) save_state();
+  // A simulated body stops at the tick boundary after SIGINT or SIGTERM, saved as after any tick; the robot's
+  // supervisor turns the signal into a safe stop instead (apps/hexapod/safe_stop.h).
+  if (!tick_by_tick) runtime::stop_at_tick_boundary(loop.simulator());
   const Tick every = cmd.checkpoint_every;
   while (loop.tick() < config.ticks) {
     Tick end = std::min<Tick>(config.ticks, (loop.tick() / every + 1) * every);
@@ -929,6 +966,17 @@ int run_loop_command(const HexapodCommand& cmd, std::ostream& out, std::ostream&
 #else
     loop.run(end - loop.tick());
 #endif
+    if (const int stop = runtime::stop_signal(); stop != 0 && !tick_by_tick && loop.tick() < config.ticks) {
+      save_checkpoint();
+      json status = status_json("stopped", saved_tick, config.ticks, cumulative_reward);
+      status["stop"] = "received " + runtime::signal_name(stop);
+      write_json(dir / "status.json", status);
+      if (show_progress) out << "\n";
+      err << "ganglion-hexapod " << cmd.subcommand << ": " << runtime::signal_name(stop) << ": stopped at tick "
+          << saved_tick << " of " << config.ticks << "; checkpoint " << (dir / "checkpoint.bin").string()
+          << "; go on with: ganglion-hexapod learn --resume " << dir.string() << "\n";
+      return runtime::signal_exit_code(stop);
+    }
     if (cmd.abort_after >= 0 && loop.tick() == cmd.abort_after + 1) {
       ticks_csv.flush();
       spikes_csv.flush();
@@ -1088,7 +1136,7 @@ int sweep_command(const HexapodCommand& cmd, std::ostream& out, std::ostream& er
   open_run_folder(dir, cmd, false);
   const auto profiles = default_profiles(cmd);
   const bool tty = ::isatty(STDERR_FILENO) == 1 && !cmd.quiet;
-  const auto runs = run_sweep(cmd.sweep, [&](std::size_t done, std::size_t total) {
+  auto runs = run_sweep(cmd.sweep, [&](std::size_t done, std::size_t total) {
     if (!tty) return;
     const int width = 40;
     const int filled = static_cast<int>(width * done / total);
@@ -1096,6 +1144,10 @@ int sweep_command(const HexapodCommand& cmd, std::ostream& out, std::ostream& er
         << std::flush;
     if (done == total) err << "\n";
   });
+  // After SIGINT/SIGTERM the files hold the runs that finished, and the summary says it is partial.
+  const std::size_t runs_requested = runs.size();
+  const int stopped_by = runtime::stop_signal();
+  if (stopped_by != 0) std::erase_if(runs, [](const SweepRun& r) { return !r.finished; });
   std::ostringstream csv;
   csv.precision(17);
   csv << "body,rule,learning_rate,seed,converged,convergence_tick,spikes_to_convergence,cpg_spikes,cumulative_reward";
@@ -1137,7 +1189,17 @@ int sweep_command(const HexapodCommand& cmd, std::ostream& out, std::ostream& er
     err << "sweep: " << faults.size() << " run(s) ended early with a device fault; see device_faults in "
         << (dir / "summary.json").string() << "\n";
   }
+  if (stopped_by != 0) {
+    summary["stopped"] = {{"signal", runtime::signal_name(stopped_by)}, {"runs_requested", runs_requested}};
+  }
   write_json(dir / "summary.json", summary);
+  if (stopped_by != 0) {
+    if (tty) err << "\n";
+    err << "ganglion-hexapod sweep: " << runtime::signal_name(stopped_by) << ": stopped after " << runs.size() << " of "
+        << runs_requested << " runs; the finished ones are in " << (dir / "runs.csv").string() << " and "
+        << (dir / "summary.json").string() << "\n";
+    return runtime::signal_exit_code(stopped_by);
+  }
   if (!cmd.quiet) {
     for (const auto& c : summary["per_config"]) {
       out << c["body"].get<std::string>() << " / " << c["rule"].get<std::string>() << ":\n";
@@ -1203,6 +1265,7 @@ int hexapod_main(const std::vector<std::string>& args, std::ostream& out, std::o
 }
 
 int hexapod_main(int argc, char** argv) {
+  runtime::install_stop_signals();
   std::vector<std::string> args(argv + 1, argv + argc);
   return hexapod_main(args, std::cout, std::cerr);
 }

@@ -8,6 +8,7 @@
 
 #include "apps/hexapod/hexapod_bodies.h"
 #include "runtime/energy_report.h"
+#include "runtime/stop_signals.h"
 
 namespace ganglion::apps::hexapod {
 
@@ -59,7 +60,7 @@ std::vector<SweepRun> run_sweep(const SweepSpec& spec, const std::function<void(
   auto worker = [&] {
     for (;;) {
       const std::size_t i = next.fetch_add(1);
-      if (i >= runs.size()) return;
+      if (i >= runs.size() || runtime::stop_signal() != 0) return;
       try {
         HexapodRunConfig c = spec.base;
         c.body = runs[i].body;
@@ -67,9 +68,14 @@ std::vector<SweepRun> run_sweep(const SweepSpec& spec, const std::function<void(
         c.rule_params.learning_rate = runs[i].learning_rate;
         c.seed = runs[i].seed;
         HexapodLoop loop(c);
+        runtime::stop_at_tick_boundary(loop.simulator());
         const double start_seconds = body_seconds(loop.body());
         try {
           loop.run(c.ticks);
+          if (runtime::stop_signal() != 0 && loop.tick() < c.ticks) {
+            next.store(runs.size());
+            return;
+          }
           runs[i].outcome = loop.finish();
         } catch (const ConfigError& e) {
           // A physics body can fall hard enough to end its run with a device fault (a saturated IMU): that
@@ -85,6 +91,7 @@ std::vector<SweepRun> run_sweep(const SweepSpec& spec, const std::function<void(
             runs[i].speed_after_convergence = *speed;
           }
         }
+        runs[i].finished = true;
       } catch (...) {
         std::lock_guard lock(error_mutex);
         if (!error) error = std::current_exception();

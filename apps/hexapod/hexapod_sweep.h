@@ -48,8 +48,11 @@ struct SweepRun {
   double speed_after_convergence = std::nan("");  // m/s, physics bodies, converged runs
   double scripted_tripod_speed = std::nan("");    // m/s, the scripted tripod on this body (physics bodies)
   nlohmann::json randomization;  // the randomised body's draws (--randomize), null otherwise
+  bool finished = false;         // false: a SIGINT/SIGTERM stopped the sweep before or during this run
 };
 
+// After SIGINT or SIGTERM (runtime/stop_signals.h) each run in progress stops at its tick boundary and no run
+// starts; the runs that did not finish are returned with finished = false.
 std::vector<SweepRun> run_sweep(const SweepSpec& spec,
                                 const std::function<void(std::size_t done, std::size_t total)>& progress = {});
 

@@ -141,6 +141,9 @@ FakeFault parse_fake_fault(const std::string& spec) {
   } else {
     throw bad("unknown fault '" + kind + "'");
   }
+  if (device == "pca9685" && (kind == "short-read" || kind == "stuck")) {
+    throw bad("the PCA9685 is only written, so a read fault never acts on it; use nack or timeout");
+  }
   const auto [ptr, ec] = std::from_chars(tick.data(), tick.data() + tick.size(), f.tick);
   if (ec != std::errc() || ptr != tick.data() + tick.size() || f.tick < 0) throw bad("bad tick '" + tick + "'");
   return f;

@@ -5,6 +5,8 @@
 
 #include <boost/asio/post.hpp>
 
+#include "runtime/stop_signals.h"
+
 namespace ganglion::apps::hexapod {
 
 std::string_view robot_stop_cause_name(RobotStopCause cause) {
@@ -99,6 +101,12 @@ void SupervisedRobotBody::start() {
 void SupervisedRobotBody::watch_signals() {
   signals_.add(SIGINT);
   signals_.add(SIGTERM);
+  // A signal that came during bring-up, before this set took the handlers over, was recorded by the
+  // program's own handler (runtime/stop_signals.h): it stops the run safely as soon as the robot starts.
+  if (const int number = runtime::stop_signal(); number != 0) {
+    signal_port_.post(runtime::EventKind::kStop, static_cast<std::int64_t>(devices::StopReason::kSignal),
+                      {static_cast<double>(number)});
+  }
   await_signal();
 }
 

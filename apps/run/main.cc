@@ -27,6 +27,7 @@
 #include "runtime/plugin_api.h"
 #include "runtime/run_folder.h"
 #include "runtime/simulator.h"
+#include "runtime/stop_signals.h"
 #include "runtime/tick_source.h"
 #if GANGLION_HAVE_NIR
 #include "kernels/nir/run_nir.h"
@@ -171,6 +172,7 @@ void write_json(const fs::path& path, const nlohmann::json& json) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  runtime::install_stop_signals();
   const std::vector<std::string> args(argv + 1, argv + argc);
   const bool nir = std::any_of(args.begin(), args.end(), [](const std::string& a) {
     return a.size() > 4 && a[0] != '-' && a.compare(a.size() - 4, 4, ".nir") == 0;
@@ -233,6 +235,7 @@ int main(int argc, char** argv) {
   try {
     runtime::Simulator simulator(*circuit.network, runtime::SimulatorOptions{o.threads});
     circuit::CircuitSession session(circuit, simulator);
+    runtime::stop_at_tick_boundary(simulator);  // SIGINT/SIGTERM: the ticks run so far are written, as below
     runtime::RunResult result;
     nlohmann::json pacing = {{"mode", "free_running"}};
     if (o.realtime) {
@@ -267,7 +270,14 @@ int main(int argc, char** argv) {
         {"plugins", plugins},
         {"loihi_weights", {{"clipped", circuit.loihi_weights_clipped}, {"truncated", circuit.loihi_weights_truncated}}},
         {"files", files}};
+    const int stop = runtime::stop_signal();
+    if (stop != 0) config["run"]["stopped_by"] = runtime::signal_name(stop);
     write_json(o.out / "config.json", config);
+    if (stop != 0) {
+      std::cerr << "ganglion-run: " << runtime::signal_name(stop) << ": stopped after " << result.ticks_run << " of "
+                << o.ticks << " ticks; what they recorded is in " << o.out.string() << "\n";
+      return runtime::signal_exit_code(stop);
+    }
     if (!o.quiet) {
       std::cout << "circuit " << (circuit.name.empty() ? o.circuit.string() : circuit.name) << ": " << result.ticks_run
                 << " ticks, " << counts.spikes << " spikes, " << counts.synaptic_operations << " synaptic operations\n"

@@ -1,12 +1,15 @@
 #include "kernels/nir/hdf5_tree.h"
 
 #include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
 #include <hdf5.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
+#include <chrono>
 #include <cstring>
 #include <functional>
 #include <limits>
@@ -459,7 +462,10 @@ class Decoder {
 // the child quietly instead of running the parent's death callbacks (libFuzzer would record a crash).
 extern "C" void __sanitizer_set_death_callback(void (*callback)(void)) __attribute__((weak));
 
-Hdf5File read_isolated(const std::string& name, const std::function<Hdf5File()>& read_tree) {
+}  // namespace
+
+Hdf5File read_in_child_process(const std::string& name, std::chrono::milliseconds max_read_time,
+                               const std::function<Hdf5File()>& read_tree) {
   int fds[2];
   if (pipe(fds) != 0) throw ConfigError(name + ": cannot create a pipe for the HDF5 reader");
   const pid_t child = fork();
@@ -495,15 +501,32 @@ Hdf5File read_isolated(const std::string& name, const std::function<Hdf5File()>&
   close(fds[1]);
   std::string bytes;
   char buffer[1 << 16];
+  const auto deadline = std::chrono::steady_clock::now() + max_read_time;
+  bool timed_out = false;
   for (;;) {
+    const auto left = std::chrono::ceil<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+    pollfd readable{fds[0], POLLIN, 0};
+    const int ready = left.count() > 0 ? ::poll(&readable, 1, static_cast<int>(std::min<std::int64_t>(
+                                                                   left.count(), std::numeric_limits<int>::max())))
+                                       : 0;
+    if (ready < 0 && errno == EINTR) continue;
+    if (ready == 0) {
+      timed_out = true;
+      break;
+    }
     const ssize_t n = ::read(fds[0], buffer, sizeof buffer);
     if (n < 0 && errno == EINTR) continue;
     if (n <= 0) break;
     bytes.append(buffer, static_cast<std::size_t>(n));
   }
   close(fds[0]);
+  if (timed_out) kill(child, SIGKILL);
   int status = 0;
   while (waitpid(child, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (timed_out) {
+    throw ConfigError(name + ": the HDF5 library did not finish reading this file within " +
+                      std::to_string(max_read_time.count()) + " ms; it is corrupt or hostile");
   }
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
     const std::string how = WIFSIGNALED(status) ? "signal " + std::to_string(WTERMSIG(status))
@@ -518,8 +541,6 @@ Hdf5File read_isolated(const std::string& name, const std::function<Hdf5File()>&
   if (!decoder.done()) decoder.fail();
   return file;
 }
-
-}  // namespace
 
 std::uint64_t Dataset::element_count() const {
   std::uint64_t n = 1;
@@ -552,11 +573,11 @@ const Dataset* Group::find_dataset(std::string_view child) const {
 }
 
 Hdf5File read_hdf5_tree(const std::filesystem::path& path, const Hdf5Limits& limits) {
-  return read_isolated(path.string(), [&] { return read_file_in_process(path, limits); });
+  return read_in_child_process(path.string(), limits.max_read_time, [&] { return read_file_in_process(path, limits); });
 }
 
 Hdf5File read_hdf5_tree_image(std::span<const std::byte> bytes, const std::string& name, const Hdf5Limits& limits) {
-  return read_isolated(name, [&] { return read_image_in_process(bytes, name, limits); });
+  return read_in_child_process(name, limits.max_read_time, [&] { return read_image_in_process(bytes, name, limits); });
 }
 
 void write_hdf5_tree(const std::filesystem::path& path, const Group& root) {

@@ -14,13 +14,17 @@
 //   cannot read are errors. Every error is a ConfigError "FILE: HDF5 path '/node/nodes/lif1/tau': ...".
 //   The library reads in a forked child process that sends the tree back: Debian's libhdf5 1.10 can
 //   crash on hostile files, and a child that dies is a ConfigError for the caller ("the HDF5 library
-//   failed reading this file"). Call it before starting threads (as ganglion-run does).
+//   failed reading this file"). A child that has not sent the tree within `max_read_time` is killed and
+//   is a ConfigError too ("did not finish reading this file"): the library can also loop forever on a
+//   hostile file. Call it before starting threads (as ganglion-run does).
 //   write_hdf5_tree(path, root) writes a tree back: strings as variable-length UTF-8 (scalar or with the
 //   dataset's shape), floats as float32 or float64, integers as int64, as h5py writes them; no attributes.
 #pragma once
 
+#include <chrono>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -36,6 +40,7 @@ struct Hdf5Limits {
   std::uint64_t max_dataset_elements = 1ULL << 26;
   std::uint64_t max_total_elements = 1ULL << 28;
   std::uint64_t max_string_bytes = 1 << 16;      // one string
+  std::chrono::milliseconds max_read_time{30000};  // the reader process's wall-clock time
 };
 
 struct Dataset {
@@ -75,5 +80,11 @@ Hdf5File read_hdf5_tree(const std::filesystem::path& path, const Hdf5Limits& lim
 Hdf5File read_hdf5_tree_image(std::span<const std::byte> bytes, const std::string& name,
                               const Hdf5Limits& limits = {});
 void write_hdf5_tree(const std::filesystem::path& path, const Group& root);
+
+// What the two readers above do with the library: runs `read_tree` in a forked child, which sends the tree
+// back through a pipe, and returns it, or throws ConfigError naming `name` when the child fails, dies or
+// has not finished within `max_read_time` (it is then killed).
+Hdf5File read_in_child_process(const std::string& name, std::chrono::milliseconds max_read_time,
+                               const std::function<Hdf5File()>& read_tree);
 
 }  // namespace ganglion::nir

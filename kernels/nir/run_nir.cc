@@ -15,6 +15,7 @@
 #include "runtime/integer_flag.h"
 #include "runtime/run_folder.h"
 #include "runtime/simulator.h"
+#include "runtime/stop_signals.h"
 
 namespace ganglion::nir {
 namespace {
@@ -234,6 +235,8 @@ int run_nir_command(const std::vector<std::string>& args, std::ostream& out, std
   try {
     runtime::Simulator simulator(*graph.network, runtime::SimulatorOptions{o.threads});
     NirSession session(graph, simulator, std::move(inputs), o.ticks);
+    // SIGINT/SIGTERM: the steps not run stay zero in the outputs, and config.json says where it stopped.
+    runtime::stop_at_tick_boundary(simulator);
     const runtime::RunResult result = simulator.run(session.ticks());
     simulator.finish();
     std::vector<std::string> files;
@@ -272,7 +275,14 @@ int run_nir_command(const std::vector<std::string>& args, std::ostream& out, std
                  {"seed", o.seed}, {"threads", o.threads}}},
         {"energy_profiles", o.energy},
         {"files", files}};
+    const int stop = runtime::stop_signal();
+    if (stop != 0) config["run"]["stopped_by"] = runtime::signal_name(stop);
     write_json(o.out / "config.json", config);
+    if (stop != 0) {
+      err << "ganglion-run: " << runtime::signal_name(stop) << ": stopped after " << result.ticks_run << " of "
+          << session.ticks() << " ticks; what they computed is in " << o.out.string() << "\n";
+      return runtime::signal_exit_code(stop);
+    }
     if (!o.quiet) {
       out << "nir " << o.model.string() << ": " << o.ticks << " steps (" << result.ticks_run << " ticks), " << counts.spikes
           << " spikes, " << counts.synaptic_operations << " synaptic operations\n"

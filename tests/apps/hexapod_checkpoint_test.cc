@@ -209,6 +209,30 @@ std::string usage_error(const std::vector<std::string>& args) {
   return error;
 }
 
+TEST(HexapodFlagBounds, FlagsThatWouldBeIgnoredAreUsageErrors) {
+  EXPECT_EQ(usage_error({"learn", "--resume", "runs/r", "--seed", "5"}),
+            "ganglion-hexapod: flag --seed does not apply to --resume: the run folder's config.json holds the run's "
+            "configuration\n");
+  EXPECT_EQ(usage_error({"learn", "--resume", "runs/r", "--body", "quasistatic"}),
+            "ganglion-hexapod: flag --body does not apply to --resume: the run folder's config.json holds the run's "
+            "configuration\n");
+  EXPECT_EQ(usage_error({"learn", "--body", "paper", "--fake-bus"}),
+            "ganglion-hexapod: flag --fake-bus applies to --body robot only\n");
+  EXPECT_EQ(usage_error({"walk", "--body", "quasistatic", "--weights", "w.csv", "--config", "robot.yaml"}),
+            "ganglion-hexapod: flag --config applies to --body robot only\n");
+#if GANGLION_HAVE_ROBOT
+  EXPECT_EQ(usage_error({"learn", "--body", "robot", "--fake-fault", "mpu6050:nack@3"}),
+            "ganglion-hexapod: flag --fake-fault needs --fake-bus (it injects faults into the in-process bus)\n");
+  // The PCA9685 is only written: a read fault on it would be accepted and never act.
+  for (const std::string kind : {"short-read", "stuck"}) {
+    EXPECT_EQ(usage_error({"learn", "--body", "robot", "--fake-bus", "--fake-fault", "pca9685:" + kind + "@2"}),
+              "ganglion-hexapod: flag --fake-fault: field 'spec': 'pca9685:" + kind +
+                  "@2': the PCA9685 is only written, so a read fault never acts on it; use nack or timeout (expected "
+                  "pca9685|mpu6050:nack|timeout|short-read|stuck@TICK)\n");
+  }
+#endif
+}
+
 TEST(HexapodFlagBounds, CountsTicksAndSeedsAreBoundedAndNeverNarrowed) {
   EXPECT_EQ(usage_error({"learn", "--refractory", "4294967297"}),
             "ganglion-hexapod: flag --refractory: expected an integer in [0, 2147483647], got '4294967297'\n");

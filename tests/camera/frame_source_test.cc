@@ -1,6 +1,8 @@
 #include "devices/camera/frame_source.h"
 
 #include <chrono>
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -97,18 +99,28 @@ TEST(VideoCaptureFrameSource, OpeningAMissingDeviceNamesIt) {
   EXPECT_NE(std::string(error.what()).find("libcamerasrc"), std::string::npos) << error.what();
 }
 
-TEST(VideoCaptureFrameSource, OpeningABrokenPipelineNamesItInsteadOfHanging) {
+// Runs in a child process (a death test) that ends with _exit: where the pipeline hangs, its opening thread
+// stays blocked inside GStreamer, and the test should not depend on how GStreamer and OpenCV tear down around
+// it at exit.
+TEST(VideoCaptureFrameSourceDeathTest, OpeningABrokenPipelineNamesItInsteadOfHanging) {
+  GTEST_FLAG_SET(death_test_style, GANGLION_DEATH_TEST_STYLE);
   // Where videoconvert and appsink exist, GStreamer drops the unknown element and OpenCV would wait forever
   // for the sourceless rest to start; the open timeout turns that into the same error.
   const std::string pipeline = "ganglionnosuchelement ! videoconvert ! appsink";
-  try {
-    VideoCaptureFrameSource source(CameraSource::parse(pipeline), std::chrono::milliseconds(1000));
-    ADD_FAILURE() << "the pipeline opened";
-  } catch (const ConfigError& error) {
-    EXPECT_EQ(error.field(), "source");
-    EXPECT_NE(std::string(error.what()).find("GStreamer pipeline '" + pipeline + "'"), std::string::npos)
-        << error.what();
-  }
+  EXPECT_EXIT(
+      {
+        int code = 1;  // the pipeline opened
+        try {
+          VideoCaptureFrameSource source(CameraSource::parse(pipeline), std::chrono::milliseconds(1000));
+        } catch (const ConfigError& error) {
+          std::fprintf(stderr, "field=%s; %s\n", error.field().c_str(), error.what());
+          code = 0;
+        }
+        std::fflush(stderr);
+        std::_Exit(code);
+      },
+      ::testing::ExitedWithCode(0), "field=source; camera: field 'source': cannot open GStreamer pipeline "
+                                    "'ganglionnosuchelement ! videoconvert ! appsink': ");
 }
 
 TEST(VideoCaptureFrameSource, RejectsANonPositiveOpenTimeout) {

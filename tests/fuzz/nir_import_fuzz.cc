@@ -1,6 +1,7 @@
 // libFuzzer target for the NIR importer: any bytes, read as an in-memory HDF5 file, must give a network
 // or a ConfigError, never a crash, a leak, a hang or an unbounded allocation. The limits are small so a
 // valid input builds and runs three steps (all inputs zero) in milliseconds.
+#include <chrono>
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -17,6 +18,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   hdf5.max_dataset_elements = 1 << 16;
   hdf5.max_total_elements = 1 << 18;
   hdf5.max_string_bytes = 1024;
+  hdf5.max_read_time = std::chrono::milliseconds(2000);  // below libFuzzer's -timeout=10
   ganglion::nir::ImportOptions options;
   options.dt = 1e-4;
   options.limits.max_nodes = 256;

@@ -1,5 +1,9 @@
 #include "kernels/nir/importer.h"
 
+#include <unistd.h>
+
+#include <chrono>
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -202,6 +206,47 @@ TEST(NirImport, RejectsFileOnWhichTheHdf5LibraryCrashes) {
     EXPECT_THAT(e.what(), HasSubstr("hdf5_global_heap_overflow.nir: the HDF5 library failed reading this file ("));
     EXPECT_THAT(e.what(), HasSubstr("); it is corrupt or hostile"));
   }
+}
+
+// A library that loops forever on a hostile file must not hang the program: the child is killed at
+// its deadline and the caller gets an error naming the file.
+TEST(Hdf5Reader, AReaderThatNeverFinishesIsKilledAtItsDeadline) {
+  try {
+    read_in_child_process("stuck.nir", std::chrono::milliseconds(200), []() -> Hdf5File {
+      for (;;) pause();
+    });
+    ADD_FAILURE() << "returned";
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("stuck.nir: the HDF5 library did not finish reading this file within 200 ms;"
+                                    " it is corrupt or hostile"));
+  }
+}
+
+TEST(Hdf5Reader, TheTreeReadInTheChildComesBackWhole) {
+  const Hdf5File file = read_in_child_process("tree.nir", std::chrono::milliseconds(30000), [] {
+    Dataset tau;
+    tau.name = "tau";
+    tau.path = "/node/tau";
+    tau.kind = Dataset::Kind::kFloat;
+    tau.element_bytes = 4;
+    tau.shape = {2};
+    tau.floats = {0.5, 2.25};
+    Group node;
+    node.name = "node";
+    node.path = "/node";
+    node.datasets.push_back(tau);
+    Group root;
+    root.path = "/";
+    root.groups.push_back(node);
+    return Hdf5File{"tree.nir", root};
+  });
+  EXPECT_EQ(file.file, "tree.nir");
+  ASSERT_EQ(file.root.groups.size(), 1u);
+  const Dataset* tau = file.root.groups[0].find_dataset("tau");
+  ASSERT_NE(tau, nullptr);
+  EXPECT_EQ(tau->path, "/node/tau");
+  EXPECT_EQ(tau->shape, std::vector<std::uint64_t>{2});
+  EXPECT_EQ(tau->floats, (std::vector<double>{0.5, 2.25}));
 }
 
 TEST(NirImport, RejectsFileThatIsNotHdf5) { expect_rejected("not_hdf5.nir", {"not an HDF5 file"}); }
