@@ -166,7 +166,7 @@ class RobotBody : public Body {
     status = sampler_.activate();
     if (!status.ok()) return fail(status);
     sampler_.start();
-    if (!frames_.grab(before_)) return fail(DeviceStatus::failure(FaultCode::kCameraLost, "camera: " + frames_.describe() + " gave no frame"));
+    if (!grab(before_)) return fail(DeviceStatus::failure(FaultCode::kCameraLost, "camera: " + frames_.describe() + " gave no frame"));
     decision_.emplace(parameters_.decision, before_.size());
     return DeviceStatus::success();
   }
@@ -238,6 +238,9 @@ class RobotBody : public Body {
   StepSequencer<Timer>& sequencer() { return sequencer_; }
   const RobotBodyParameters& parameters() const { return parameters_; }
   std::int64_t movements() const { return sequence_; }
+  // Whether the executor is inside a camera grab now, from any thread: a movement that does not finish
+  // while this holds is a stalled camera, not a stalled step (apps/hexapod/safe_stop.h).
+  bool grabbing_frame() const { return grabbing_.load(std::memory_order_acquire); }
 
  protected:
   // Called on the executor after each movement's report is built, before it is posted (recording hooks).
@@ -254,6 +257,13 @@ class RobotBody : public Body {
     return p;
   }
 
+  bool grab(cv::Mat& frame) {
+    grabbing_.store(true, std::memory_order_release);
+    const bool ok = frames_.grab(frame);
+    grabbing_.store(false, std::memory_order_release);
+    return ok;
+  }
+
   DeviceStatus fail(const DeviceStatus& status) {
     if (fault_.empty()) {
       fault_ = status.message;
@@ -263,7 +273,7 @@ class RobotBody : public Body {
   }
 
   void start_movement(std::uint8_t legs) {
-    if (!frames_.grab(before_)) {
+    if (!grab(before_)) {
       fail(DeviceStatus::failure(FaultCode::kCameraLost, "camera: " + frames_.describe() + " gave no frame"));
       return;
     }
@@ -296,7 +306,7 @@ class RobotBody : public Body {
     moving_ = false;
     verdict_ = balance_.end_movement();
     cv::Mat after;
-    if (!frames_.grab(after)) {
+    if (!grab(after)) {
       fail(DeviceStatus::failure(FaultCode::kCameraLost, "camera: " + frames_.describe() + " gave no frame"));
       return;
     }
@@ -450,6 +460,7 @@ class RobotBody : public Body {
   RobotBodyParameters parameters_;
   executor_type executor_;
   camera::FrameSource& frames_;
+  std::atomic<bool> grabbing_{false};
   Delay delay_;
   BodyPump pump_;
   // Devices, on the body's own ingress.

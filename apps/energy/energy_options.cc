@@ -63,6 +63,7 @@ std::string_view energy_usage() { return kUsage; }
 EnergyOptions parse_energy_options(std::span<const std::string_view> args) {
   EnergyOptions o;
   bool have_workload = false;
+  bool have_activity = false;
   for (std::size_t i = 0; i < args.size(); ++i) {
     std::string_view flag = args[i];
     std::optional<std::string_view> inline_value;
@@ -114,6 +115,7 @@ EnergyOptions parse_energy_options(std::span<const std::string_view> args) {
       if (f.empty()) throw UsageError("--json: expected a file name, got ''");
       o.json_file = std::string(f);
     } else if (flag == "--activity") {
+      have_activity = true;
       const std::string_view text = value();
       o.workload.activity = parse_number(flag, text);
       if (o.workload.activity < 0.0 || o.workload.activity > 1.0) {
@@ -133,6 +135,10 @@ EnergyOptions parse_energy_options(std::span<const std::string_view> args) {
   if (!have_workload && !o.help && !o.version) throw UsageError("--workload: required (hexapod, cuba, random or circuit:FILE)");
   if (!o.workload.plugins.empty() && o.workload.kind != "circuit") {
     throw UsageError("--plugin: only the circuit:FILE workload loads plug-ins");
+  }
+  if (have_activity && have_workload && o.workload.kind != "random") {
+    throw UsageError("--activity: only the random workload has a set activity (the " + o.workload.kind +
+                     " workload's comes from its own network)");
   }
   if (o.workload.size && o.workload.kind == "hexapod") {
     throw UsageError("--size: the hexapod workload has a fixed size (8 neurons)");

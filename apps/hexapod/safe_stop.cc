@@ -152,6 +152,13 @@ void SupervisedRobotBody::arm_watchdog(std::int64_t movement, std::uint8_t legs)
   watchdog_.expires_after(movement_timeout_);
   watchdog_.async_wait([this, movement, legs](const boost::system::error_code& error) {
     if (error || finished_.load() > movement) return;
+    if (grabbing_frame()) {  // the robot thread waits on the camera, not on the legs
+      request_stop({RobotStopCause::kCameraLost, devices::FaultCode::kCameraLost, "camera",
+                    "camera: " + frames_.describe() + " gave no frame within " +
+                        std::to_string(movement_timeout_.count()) + " ms (it stalled)",
+                    0});
+      return;
+    }
     request_stop({RobotStopCause::kMovementTimeout, devices::FaultCode::kNone, "step sequencer",
                   "movement " + std::to_string(movement) + " (legs " + std::to_string(legs) +
                       ") did not finish within " + std::to_string(movement_timeout_.count()) + " ms",

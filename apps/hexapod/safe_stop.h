@@ -14,7 +14,9 @@
 //     kDeviceFault      RobotBody::on_fault: a kFault from a driver (bus NACK/timeout/short read, wrong or
 //                       missing chip, stuck or saturated sensor, GPIO); fault code and message from it
 //     kBringUpFailed    the same before start(): bring_up() failed
-//     kCameraLost       the same, with fault code kCameraLost (the camera gave no frame)
+//     kCameraLost       the same, with fault code kCameraLost (the camera gave no frame); or the watchdog,
+//                       when the step has not reported within movement_timeout because the robot thread is
+//                       still inside a camera grab (a stalled camera: device "camera", "... (it stalled)")
 //     kMovementTimeout  the watchdog: a commanded step has not reported within movement_timeout
 //     kSignal           SIGINT or SIGTERM: asio::signal_set on the supervisor posts kStop with code
 //                       StopReason::kSignal (value[0] = the signal number) through the "signals" port into

@@ -271,6 +271,24 @@ TEST(RobotSafeStop, LostCameraParksWithExitCode6) {
   EXPECT_EQ(r.tick, 4);
 }
 
+// A camera whose grab hangs is a camera fault, not a movement timeout, and the grab is interrupted so that
+// the robot thread reaches the park.
+TEST(RobotSafeStop, StalledCameraIsACameraFaultAndParksWithExitCode6) {
+  const FaultRun r = run_until_stop(
+      "camera-stall", "step: {update_period_ms: 2, settle_time_ms: 5, movement_timeout_ms: 200}\n"
+                      "imu: {sample_period_ms: 5, calibration_samples: 5}\n"
+                      "camera: {source: \"fake:fps=0,stall_at=5\"}\n",
+      std::nullopt);
+  ASSERT_TRUE(r.stop);
+  EXPECT_EQ(r.stop->cause, RobotStopCause::kCameraLost);
+  EXPECT_EQ(r.stop->fault, FaultCode::kCameraLost);
+  EXPECT_EQ(r.stop->device, "camera");
+  EXPECT_EQ(r.stop->message, "camera: fake camera 160x120, pan 0 px/frame gave no frame within 200 ms (it stalled)");
+  EXPECT_EQ(robot_stop_exit_code(*r.stop), 6);
+  // Frame 0 at bring-up, then 2 per movement: frame 5 is the one before tick 2's movement.
+  EXPECT_EQ(r.tick, 3);
+}
+
 TEST(RobotSafeStop, MovementThatNeverFinishesTimesOutWithExitCode5) {
   const FaultRun r = run_until_stop(
       "timeout", "step: {update_period_ms: 20, settle_time_ms: 200, movement_timeout_ms: 30}\n"

@@ -85,6 +85,12 @@ TEST(EnergyOptions, RejectsBadFlagsNamingTheFlag) {
   EXPECT_EQ(error_of({"--workload", "random", "--watts", "0"}), "--watts: expected a number > 0, got '0'");
   EXPECT_EQ(error_of({"--workload", "random", "--json", ""}), "--json: expected a file name, got ''");
   EXPECT_EQ(error_of({"--workload", "hexapod", "--size", "100"}), "--size: the hexapod workload has a fixed size (8 neurons)");
+  // A flag the workload would ignore is refused, not dropped.
+  EXPECT_EQ(error_of({"--workload", "hexapod", "--activity", "0.2"}),
+            "--activity: only the random workload has a set activity (the hexapod workload's comes from its own "
+            "network)");
+  EXPECT_EQ(error_of({"--activity", "0.2", "--workload", "cuba"}),
+            "--activity: only the random workload has a set activity (the cuba workload's comes from its own network)");
 }
 
 }  // namespace
