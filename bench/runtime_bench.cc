@@ -3,7 +3,7 @@
 //   BM_Cuba                  the CUBA network (4000 neurons), 1 s of model time (10000 ticks), 1 thread
 //   BM_SynapticEvents/N      synaptic events per second against network size N = 10^3 .. 10^6
 //   BM_IngressLatency        post from another thread -> input hook -> injected spike -> output hook
-//   BM_CubaThreads/scale/T   thread scaling, CUBA at 1× and 4× size, T = 1, 2
+//   BM_CubaThreads/scale/T   thread scaling, CUBA at 1×, 4× and 16× size, T = 1, 2 and 0 (auto_thread_count)
 // Network construction is never timed. Counters are per run of the case unless named *_per_second.
 #include <benchmark/benchmark.h>
 
@@ -160,7 +160,9 @@ void BM_CubaThreads(benchmark::State& state) {
     if (scale != 1.0) options.limits = {2000, 0, 0};
     runtime::Network network = kernels::build_cuba_network(options);
     {
-      runtime::Simulator simulator(network, {.threads = threads});
+      const unsigned used = threads == 0 ? runtime::auto_thread_count(network) : threads;
+      state.counters["threads_used"] = used;
+      runtime::Simulator simulator(network, {.threads = used});
       state.ResumeTiming();
       simulator.run(kTicks);
       state.PauseTiming();
@@ -173,8 +175,16 @@ void BM_CubaThreads(benchmark::State& state) {
       benchmark::Counter(static_cast<double>(kTicks) * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
   state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(counts.synaptic_operations));
 }
+// What the machine gives: the capacity runtime::auto_thread_count works with (threads it runs at once).
+void BM_ParallelCapacity(benchmark::State& state) {
+  for (auto _ : state) benchmark::DoNotOptimize(runtime::parallel_capacity());
+  state.counters["hardware_threads"] = std::thread::hardware_concurrency();
+  state.counters["parallel_capacity"] = runtime::parallel_capacity();
+}
+BENCHMARK(BM_ParallelCapacity)->Iterations(1);
+
 BENCHMARK(BM_CubaThreads)
-    ->ArgsProduct({{1, 4}, {1, 2}})
+    ->ArgsProduct({{1, 4, 16}, {1, 2, 0}})
     ->ArgNames({"scale", "threads"})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()

@@ -1,9 +1,12 @@
 #include "runtime/simulator.h"
 
 #include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <limits>
 #include <stdexcept>
 #include <utility>
 
@@ -18,6 +21,59 @@ namespace ganglion::runtime {
 void IoPhase::set_modulator(ModulatorId id, double value) { simulator_.set_modulator(id, value); }
 void IoPhase::inject(NeuronId neuron, float value, std::uint32_t receptor) {
   simulator_.inject(neuron, value, receptor);
+}
+
+namespace {
+
+// A chain of dependent multiply-adds that the compiler cannot fold or vectorise: the same work on any thread.
+std::uint64_t busy_loop(std::uint64_t seed) {
+  std::uint64_t x = seed;
+  for (std::uint32_t i = 0; i < (1u << 22); ++i) x = x * 6364136223846793005ULL + 1442695040888963407ULL;
+  return x;
+}
+
+double seconds_of(const std::function<void()>& work) {
+  const auto start = std::chrono::steady_clock::now();
+  work();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+unsigned measure_parallel_capacity() {
+  const unsigned k = std::min(8u, std::max(1u, std::thread::hardware_concurrency()));
+  if (k == 1) return 1;
+  std::atomic<std::uint64_t> sink{0};
+  // The best of three of each: a shared machine's speed moves, and the best run is the one it was not busy.
+  double one = std::numeric_limits<double>::infinity();
+  double together = std::numeric_limits<double>::infinity();
+  for (int round = 0; round < 3; ++round) {
+    one = std::min(one, seconds_of([&] { sink += busy_loop(1); }));
+    together = std::min(together, seconds_of([&] {
+      std::vector<std::thread> threads;
+      for (unsigned t = 0; t < k; ++t) threads.emplace_back([&sink, t] { sink += busy_loop(t + 2); });
+      for (auto& thread : threads) thread.join();
+    }));
+  }
+  if (!(together > 0.0)) return k;
+  const double capacity = std::round(static_cast<double>(k) * one / together);
+  return static_cast<unsigned>(std::clamp(capacity, 1.0, static_cast<double>(k)));
+}
+
+}  // namespace
+
+unsigned parallel_capacity() {
+  static const unsigned capacity = measure_parallel_capacity();
+  return capacity;
+}
+
+unsigned auto_thread_count(const Network& network, unsigned capacity) {
+  const std::size_t by_size = network.neuron_count() / kAutoNeuronsPerThread;
+  const std::size_t most = std::min<std::size_t>({std::max(1u, capacity), network.cores().size(), by_size});
+  return static_cast<unsigned>(std::max<std::size_t>(1, most));
+}
+
+unsigned auto_thread_count(const Network& network) {
+  if (network.neuron_count() / kAutoNeuronsPerThread < 2 || network.cores().size() < 2) return 1;
+  return auto_thread_count(network, parallel_capacity());
 }
 
 Simulator::Simulator(Network& network, SimulatorOptions options)

@@ -47,7 +47,8 @@ constexpr std::string_view kUsage =
     "3200 excitatory and 800 inhibitory, connection probability 0.02, dt 0.1 ms.\n"
     "\n"
     "  --seconds S       model time to simulate, in seconds (default 1)\n"
-    "  --threads N       worker threads (default 1); spikes are identical at any N\n"
+    "  --threads N|auto  worker threads (default auto: one per 50 000 neurons, at most one per core of\n"
+    "                    the network and of the machine); spikes are identical at any N\n"
     "  --seed K          network seed: initial membrane potentials and connectivity (default 1)\n"
     "  --core-size C     neurons per core (default 800: 5 cores within Loihi's 1024 compartments);\n"
     "                    0 puts the whole network on one core, without Loihi's limits\n"
@@ -68,7 +69,7 @@ class UsageError : public std::runtime_error {
 
 struct Options {
   double seconds = 1.0;
-  unsigned threads = 1;
+  unsigned threads = 0;  // 0: auto (runtime::auto_thread_count)
   std::uint64_t seed = 1;
   std::uint32_t core_size = 800;  // neurons per core; 0 = one core without limits
   std::string spikes_file;
@@ -116,7 +117,8 @@ Options parse_options(int argc, char** argv) {
     } else if (flag == "--seconds") {
       options.seconds = parse_seconds(flag, take());
     } else if (flag == "--threads") {
-      options.threads = parse_integer<unsigned>(flag, take(), 1, runtime::kMaxThreads);
+      const std::string_view text = take();
+      options.threads = text == "auto" ? 0 : parse_integer<unsigned>(flag, text, 1, runtime::kMaxThreads);
     } else if (flag == "--seed") {
       options.seed = parse_integer<std::uint64_t>(flag, take(), 0, std::numeric_limits<std::uint64_t>::max());
     } else if (flag == "--core-size") {
@@ -177,7 +179,8 @@ int run(const Options& options) {
     network_options.limits.compartments = options.core_size;
   }
   runtime::Network network = kernels::build_cuba_network(network_options);
-  runtime::Simulator simulator(network, {.threads = options.threads});
+  const unsigned threads = options.threads != 0 ? options.threads : runtime::auto_thread_count(network);
+  runtime::Simulator simulator(network, {.threads = threads});
 
   const auto ticks = static_cast<ganglion::Tick>(std::llround(options.seconds / kTickSeconds));
   std::vector<std::pair<ganglion::Tick, ganglion::NeuronId>> spikes;
@@ -210,7 +213,7 @@ int run(const Options& options) {
   std::printf("bytes_per_synapse: %.3f\n",
               static_cast<double>(network.synapse_bytes()) / static_cast<double>(network.synapse_count()));
   std::printf("cores: %zu\n", network.cores().size());
-  std::printf("threads: %u\n", options.threads);
+  std::printf("threads: %u\n", threads);
   std::printf("seed: %llu\n\n", static_cast<unsigned long long>(options.seed));
 
   std::vector<runtime::EnergyReport> reports;

@@ -54,7 +54,8 @@ required:
                        Nothing is written outside it.
 options:
   --seed S             network seed (overrides the circuit's network.seed)
-  --threads T          worker threads (default 1; results are identical at any count)
+  --threads T|auto     worker threads (default auto: one per 50 000 neurons, at most one per core of the
+                       network and of the machine; results are identical at any count)
   --realtime PERIOD    pace ticks in real time, e.g. 10ms, 500us, 1s (default: free-running)
   --plugin PATH        load a plug-in shared library first (repeatable)
   --set NAME=VALUE     override a circuit parameter from its params block (repeatable)
@@ -73,7 +74,7 @@ struct Options {
   std::int64_t ticks = 0;
   fs::path out;
   std::optional<std::uint64_t> seed;
-  unsigned threads = 1;
+  unsigned threads = 0;  // 0: auto (runtime::auto_thread_count)
   std::optional<std::chrono::nanoseconds> realtime;
   std::vector<fs::path> plugins;
   std::vector<std::pair<std::string, std::string>> overrides;
@@ -133,7 +134,8 @@ std::optional<Options> parse(int argc, char** argv) {
     } else if (a == "--seed") {
       o.seed = parse_unsigned(a, value(), 0, static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max()));
     } else if (a == "--threads") {
-      o.threads = static_cast<unsigned>(parse_unsigned(a, value(), 1, 256));
+      const std::string text = value();
+      o.threads = text == "auto" ? 0 : static_cast<unsigned>(parse_unsigned(a, text, 1, 256));
     } else if (a == "--out") {
       o.out = value();
     } else if (a == "--realtime") {
@@ -233,7 +235,8 @@ int main(int argc, char** argv) {
     return kExitUsage;
   }
   try {
-    runtime::Simulator simulator(*circuit.network, runtime::SimulatorOptions{o.threads});
+    const unsigned threads = o.threads != 0 ? o.threads : runtime::auto_thread_count(*circuit.network);
+    runtime::Simulator simulator(*circuit.network, runtime::SimulatorOptions{threads});
     circuit::CircuitSession session(circuit, simulator);
     runtime::stop_at_tick_boundary(simulator);  // SIGINT/SIGTERM: the ticks run so far are written, as below
     runtime::RunResult result;
@@ -266,7 +269,8 @@ int main(int argc, char** argv) {
         {"circuit", circuit.resolved_json()},
         {"parameters", circuit.document.params},
         {"run", {{"ticks_requested", o.ticks}, {"ticks_run", result.ticks_run}, {"seed", circuit.network->config().seed},
-                 {"threads", o.threads}, {"pacing", pacing}}},
+                 {"threads", threads}, {"threads_requested", o.threads != 0 ? nlohmann::json(o.threads) : "auto"},
+                 {"pacing", pacing}}},
         {"plugins", plugins},
         {"loihi_weights", {{"clipped", circuit.loihi_weights_clipped}, {"truncated", circuit.loihi_weights_truncated}}},
         {"files", files}};

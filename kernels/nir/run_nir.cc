@@ -40,7 +40,8 @@ required:
 options:
   --input FILE.npy     the array for the graph's only Input node, shape (N, *shape), values 0/1
   --input NAME=FILE    the array for the Input node NAME (repeatable)
-  --threads T          worker threads (default 1; results are identical at any count)
+  --threads T|auto     worker threads (default auto: one per 50 000 neurons, at most one per core of the
+                       network and of the machine; results are identical at any count)
   --seed S             network seed (default 1)
   --reset MODE         value (default: v = v_reset, NIR >= 1.0.6) or subtract (v = v - v_threshold)
   --current ORDER      previous (default: NIR's reference Euler) or updated (snnTorch, Norse, Lava)
@@ -59,7 +60,7 @@ struct Options {
   std::int64_t ticks = 0;
   fs::path out;
   std::vector<std::pair<std::string, fs::path>> inputs;  // name ("" = the only Input), file
-  unsigned threads = 1;
+  unsigned threads = 0;  // 0: auto (runtime::auto_thread_count)
   std::uint64_t seed = 1;
   kernels::NirNeuron::Reset reset = kernels::NirNeuron::Reset::kToValue;
   kernels::NirNeuron::Current current = kernels::NirNeuron::Current::kPrevious;
@@ -111,7 +112,8 @@ std::optional<Options> parse(const std::vector<std::string>& args, std::ostream&
         o.inputs.emplace_back(spec.substr(0, eq), spec.substr(eq + 1));
       }
     } else if (a == "--threads") {
-      o.threads = static_cast<unsigned>(parse_unsigned(a, value(), 1, 256));
+      const std::string text = value();
+      o.threads = text == "auto" ? 0 : static_cast<unsigned>(parse_unsigned(a, text, 1, 256));
     } else if (a == "--seed") {
       o.seed = parse_unsigned(a, value(), 0, static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max()));
     } else if (a == "--reset") {
@@ -233,7 +235,8 @@ int run_nir_command(const std::vector<std::string>& args, std::ostream& out, std
     return kExitUsage;
   }
   try {
-    runtime::Simulator simulator(*graph.network, runtime::SimulatorOptions{o.threads});
+    const unsigned threads = o.threads != 0 ? o.threads : runtime::auto_thread_count(*graph.network);
+    runtime::Simulator simulator(*graph.network, runtime::SimulatorOptions{threads});
     NirSession session(graph, simulator, std::move(inputs), o.ticks);
     // SIGINT/SIGTERM: the steps not run stay zero in the outputs, and config.json says where it stopped.
     runtime::stop_at_tick_boundary(simulator);
@@ -272,7 +275,8 @@ int run_nir_command(const std::vector<std::string>& args, std::ostream& out, std
         {"projections", projections},
         {"synapses", graph.network->synapse_count()},
         {"run", {{"steps", o.ticks}, {"latency_ticks", graph.latency}, {"ticks_run", result.ticks_run},
-                 {"seed", o.seed}, {"threads", o.threads}}},
+                 {"seed", o.seed}, {"threads", threads},
+                 {"threads_requested", o.threads != 0 ? nlohmann::json(o.threads) : nlohmann::json("auto")}}},
         {"energy_profiles", o.energy},
         {"files", files}};
     const int stop = runtime::stop_signal();
