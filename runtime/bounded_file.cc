@@ -76,11 +76,14 @@ nlohmann::json parse_bounded_json(std::string_view text, const std::string& name
   try {
     return nlohmann::json::parse(text.begin(), text.end(), depth_check);
   } catch (const nlohmann::json::parse_error& e) {
-    // e.what() starts "[json.exception.parse_error.101] parse error at line 1, column 2: ..."; keep the rest.
-    const std::string what = e.what();
-    const auto start = what.find("] ");
-    throw ConfigError(name + ": " + (start == std::string::npos ? what : what.substr(start + 2)));
+    throw ConfigError(name + ": " + json_error_text(e));  // "parse error at line 1, column 2: ..."
   }
+}
+
+std::string json_error_text(const nlohmann::json::exception& error) {
+  const std::string what = error.what();
+  const auto start = what.rfind("[json.exception.", 0) == 0 ? what.find("] ") : std::string::npos;
+  return start == std::string::npos ? what : what.substr(start + 2);
 }
 
 nlohmann::json read_bounded_json(const std::filesystem::path& path, const FileBound& bound, std::uint32_t max_depth) {

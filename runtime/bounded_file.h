@@ -42,6 +42,9 @@ std::vector<std::byte> read_bounded_bytes(const std::filesystem::path& path, con
 
 nlohmann::json parse_bounded_json(std::string_view text, const std::string& name,
                                   std::uint32_t max_depth = kMaxJsonDepth);
+// nlohmann::json's message without its "[json.exception.out_of_range.403] " prefix, for messages people
+// read: "key 'state' not found", "type must be string, but is number".
+std::string json_error_text(const nlohmann::json::exception& error);
 // read_bounded_file, then parse_bounded_json with the path as the name.
 nlohmann::json read_bounded_json(const std::filesystem::path& path, const FileBound& bound,
                                  std::uint32_t max_depth = kMaxJsonDepth);

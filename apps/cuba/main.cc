@@ -20,6 +20,7 @@
 #include <fstream>
 #include <iostream>
 #include <limits>
+#include <new>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -254,6 +255,9 @@ int main(int argc, char** argv) {
   } catch (const UsageError& e) {
     std::cerr << "ganglion-cuba: " << e.what() << "\n";
     return 2;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "ganglion-cuba: out of memory (the network does not fit)\n";
+    return 1;
   } catch (const std::exception& e) {
     std::cerr << "ganglion-cuba: " << e.what() << "\n";
     return 1;

@@ -12,6 +12,7 @@
 #include <exception>
 #include <fstream>
 #include <iostream>
+#include <new>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -65,6 +66,9 @@ int main(int argc, char** argv) {
   } catch (const ganglion::ConfigError& e) {
     std::cerr << "ganglion-energy: " << e.what() << "\n";
     return 2;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "ganglion-energy: run failed: out of memory (the workload's network does not fit)\n";
+    return 1;
   } catch (const std::exception& e) {
     std::cerr << "ganglion-energy: run failed: " << e.what() << "\n";
     return 1;

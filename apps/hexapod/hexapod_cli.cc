@@ -12,6 +12,7 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <new>
 #include <set>
 #include <sstream>
 
@@ -559,7 +560,7 @@ HexapodRunConfig config_from_json(const json& j, const std::string& file) {
     validate(r);
     return r;
   } catch (const json::exception& e) {
-    throw ConfigError(file + ": " + e.what());
+    throw ConfigError(file + ": " + runtime::json_error_text(e));
   }
 }
 
@@ -1041,10 +1042,8 @@ int calibrate_command(const HexapodCommand& cmd, std::ostream& out) {
   return 0;
 }
 
-// status DIR: status.json, as one line a person reads; exit 1 when DIR has none.
-int status_command(const HexapodCommand& cmd, std::ostream& out) {
-  const fs::path dir(cmd.replay);
-  const json status = read_json(dir / "status.json");
+// status.json as one line a person reads.
+int print_status(const fs::path& dir, const json& status, std::ostream& out) {
   const std::string state = status.at("state").get<std::string>();
   out << dir.string() << ": " << state << " at tick " << status.at("tick").get<Tick>() << " of "
       << status.at("ticks").get<Tick>() << ", cumulative reward " << status.at("cumulative_reward").get<double>();
@@ -1060,6 +1059,17 @@ int status_command(const HexapodCommand& cmd, std::ostream& out) {
   }
   out << "\n";
   return 0;
+}
+
+// status DIR: exit 1 when DIR has no status.json or it lacks a field, naming the file and the field.
+int status_command(const HexapodCommand& cmd, std::ostream& out) {
+  const fs::path dir(cmd.replay);
+  const json status = read_json(dir / "status.json");
+  try {
+    return print_status(dir, status, out);
+  } catch (const json::exception& e) {
+    throw ConfigError((dir / "status.json").string() + ": " + runtime::json_error_text(e));
+  }
 }
 
 // walk --gait: a reference gait on a physics body, for S simulated seconds; no network.
@@ -1258,6 +1268,13 @@ int hexapod_main(const std::vector<std::string>& args, std::ostream& out, std::o
   } catch (const UsageError& e) {  // found only once the command runs: an --out folder in use, a changed config
     err << "ganglion-hexapod " << cmd.subcommand << ": " << e.what() << "\n";
     return 2;
+  } catch (const json::exception& e) {  // a run folder's JSON file without a field it needs
+    err << "ganglion-hexapod " << cmd.subcommand << ": a run folder file is malformed: " << runtime::json_error_text(e)
+        << "\n";
+    return 1;
+  } catch (const std::bad_alloc&) {
+    err << "ganglion-hexapod " << cmd.subcommand << ": out of memory\n";
+    return 1;
   } catch (const std::exception& e) {
     err << "ganglion-hexapod " << cmd.subcommand << ": " << e.what() << "\n";
     return 1;

@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <new>
 #include <optional>
 #include <string>
 #include <vector>
@@ -290,6 +291,9 @@ int main(int argc, char** argv) {
   } catch (const ConfigError& e) {
     std::cerr << "ganglion-run: " << e.what() << '\n';
     return kExitRejected;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "ganglion-run: run failed: out of memory (the circuit's network, recorders or run do not fit)\n";
+    return kExitRunFailed;
   } catch (const std::exception& e) {
     std::cerr << "ganglion-run: run failed: " << e.what() << '\n';
     return kExitRunFailed;

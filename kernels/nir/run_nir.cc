@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <new>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <stdexcept>
@@ -295,6 +296,9 @@ int run_nir_command(const std::vector<std::string>& args, std::ostream& out, std
   } catch (const ConfigError& e) {
     err << "ganglion-run: " << e.what() << '\n';
     return kExitRejected;
+  } catch (const std::bad_alloc&) {
+    err << "ganglion-run: run failed: out of memory (the graph's network, inputs or outputs do not fit)\n";
+    return kExitRunFailed;
   } catch (const std::exception& e) {
     err << "ganglion-run: run failed: " << e.what() << '\n';
     return kExitRunFailed;

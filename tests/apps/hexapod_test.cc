@@ -323,5 +323,21 @@ TEST(HexapodCli, StatusSaysWhereAFinishedAndAKilledRunStand) {
   EXPECT_EQ(hexapod_main({"status", (killed / "nothing").string()}, none_out, none_err), 1);
 }
 
+// A run folder's JSON without a field it needs is named, file and field, in words (not nlohmann's
+// "[json.exception.out_of_range.403]").
+TEST(HexapodCli, MalformedRunFolderFilesAreNamedWithTheFieldInWords) {
+  const fs::path dir = fresh_dir("malformed-status");
+  fs::create_directories(dir);
+  std::ofstream(dir / "status.json") << "{\"state\": 3}";
+  std::ostringstream out, err;
+  EXPECT_EQ(hexapod_main({"status", dir.string()}, out, err), 1);
+  EXPECT_EQ(err.str(), "ganglion-hexapod status: " + (dir / "status.json").string() +
+                           ": type must be string, but is number\n");
+  std::ofstream(dir / "config.json") << "{\"body\": \"paper\"}";
+  std::ostringstream resume_out, resume_err;
+  EXPECT_EQ(hexapod_main({"learn", "--quiet", "--resume", dir.string()}, resume_out, resume_err), 1);
+  EXPECT_EQ(resume_err.str(), "ganglion-hexapod learn: " + (dir / "config.json").string() + ": key 'rule' not found\n");
+}
+
 }  // namespace
 }  // namespace ganglion::apps::hexapod
