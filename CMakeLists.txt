@@ -23,6 +23,7 @@ option(GANGLION_BUILD_FUZZ "libFuzzer targets (clang; the fuzz preset)" OFF)
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(GanglionWarnings)
 include(GanglionEmulator)
+include(GanglionManPages)   # ganglion_man_page(): section 1 pages made from --help by help2man
 include(GNUInstallDirs)
 include(GanglionData)      # ganglion_shipped_data(): data found at run time, in the build tree as installed
 

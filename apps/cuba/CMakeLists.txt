@@ -6,6 +6,7 @@ set_target_properties(ganglion_cuba PROPERTIES
   OUTPUT_NAME ganglion-cuba
   RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/apps)
 install(TARGETS ganglion_cuba RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+ganglion_man_page(ganglion_cuba ganglion-cuba "run the CUBA benchmark network and report its spikes, speed and energy")
 
 if(GANGLION_BUILD_TESTS)
   add_test(NAME ganglion_cuba.runs_50_ms COMMAND ganglion_cuba --seconds 0.05 --energy loihi)

@@ -41,7 +41,7 @@ namespace runtime = ganglion::runtime;
 constexpr double kTickSeconds = 1e-4;  // dt = 0.1 ms
 
 constexpr std::string_view kUsage =
-    "usage: ganglion-cuba [--seconds S] [--threads N] [--seed K] [--core-size C] [--spikes FILE]\n"
+    "usage: ganglion-cuba [--seconds S] [--threads N|auto] [--seed K] [--core-size C] [--spikes FILE]\n"
     "                     [--energy PROFILE]...\n"
     "\n"
     "Runs the CUBA benchmark network (Brette et al. 2007, benchmark 2): 4000 current-based LIF neurons,\n"

@@ -29,6 +29,7 @@ set_target_properties(ganglion_energy PROPERTIES
   OUTPUT_NAME ganglion-energy
   RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/apps)
 install(TARGETS ganglion_energy RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+ganglion_man_page(ganglion_energy ganglion-energy "price spiking workloads with neuromorphic energy profiles")
 ganglion_shipped_data(plot_energy.py ${CMAKE_CURRENT_SOURCE_DIR}/plot_energy.py PROGRAM)
 
 if(GANGLION_BUILD_TESTS)

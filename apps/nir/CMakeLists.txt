@@ -4,8 +4,10 @@ if(NOT TARGET ganglion::nir)
 endif()
 add_executable(ganglion_nir_app main.cc)
 target_link_libraries(ganglion_nir_app PRIVATE ganglion::nir ganglion::circuit ganglion::kernels ganglion::runtime ganglion_warnings)
+target_compile_definitions(ganglion_nir_app PRIVATE GANGLION_VERSION="${PROJECT_VERSION}")
 set_target_properties(ganglion_nir_app PROPERTIES OUTPUT_NAME ganglion-nir RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/apps)
 install(TARGETS ganglion_nir_app RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+ganglion_man_page(ganglion_nir_app ganglion-nir "show NIR graph files and write circuits as NIR graphs")
 
 if(GANGLION_BUILD_TESTS)
   add_test(NAME ganglion_nir.convert_circuit

@@ -31,6 +31,7 @@ constexpr int kExitRejected = 3;
 
 constexpr const char* kUsage = R"(usage: ganglion-nir show FILE.nir
        ganglion-nir convert CIRCUIT.yaml OUT.nir --dt SECONDS [--output GROUP]... [--set NAME=VALUE]...
+       ganglion-nir --help | --version
 )";
 
 std::string shape_text(const std::vector<std::int64_t>& shape) {
@@ -150,6 +151,10 @@ int main(int argc, char** argv) {
   if (args.empty() || args[0] == "--help" || args[0] == "-h") {
     std::cout << kUsage;
     return args.empty() ? kExitUsage : kExitOk;
+  }
+  if (args[0] == "--version") {
+    std::cout << "ganglion-nir " << GANGLION_VERSION << "\n";
+    return kExitOk;
   }
   const std::vector<std::string> rest(args.begin() + 1, args.end());
   try {

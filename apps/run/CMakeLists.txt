@@ -13,6 +13,7 @@ set_target_properties(ganglion_run PROPERTIES
   ENABLE_EXPORTS ON
   RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/apps)
 install(TARGETS ganglion_run RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+ganglion_man_page(ganglion_run ganglion-run "run a ganglion circuit file or a NIR graph and write its recordings and energy report")
 
 if(GANGLION_BUILD_TESTS)
   # Every example circuit runs through the program and writes its run folder.

@@ -54,6 +54,14 @@ leaks=$(grep -rlaF -e "$source_dir" -e "$build" "$dir/root" || true)
 for program in "$dir"/root/usr/bin/*; do
   if readelf -S "$program" | grep -q '\.symtab'; then fail "$program is not stripped"; fi
 done
+# Every program has its man page (cmake/GanglionManPages.cmake) where help2man made them.
+if command -v help2man > /dev/null 2>&1; then
+  for program in "$dir"/root/usr/bin/*; do
+    page="$dir/root/usr/share/man/man1/$(basename "$program").1.gz"
+    [ -s "$page" ] || fail "$(basename "$program") has no man page ($page)"
+    gzip -dc "$page" | grep -q '^\.TH' || fail "$page is not a man page"
+  done
+fi
 
 # The programs, run from the unpacked tree in a folder of their own, with no data variables set.
 cat > "$dir/programs.sh" <<SH

@@ -1,0 +1,34 @@
+# Section 1 man pages for the installed programs, made by Debian's help2man from each program's --help and
+# --version output, so that a page says what its program says. Built, installed and packaged with the program
+# (share/man/man1/NAME.1.gz). A cross build runs the program through its emulator (cmake/GanglionEmulator.cmake).
+# Without help2man, or in a sanitizer build (whose programs nobody installs), no page is made.
+#
+#   ganglion_man_page(TARGET NAME "one-line description")
+find_program(GANGLION_HELP2MAN help2man)
+find_program(GANGLION_GZIP gzip)
+if(GANGLION_HELP2MAN AND GANGLION_GZIP AND NOT CMAKE_CXX_FLAGS MATCHES "-fsanitize=")
+  set(GANGLION_MAN_PAGES ON)
+else()
+  set(GANGLION_MAN_PAGES OFF)
+  if(NOT CMAKE_CXX_FLAGS MATCHES "-fsanitize=")
+    message(STATUS "ganglion: no man pages (help2man not found; apt-get install help2man)")
+  endif()
+endif()
+
+function(ganglion_man_page target name description)
+  if(NOT GANGLION_MAN_PAGES)
+    return()
+  endif()
+  ganglion_host_command(${target} command)
+  set(page ${PROJECT_BINARY_DIR}/man/${name}.1)
+  add_custom_command(OUTPUT ${page}.gz
+                     COMMAND ${CMAKE_COMMAND} -E make_directory ${PROJECT_BINARY_DIR}/man
+                     COMMAND ${GANGLION_HELP2MAN} --no-info --section=1 --name=${description} --output=${page}
+                             ${command}
+                     COMMAND ${GANGLION_GZIP} -9nf ${page}
+                     DEPENDS ${target}
+                     COMMENT "man page ${name}.1 (help2man)"
+                     VERBATIM)
+  add_custom_target(${name}_man_page ALL DEPENDS ${page}.gz)
+  install(FILES ${page}.gz DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+endfunction()
