@@ -364,12 +364,12 @@ HexapodCommand parse_hexapod_args(const std::vector<std::string>& args) {
   if (c.force && !c.resume.empty()) throw UsageError("flag --force: give --force (a fresh start) or --resume, not both");
   if (!c.resume.empty()) {
     // The run folder's config.json is the run's configuration; a flag that would change it is not ignored.
-    static const std::set<std::string> resume_flags = {"--resume",   "--quiet",    "--raster",     "--data-dir",
-                                                       "--checkpoint-every", "--abort-after", "--config",
-                                                       "--fake-bus", "--fake-fault", "--adopt-config"};
+    // --circuit, --record and --frames are refused below, each with its own reason.
+    static const std::set<std::string> resume_flags = {
+        "--resume",     "--quiet",    "--raster",     "--data-dir", "--checkpoint-every", "--abort-after",
+        "--config",     "--fake-bus", "--fake-fault", "--adopt-config", "--circuit",      "--record", "--frames"};
     for (const std::string& flag : given) {
-      if (!resume_flags.count(flag) && flag != "--circuit" && flag != "--record" && flag != "--frames" &&
-          flag != "--force") {
+      if (!resume_flags.count(flag)) {
         throw UsageError("flag " + flag + " does not apply to --resume: the run folder's config.json holds the "
                          "run's configuration");
       }
