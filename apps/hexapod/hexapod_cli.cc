@@ -226,7 +226,12 @@ void apply_flag(HexapodCommand& c, const std::string& flag, const std::string& v
       c.gait = value;
     } else if (flag == "--seconds") {
       c.seconds = parse_number(flag, value);
-      if (c.seconds <= 0) throw UsageError("flag --seconds: must be > 0");
+      // A simulated day at most: the MuJoCo body runs about 100 times faster than real time, so that is
+      // about 15 minutes of a core, and the recorded trajectory stays within memory.
+      constexpr double kMaxWalkSeconds = 86400.0;
+      if (c.seconds <= 0 || c.seconds > kMaxWalkSeconds) {
+        throw UsageError("flag --seconds: expected a number in (0, 86400], got '" + value + "'");
+      }
     } else if (flag == "--record") {
       c.record = value;
     } else if (flag == "--frames") {

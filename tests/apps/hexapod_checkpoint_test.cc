@@ -209,6 +209,13 @@ std::string usage_error(const std::vector<std::string>& args) {
   return error;
 }
 
+TEST(HexapodFlagBounds, WalkSecondsAreBoundedToASimulatedDay) {
+  EXPECT_EQ(usage_error({"walk", "--seconds", "1e9", "--gait", "tripod", "--body", "mujoco-fast"}),
+            "ganglion-hexapod: flag --seconds: expected a number in (0, 86400], got '1e9'\n");
+  EXPECT_EQ(usage_error({"walk", "--seconds", "0", "--gait", "tripod", "--body", "mujoco-fast"}),
+            "ganglion-hexapod: flag --seconds: expected a number in (0, 86400], got '0'\n");
+}
+
 TEST(HexapodFlagBounds, FlagsThatWouldBeIgnoredAreUsageErrors) {
   EXPECT_EQ(usage_error({"learn", "--resume", "runs/r", "--seed", "5"}),
             "ganglion-hexapod: flag --seed does not apply to --resume: the run folder's config.json holds the run's "
