@@ -103,17 +103,18 @@ struct RunResult {
 
 // How many threads this machine runs at once, measured once per process (about 50 ms): the same fixed
 // integer loop on one thread, then on k threads together (k = std::thread::hardware_concurrency(), at
-// most 8), the best of three of each; the capacity is k × (one thread's time) / (the k threads' time),
-// rounded to the nearest integer, between 1 and k. A shared or throttled virtual machine can offer more hardware threads than it
-// runs at once: on the 2-vCPU machines this project is built on, two busy threads get 0.7 to 1.0 times the
-// throughput of one (docs/benchmarks.md, "Threads").
+// most 8), the best of three of each. The capacity is k × (one thread's time) / (the k threads' time),
+// rounded to the nearest integer, between 1 and k. A shared or throttled virtual machine can offer more
+// hardware threads than it runs at once: on the 2-vCPU machines this project is built on, two busy
+// threads get 0.7 to 1.0 times the throughput of one (docs/benchmarks.md, "Threads").
 unsigned parallel_capacity();
 
 // The thread count programs use when none is given (`--threads auto`, their default): one thread per
-// kAutoNeuronsPerThread neurons (below that, a tick is short enough that the barrier's wake-up costs more
-// than a second thread saves: CUBA at 4000 and 16000 neurons runs 1.6 to 3 times slower on two threads), at most one per core of the network and `capacity` (parallel_capacity()
-// unless given), and at least one. The capacity is measured only when the network is big enough for two.
-// Results do not depend on it: they are the same at any thread count.
+// kAutoNeuronsPerThread neurons, at most one per core of the network and at most `capacity`
+// (parallel_capacity() unless given), and at least one. Below that share a tick is short enough that a
+// second thread's barrier costs more than the thread saves: where it was measured, CUBA at 4000 and 16000
+// neurons ran 3 and 2 times slower on two threads. The capacity is measured only when the network is big
+// enough for two. Results do not depend on the count: they are the same at any.
 inline constexpr std::size_t kAutoNeuronsPerThread = 50000;
 unsigned auto_thread_count(const Network& network);
 unsigned auto_thread_count(const Network& network, unsigned capacity);
