@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <csignal>
 #include <chrono>
 #include <cstring>
 #include <functional>
@@ -477,6 +478,9 @@ Hdf5File read_in_child_process(const std::string& name, std::chrono::millisecond
   if (child == 0) {
     close(fds[0]);
     if (__sanitizer_set_death_callback != nullptr) __sanitizer_set_death_callback([] { _exit(70); });
+    // A crash in the library ends the child at once, without a sanitizer's report (symbolising one can take
+    // longer than the deadline), and a stop signal ends it too: the parent is the one that reports.
+    for (const int signal : {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGINT, SIGTERM}) std::signal(signal, SIG_DFL);
     const int null = open("/dev/null", O_WRONLY);
     if (null >= 0) dup2(null, STDERR_FILENO);
     Encoder encoder;

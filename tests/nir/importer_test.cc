@@ -196,15 +196,19 @@ TEST(NirImport, RejectsSoftLink) {
 TEST(NirImport, RejectsTruncatedFile) { expect_rejected("truncated.nir", {"truncated.nir", "truncated or corrupt"}); }
 
 // Found by tests/fuzz/nir_import_fuzz.cc: a corrupt global-heap length on which libhdf5 1.10's H5HG_read
-// copies gigabytes. The library reads in a child process, so this is an error, not a crash (the child
-// dies by SIGSEGV, or under AddressSanitizer by its report).
+// copies gigabytes. The library reads in a child process, so this is an error, not a crash: the child dies
+// by SIGSEGV within a second, except under ThreadSanitizer, whose shadow memory makes the copy take about
+// 100 s, so that the reader's deadline (30 s) ends it first. Either way the file is refused by name.
 TEST(NirImport, RejectsFileOnWhichTheHdf5LibraryCrashes) {
   try {
     read_nir(std::string(GANGLION_TEST_DATA_DIR) + "/nir/hdf5_global_heap_overflow.nir");
     ADD_FAILURE() << "accepted";
   } catch (const ConfigError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("hdf5_global_heap_overflow.nir: the HDF5 library failed reading this file ("));
-    EXPECT_THAT(e.what(), HasSubstr("); it is corrupt or hostile"));
+    EXPECT_THAT(e.what(),
+                ::testing::AnyOf(HasSubstr("hdf5_global_heap_overflow.nir: the HDF5 library failed reading this file ("),
+                                 HasSubstr("hdf5_global_heap_overflow.nir: the HDF5 library did not finish reading this "
+                                           "file within 30000 ms")));
+    EXPECT_THAT(e.what(), HasSubstr("; it is corrupt or hostile"));
   }
 }
 
