@@ -9,7 +9,6 @@
 
 #include <algorithm>
 #include <cerrno>
-#include <csignal>
 #include <chrono>
 #include <cstring>
 #include <functional>
@@ -480,7 +479,7 @@ Hdf5File read_in_child_process(const std::string& name, std::chrono::millisecond
     if (__sanitizer_set_death_callback != nullptr) __sanitizer_set_death_callback([] { _exit(70); });
     // A crash in the library ends the child at once, without a sanitizer's report (symbolising one can take
     // longer than the deadline), and a stop signal ends it too: the parent is the one that reports.
-    for (const int signal : {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGINT, SIGTERM}) std::signal(signal, SIG_DFL);
+    for (const int number : {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGINT, SIGTERM}) ::signal(number, SIG_DFL);
     const int null = open("/dev/null", O_WRONLY);
     if (null >= 0) dup2(null, STDERR_FILENO);
     Encoder encoder;
