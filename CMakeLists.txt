@@ -40,12 +40,11 @@ foreach(dir kernels devices apps)
 endforeach()
 # The Python module, where Debian's pybind11 (pybind11-dev, python3-dev) is installed.
 option(GANGLION_WITH_PYTHON "The ganglion Python module (pybind11)" ON)
-# Not in cross builds: the sysroot has no python3-dev for the target (docs/python.md, "Not done yet").
-if(GANGLION_WITH_PYTHON AND CMAKE_CROSSCOMPILING)
-  ganglion_left_out("the Python module (cross build)")
-elseif(GANGLION_WITH_PYTHON AND TARGET ganglion::hexapod_app)
-  # Debian's python3, where python3-numpy and the package's dist-packages path are (not a pyenv or venv one).
-  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+if(GANGLION_WITH_PYTHON AND TARGET ganglion::hexapod_app)
+  if(CMAKE_CROSSCOMPILING)
+    include(GanglionCrossPython)  # the target's Python headers and module suffix, from the sysroot
+  elseif(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    # Debian's python3, where python3-numpy and the package's dist-packages path are (not a pyenv or venv one).
     set(Python3_EXECUTABLE /usr/bin/python3)
   endif()
   find_package(Python3 COMPONENTS Interpreter Development.Module)

@@ -17,7 +17,15 @@ else()
 endif()
 # The Python tools (plots.py, plot_energy.py, ganglion-plot) need matplotlib, and ganglion-plot and the
 # Python module (python/) numpy; the postinst needs adduser.
-set(ganglion_deb_depends python3 python3-matplotlib python3-numpy adduser)
+set(ganglion_deb_depends python3-matplotlib python3-numpy adduser)
+if(TARGET ganglion_python)
+  # The module is built for one CPython minor version (its file suffix names it), the one it must run on.
+  math(EXPR ganglion_next_minor "${Python3_VERSION_MINOR} + 1")
+  list(PREPEND ganglion_deb_depends "python3 (>= ${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR})"
+       "python3 (<< ${Python3_VERSION_MAJOR}.${ganglion_next_minor})")
+else()
+  list(PREPEND ganglion_deb_depends python3)
+endif()
 if(CMAKE_CROSSCOMPILING)
   # dpkg-shlibdeps cannot see a cross build's libraries: name them by their Debian 12 / Pi OS bookworm names.
   list(APPEND ganglion_deb_depends "libc6 (>= 2.36)" "libstdc++6 (>= 12)" "libgcc-s1")
@@ -74,6 +82,11 @@ set(CPACK_DEBIAN_PACKAGE_CONTROL_STRICT_PERMISSION TRUE)
 include(CPack)
 # The test runs the unpacked programs; a cross build's through its emulator (qemu-user), without MuJoCo.
 string(JOIN " " ganglion_deb_emulator ${CMAKE_CROSSCOMPILING_EMULATOR})
+# A cross build's Python module runs in the sysroot's python3 (cmake/GanglionCrossPython.cmake).
+set(ganglion_deb_python /usr/bin/python3)
+if(CMAKE_CROSSCOMPILING)
+  set(ganglion_deb_python ${CMAKE_SYSROOT}/usr/bin/python3)
+endif()
 set(ganglion_deb_run_mujoco 0)
 if(TARGET ganglion::devices_mujoco AND NOT CMAKE_CROSSCOMPILING)
   set(ganglion_deb_run_mujoco 1)
@@ -89,6 +102,6 @@ if(GANGLION_BUILD_TESTS AND ganglion_deb_testable AND TARGET ganglion-hexapod AN
   add_test(NAME ganglion.deb_package
            COMMAND ${PROJECT_SOURCE_DIR}/tests/install/deb_package_test.sh ${CMAKE_BINARY_DIR}
                    ${ganglion_deb_architecture} ${PROJECT_SOURCE_DIR} ${ganglion_deb_run_mujoco}
-                   "${ganglion_deb_emulator}")
+                   "${ganglion_deb_emulator}" "${ganglion_deb_python}")
   set_tests_properties(ganglion.deb_package PROPERTIES LABELS install TIMEOUT 600)
 endif()

@@ -73,8 +73,9 @@ if(TARGET ganglion::circuit)
     add_dependencies(ganglion_circuit_tests ganglion_run)
   endif()
 endif()
-if(TARGET ganglion_python)
-  # The Python module's pytest suite (tests/python), with the build's module, programs and data.
+if(TARGET ganglion_python AND NOT CMAKE_CROSSCOMPILING)
+  # The Python module's pytest suite (tests/python), with the build's module, programs and data. A cross
+  # build's module is run by the package test instead, in the target's python3 under the emulator.
   find_program(GANGLION_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
   add_test(NAME python.pytest
            COMMAND ${GANGLION_PYTHON3} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)

@@ -20,13 +20,14 @@ stamp="${sysroot}/.ganglion-sysroot.stamp"
 
 triple=aarch64-linux-gnu
 suite=bookworm
-recipe_version=1
+recipe_version=2
 packages=(
   libc6-dev libstdc++-12-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libboost-dev libeigen3-dev nlohmann-json3-dev libyaml-cpp-dev
   libgpiod-dev
   libopencv-core-dev libopencv-imgproc-dev libopencv-videoio-dev libopencv-imgcodecs-dev
+  python3-dev python3-numpy pybind11-dev
 )
 
 log() { printf '[make-sysroot] %s\n' "$*"; }
@@ -146,7 +147,8 @@ fi
 
 for must in "usr/include/stdio.h" "lib/ld-linux-aarch64.so.1" "usr/include/c++/12/vector" \
             "usr/lib/$triple/libgtest.a" "usr/lib/$triple/libopencv_core.so" \
-            "usr/lib/$triple/pkgconfig/libgpiod.pc" "usr/lib/$triple/libblas.so.3"; do
+            "usr/lib/$triple/pkgconfig/libgpiod.pc" "usr/lib/$triple/libblas.so.3" \
+            "usr/bin/python3" "usr/include/pybind11/pybind11.h"; do
   [[ -e $tmp/$must ]] || die "sysroot is missing ${must}"
 done
 

@@ -3,15 +3,18 @@
 # from the unpacked tree with the source and build folders out of reach (hidden behind an empty folder in a
 # private mount namespace when `unshare -m` is allowed), as on a Pi that has only the package. When lintian is
 # installed, the package must have no lintian errors. (CMakeLists.txt, cmake/GanglionDebPackage.cmake.)
-# usage: deb_package_test.sh BUILD_DIR ARCH SOURCE_DIR RUN_MUJOCO(0|1) [EMULATOR]
+# usage: deb_package_test.sh BUILD_DIR ARCH SOURCE_DIR RUN_MUJOCO(0|1) [EMULATOR [PYTHON]]
 #   EMULATOR: a cross build's command prefix for its programs (qemu-aarch64-static -L SYSROOT); with it the
 #   source folder stays reachable (the sysroot may live in it) and only the path check proves independence.
+#   PYTHON: the target's python3 (a cross build's: the sysroot's, run through EMULATOR); /usr/bin/python3 by
+#   default.
 set -eu
 build=$(cd "$1" && pwd)
 arch=$2
 source_dir=$(cd "$3" && pwd)
 run_mujoco=$4
 emulator=${5:-}
+target_python=${6:-/usr/bin/python3}
 cd "$build"
 rm -f ganglion_*.deb
 cpack -G DEB > cpack.log 2>&1 || { cat cpack.log; exit 1; }
@@ -30,6 +33,11 @@ if [ "$run_mujoco" = 1 ]; then
   echo "$contents" | grep -q " ./usr/share/ganglion/mujoco/raspclaws.xml\$" || fail "$deb lacks the MuJoCo model"
 fi
 echo "$contents" | grep -q '\.h$' && fail "$deb holds headers (the development component)"
+# A build that made the Python module ships it.
+if ls "$build"/python/ganglion/_ganglion*.so > /dev/null 2>&1; then
+  echo "$contents" | grep -Eq " ./usr/lib/python3/dist-packages/ganglion/_ganglion[^/]*\.so\$" ||
+    fail "$deb lacks the Python module"
+fi
 echo "$info" | grep -q "Package: ganglion" || fail "package name"
 echo "$info" | grep -q "Architecture: $arch" || fail "architecture is not $arch"
 dependencies="libyaml-cpp0.7 python3 python3-matplotlib python3-numpy adduser libc6"
@@ -92,16 +100,23 @@ if [ "$run_mujoco" = 1 ]; then
   test -s walk/summary.json || exit 20
 fi
 module="$dir/root/usr/lib/python3/dist-packages"
-if [ -z "$emulator" ] && [ -d "\$module/ganglion" ]; then
-  # The Python module finds its shipped data from its own path, as the programs do.
-  PYTHONPATH="\$module" /usr/bin/python3 -c "import ganglion
+if [ -d "\$module/ganglion" ]; then
+  # The Python module finds its shipped data from its own path, as the programs do, and gives the spikes that
+  # ganglion-run gives for the same circuit (a cross build: both through the emulator, on the target's python3).
+  PYTHONPATH="\$module" $emulator "$target_python" -c "import ganglion, json
 b = ganglion.CircuitBuilder('package', seed=2)
 b.input('p', 'poisson', size=20, params={'probability': 0.2}).group('o', 'paper_lif', 5)
 b.connect('p->o', 'p', 'o', connectivity='all_to_all', weight=0.4).record_spikes('o')
+open('circuit.yaml', 'w').write(json.dumps(b.description()))
 net = b.build()
 assert net.run(50) == 50 and len(net.spikes('o')) > 0
 assert net.energy()['profiles'][0]['profile'] == 'loihi'
+with open('python_spikes.csv', 'w') as out:
+    out.write('tick,neuron\\n' + ''.join(f'{t},{n}\\n' for t, n in net.spikes('o').tolist()))
 print('python module ok')" > python.log 2>&1 || { cat python.log; exit 21; }
+  $emulator "\$bin/ganglion-run" circuit.yaml --ticks 50 --out python_run > python_run.log 2>&1 ||
+    { cat python_run.log; exit 22; }
+  cmp python_spikes.csv python_run/o_spikes.csv || exit 23
 fi
 echo "programs ran from the unpacked package"
 SH
