@@ -8,10 +8,13 @@
 //       become Input nodes, nir_neuron groups NIR neurons, projections Linear (and Delay) nodes. Output
 //       nodes go after the --output groups, by default the groups the circuit's spike recorders name.
 //       What the circuit's YAML drives from outside the network (constant inputs, sensor bindings) is
-//       not part of the graph: feed the Input nodes instead.
+//       not part of the graph: feed the Input nodes instead. A circuit converted from a NIR file keeps
+//       that graph in its `nir:` section; without --output, while the circuit still builds that graph
+//       (same groups, parameters, synapses and biases), the original graph is written instead, node for
+//       node and dataset for dataset (kernels/nir/provenance.h), else a note says why not.
 //   ganglion-nir convert IN.nir OUT.yaml --dt SECONDS [--reset MODE] [--current ORDER] [--integration METHOD]
 //       imports the graph as ganglion-run does and writes its network as a circuit file
-//       (kernels/nir/circuit_writer.h).
+//       (kernels/nir/circuit_writer.h), with the graph itself in its `nir:` section.
 // Exit codes: 0 ok, 2 usage error, 3 a file was rejected (the message names it and what was expected).
 #include <algorithm>
 #include <cstdio>
@@ -25,6 +28,7 @@
 #include "kernels/nir/exporter.h"
 #include "kernels/nir/graph.h"
 #include "kernels/nir/importer.h"
+#include "kernels/nir/provenance.h"
 #include "runtime/atomic_file.h"
 
 namespace {
@@ -169,8 +173,9 @@ int convert(const std::vector<std::string>& args) {
       return kExitUsage;
     }
     import_options.dt = dt;
-    const nir::ImportedGraph graph = nir::import_nir(nir::read_nir(positional[0]), import_options);
-    runtime::write_file_atomically(positional[1], nir::circuit_text(graph, import_options, positional[0]));
+    const nir::NirFile file = nir::read_nir(positional[0]);
+    const nir::ImportedGraph graph = nir::import_nir(file, import_options);
+    runtime::write_file_atomically(positional[1], nir::circuit_text(file, graph, import_options, positional[0]));
     std::cout << "wrote " << positional[1] << ": " << graph.groups.size() << " groups, " << graph.network->projections().size()
               << " connections, " << graph.biases.size() << " biased group(s), " << graph.outputs.size() << " recorder(s)\n";
     return kExitOk;
@@ -189,14 +194,16 @@ int convert(const std::vector<std::string>& args) {
   circuit::CircuitOptions options;
   options.document.overrides = overrides;
   const circuit::Circuit circuit = circuit::load_circuit(positional[0], registry, options);
-  if (outputs.empty()) {
-    for (const auto& recorder : circuit.spike_recorders) {
-      if (std::find(outputs.begin(), outputs.end(), recorder.group) == outputs.end()) outputs.push_back(recorder.group);
-    }
+  const nir::CircuitExport exported = nir::export_circuit(circuit, nir::ExportOptions{dt, outputs});
+  if (!exported.note.empty()) std::cerr << "ganglion-nir: note: " << exported.note << '\n';
+  nir::write_hdf5_tree(positional[1], exported.tree);
+  if (exported.recorded_graph) {
+    std::cout << "wrote " << positional[1] << ": the NIR graph the circuit was converted from (its nir: section), "
+              << "which the circuit still builds\n";
+  } else {
+    std::cout << "wrote " << positional[1] << ": " << circuit.network->group_count() << " groups, "
+              << circuit.network->projections().size() << " projections, " << exported.outputs.size() << " Output node(s)\n";
   }
-  nir::write_nir_file(positional[1], *circuit.network, nir::ExportOptions{dt, outputs});
-  std::cout << "wrote " << positional[1] << ": " << circuit.network->group_count() << " groups, "
-            << circuit.network->projections().size() << " projections, " << outputs.size() << " Output node(s)\n";
   return kExitOk;
 }
 

@@ -236,6 +236,7 @@ class Builder {
     top.get("include");
     top.get("params");
     top.get("plugins");
+    top.get("nir");  // the NIR graph a converted circuit came from: read by the NIR exporter, not here
     for (const NamedPlugin& plugin : named_plugins(root)) {
       if (!plugin_loaded(plugin.path, registry_)) {
         fail(plugin.location, plugin.field,

@@ -9,7 +9,8 @@ if(NOT GANGLION_HDF5_FOUND)
   ganglion_left_out("NIR import/export (HDF5 C library not found: apt-get install libhdf5-dev)")
   return()
 endif()
-add_library(ganglion_nir hdf5_tree.cc graph.cc importer.cc exporter.cc npy.cc run_nir.cc circuit_graph.cc circuit_writer.cc)
+add_library(ganglion_nir hdf5_tree.cc graph.cc importer.cc exporter.cc npy.cc run_nir.cc circuit_graph.cc circuit_writer.cc
+            provenance.cc)
 add_library(ganglion::nir ALIAS ganglion_nir)
 target_link_libraries(ganglion_nir PUBLIC ganglion::circuit ganglion::kernels ganglion::runtime
                       PRIVATE PkgConfig::GANGLION_HDF5 ganglion_warnings)

@@ -34,8 +34,8 @@ std::string number(float v) { return runtime::float_text(v); }
 
 class Writer {
  public:
-  Writer(const ImportedGraph& graph, const ImportOptions& options, const std::string& source)
-      : graph_(graph), options_(options), source_(source) {}
+  Writer(const NirFile& file, const ImportedGraph& graph, const ImportOptions& options, const std::string& source)
+      : file_(file), graph_(graph), options_(options), source_(source) {}
 
   std::string run() {
     const runtime::Network& network = *graph_.network;
@@ -53,16 +53,16 @@ class Writer {
     for (const auto& port : graph_.outputs) output_comment(port);
     out_ << "groups:\n";
     for (const auto& g : graph_.groups) group(g);
-    if (!graph_.biases.empty()) {
-      out_ << "inputs:\n";
-      for (const auto& bias : graph_.biases) {
-        const std::string target = network.group(bias.group).name();
-        for (const auto& [value, neurons] : neurons_by_value(bias)) {
-          out_ << "  - {name: " << quoted(target + ".bias") << ", generator: constant, target: " << quoted(target)
+    // Only non-zero bias values become inputs; biases of zeros (T1's Affine) give no section.
+    std::ostringstream inputs;
+    for (const auto& bias : graph_.biases) {
+      const std::string target = network.group(bias.group).name();
+      for (const auto& [value, neurons] : neurons_by_value(bias)) {
+        inputs << "  - {name: " << quoted(target + ".bias") << ", generator: constant, target: " << quoted(target)
                << ", value: " << number(value) << ", neurons: [" << list(neurons) << "], begin: " << bias.start_tick << "}\n";
-        }
       }
     }
+    if (!inputs.str().empty()) out_ << "inputs:\n" << inputs.str();
     if (!network.projections().empty()) out_ << "connections:\n";
     for (ProjectionId p = 0; p < network.projections().size(); ++p) {
       const auto& spec = network.projections()[p].spec;
@@ -74,6 +74,7 @@ class Writer {
     }
     out_ << "recorders:\n";
     for (const auto& port : graph_.outputs) recorder(port);
+    provenance();
     std::string text = out_.str();
     const std::uint64_t limit = circuit::DocumentLimits{}.max_file_bytes;
     if (text.size() > limit) {
@@ -171,6 +172,56 @@ class Writer {
     out_ << "}}\n";
   }
 
+  // The graph itself (provenance.h), so that converting the circuit back writes the original nodes.
+  void provenance() {
+    out_ << "nir:\n";
+    if (!file_.version.empty()) out_ << "  version: " << quoted(file_.version) << "\n";
+    out_ << "  dt: " << number(options_.dt) << "\n"
+         << "  reset: " << (options_.reset == NirNeuron::Reset::kSubtract ? "subtract" : "value") << "\n"
+         << "  current: " << (options_.current == NirNeuron::Current::kUpdated ? "updated" : "previous") << "\n"
+         << "  integration: " << NirNeuron::integration_name(options_.integration) << "\n"
+         << "  graph:\n";
+    graph_section(file_.graph, "    ");
+  }
+
+  void graph_section(const Graph& graph, const std::string& indent) {
+    out_ << indent << "edges: [";
+    for (std::size_t e = 0; e < graph.edges.size(); ++e) {
+      out_ << (e ? ", " : "") << "[" << quoted(graph.edges[e].first) << ", " << quoted(graph.edges[e].second) << "]";
+    }
+    out_ << "]\n" << indent << "nodes:" << (graph.nodes.empty() ? " []" : "") << "\n";
+    for (const Node& node : graph.nodes) {
+      out_ << indent << "  - name: " << quoted(node.name) << "\n" << indent << "    type: " << quoted(node.type) << "\n";
+      if (node.graph) {
+        out_ << indent << "    graph:\n";
+        graph_section(*node.graph, indent + "      ");
+        continue;
+      }
+      if (!node.padding_mode.empty()) out_ << indent << "    padding_mode: " << quoted(node.padding_mode) << "\n";
+      out_ << indent << "    fields:" << (node.fields.empty() ? " {}" : "") << "\n";
+      for (const auto& [name, tensor] : node.fields) {
+        // The dtypes export_graph writes: float32 stays float32, other floats float64, integers int64.
+        const char* dtype = tensor.integer ? "int64" : tensor.dtype == "float32" ? "float32" : "float64";
+        out_ << indent << "      " << name << ": {dtype: " << dtype << ", shape: [";
+        for (std::size_t k = 0; k < tensor.shape.size(); ++k) out_ << (k ? ", " : "") << tensor.shape[k];
+        out_ << "], values: \"";
+        for (std::size_t k = 0; k < tensor.values.size(); ++k) {
+          const double v = tensor.values[k];
+          if (k) out_ << ' ';
+          if (tensor.integer) {
+            out_ << static_cast<std::int64_t>(v);
+          } else if (tensor.dtype == "float32") {
+            out_ << number(static_cast<float>(v));
+          } else {
+            out_ << number(v);
+          }
+        }
+        out_ << "\"}\n";
+      }
+    }
+  }
+
+  const NirFile& file_;
   const ImportedGraph& graph_;
   const ImportOptions& options_;
   const std::string& source_;
@@ -179,8 +230,9 @@ class Writer {
 
 }  // namespace
 
-std::string circuit_text(const ImportedGraph& graph, const ImportOptions& options, const std::string& source) {
-  return Writer(graph, options, source).run();
+std::string circuit_text(const NirFile& file, const ImportedGraph& graph, const ImportOptions& options,
+                         const std::string& source) {
+  return Writer(file, graph, options, source).run();
 }
 
 }  // namespace ganglion::nir

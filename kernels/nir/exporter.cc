@@ -51,6 +51,73 @@ Dataset shape_dataset(const std::string& parent, std::uint64_t size) {
   return d;
 }
 
+Dataset edges_dataset(const std::string& graph_path, const std::vector<std::pair<std::string, std::string>>& edges) {
+  Dataset d;
+  d.name = "edges";
+  d.path = graph_path + "/edges";
+  if (edges.empty()) {
+    d.kind = Dataset::Kind::kFloat;  // what NIR's writer gives an empty edge list
+    d.element_bytes = 8;
+    d.shape = {0};
+    return d;
+  }
+  d.kind = Dataset::Kind::kString;
+  d.shape = {edges.size(), 2};
+  for (const auto& [from, to] : edges) {
+    d.strings.push_back(from);
+    d.strings.push_back(to);
+  }
+  return d;
+}
+
+Dataset tensor_dataset(const std::string& parent, const std::string& name, const Tensor& t) {
+  Dataset d;
+  d.name = name;
+  d.path = parent + "/" + name;
+  d.scalar = t.shape.empty();
+  for (auto e : t.shape) d.shape.push_back(static_cast<std::uint64_t>(e));
+  d.element_bytes = t.dtype == "float32" ? 4 : 8;
+  if (t.integer) {
+    d.kind = Dataset::Kind::kInteger;
+    d.integers.reserve(t.values.size());
+    for (double v : t.values) d.integers.push_back(static_cast<std::int64_t>(v));
+  } else {
+    d.kind = Dataset::Kind::kFloat;
+    d.floats = t.values;
+  }
+  return d;
+}
+
+// A graph's group: type, edges and one group per node under nodes/, nested graphs recursively.
+Group graph_group(const Graph& graph, const std::string& name, const std::string& path) {
+  Group g;
+  g.name = name;
+  g.path = path;
+  g.datasets.push_back(edges_dataset(path, graph.edges));
+  g.datasets.push_back(string_dataset(path, "type", "NIRGraph"));
+  Group nodes;
+  nodes.name = "nodes";
+  nodes.path = path + "/nodes";
+  for (const Node& node : graph.nodes) {
+    const std::string node_path = nodes.path + "/" + node.name;
+    if (node.graph) {
+      nodes.groups.push_back(graph_group(*node.graph, node.name, node_path));
+      continue;
+    }
+    Group n;
+    n.name = node.name;
+    n.path = node_path;
+    for (const auto& [field, tensor] : node.fields) n.datasets.push_back(tensor_dataset(node_path, field, tensor));
+    if (!node.padding_mode.empty()) n.datasets.push_back(string_dataset(node_path, "padding", node.padding_mode));
+    n.datasets.push_back(string_dataset(node_path, "type", node.type));
+    std::sort(n.datasets.begin(), n.datasets.end(), [](const Dataset& a, const Dataset& b) { return a.name < b.name; });
+    nodes.groups.push_back(std::move(n));
+  }
+  std::sort(nodes.groups.begin(), nodes.groups.end(), [](const Group& a, const Group& b) { return a.name < b.name; });
+  g.groups.push_back(std::move(nodes));
+  return g;
+}
+
 class Exporter {
  public:
   Exporter(const runtime::Network& network, const ExportOptions& options) : network_(network), options_(options) {}
@@ -151,22 +218,7 @@ class Exporter {
     }
     std::sort(nodes.groups.begin(), nodes.groups.end(), [](const Group& a, const Group& b) { return a.name < b.name; });
     graph.datasets.push_back(string_dataset(graph.path, "type", "NIRGraph"));
-    Dataset edge_set;
-    edge_set.name = "edges";
-    edge_set.path = "/node/edges";
-    if (edges.empty()) {
-      edge_set.kind = Dataset::Kind::kFloat;  // what NIR's writer gives an empty edge list
-      edge_set.element_bytes = 8;
-      edge_set.shape = {0};
-    } else {
-      edge_set.kind = Dataset::Kind::kString;
-      edge_set.shape = {edges.size(), 2};
-      for (const auto& [from, to] : edges) {
-        edge_set.strings.push_back(from);
-        edge_set.strings.push_back(to);
-      }
-    }
-    graph.datasets.push_back(std::move(edge_set));
+    graph.datasets.push_back(edges_dataset(graph.path, edges));
     graph.groups.push_back(std::move(nodes));
     root.groups.push_back(std::move(graph));
     return root;
@@ -269,6 +321,14 @@ std::vector<std::vector<NetworkSynapse>> synapses_by_projection(const runtime::N
 }
 
 Group export_nir(const runtime::Network& network, const ExportOptions& options) { return Exporter(network, options).run(); }
+
+Group export_graph(const NirFile& file) {
+  Group root;
+  root.path = "/";
+  if (!file.version.empty()) root.datasets.push_back(string_dataset("", "version", file.version));
+  root.groups.push_back(graph_group(file.graph, "node", "/node"));
+  return root;
+}
 
 void write_nir_file(const std::filesystem::path& path, const runtime::Network& network, const ExportOptions& options) {
   write_hdf5_tree(path, export_nir(network, options));

@@ -24,12 +24,17 @@
 //   with another dt than options.dt, a group that is held before a start tick but would not stay at
 //   rest there.
 //   write_nir_file(path, network, options) writes it.
+//   export_graph(file) writes a parsed NIR graph (graph.h) back in the same layout: /version when the file
+//   had one, every node with its type and fields (same names, shapes and values; float32 fields as
+//   float32, other floats as float64, integers as int64, a Conv padding string as a string), nested
+//   graphs as nested groups, and each graph's edges in their order (an empty list as NIR writes it).
 #pragma once
 
 #include <filesystem>
 #include <string>
 #include <vector>
 
+#include "kernels/nir/graph.h"
 #include "kernels/nir/hdf5_tree.h"
 #include "runtime/network.h"
 
@@ -52,5 +57,7 @@ struct NetworkSynapse {
 // Every synapse of every projection (indexed by ProjectionId), read from the cores' rows, row by row.
 std::vector<std::vector<NetworkSynapse>> synapses_by_projection(const runtime::Network& network);
 void write_nir_file(const std::filesystem::path& path, const runtime::Network& network, const ExportOptions& options);
+
+Group export_graph(const NirFile& file);
 
 }  // namespace ganglion::nir

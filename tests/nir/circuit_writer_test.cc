@@ -57,8 +57,9 @@ Trace record(runtime::Simulator& simulator, std::int64_t ticks) {
 void expect_circuit_runs_as_the_graph(const std::string& file, double dt, ImportOptions options, unsigned threads,
                                       std::size_t min_spikes) {
   options.dt = dt;
-  const ImportedGraph graph = import_nir(read_nir(testing::test_file(file)), options);
-  const std::string text = circuit_text(graph, options, file);
+  const NirFile nir_file = read_nir(testing::test_file(file));
+  const ImportedGraph graph = import_nir(nir_file, options);
+  const std::string text = circuit_text(nir_file, graph, options, file);
   ASSERT_EQ(graph.inputs.size(), 1u);
   const std::vector<float> x = input_spikes(graph.inputs[0].size);
   const std::int64_t ticks = kSteps + graph.latency;
@@ -106,7 +107,8 @@ TEST(NirToCircuit, CircuitFileOfANestedRecurrentGraphRunsAsTheGraphAtTwoThreads)
 
 TEST(NirToCircuit, WritesGroupsConnectionsBiasesAndRecorders) {
   const ImportOptions options = options_at(1e-3);
-  const std::string text = circuit_text(import_nir(read_nir(testing::test_file("controller.nir")), options), options, "controller.nir");
+  const NirFile file = read_nir(testing::test_file("controller.nir"));
+  const std::string text = circuit_text(file, import_nir(file, options), options, "controller.nir");
   EXPECT_THAT(text, HasSubstr("name: \"controller\"\n"));
   EXPECT_THAT(text, HasSubstr("network: {max_delay: 2}\n"));
   EXPECT_THAT(text, HasSubstr("  - {name: \"input\", model: relay_source, size: 4, params: {threshold: 0.5}}\n"));
@@ -119,9 +121,10 @@ TEST(NirToCircuit, WritesGroupsConnectionsBiasesAndRecorders) {
 
 void expect_not_written(const std::string& file, const std::string& message) {
   const ImportOptions options = options_at(1e-4);
-  const ImportedGraph graph = import_nir(read_nir(testing::test_file(file)), options);
+  const NirFile nir_file = read_nir(testing::test_file(file));
+  const ImportedGraph graph = import_nir(nir_file, options);
   try {
-    circuit_text(graph, options, file);
+    circuit_text(nir_file, graph, options, file);
     ADD_FAILURE() << file << " was written";
   } catch (const ConfigError& e) {
     EXPECT_THAT(e.what(), HasSubstr(message));

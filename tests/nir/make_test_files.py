@@ -194,3 +194,87 @@ write_nir(path("per_neuron_tau.nir"), per_neuron, [("input", "lif"), ("lif", "ou
 weighted = {"input": io_node("Input", 2), "lif": dict(per_neuron["lif"], tau=np.full(2, 1e-3)),
             "ro": {"type": "Linear", "weight": np.full((1, 2), 0.5)}, "output": io_node("Output", 1)}
 write_nir(path("weighted_output.nir"), weighted, [("input", "lif"), ("lif", "ro"), ("ro", "output")])
+
+# NIR → circuit → NIR round trips (tests/nir/round_trip_test.cc).
+# LIF and CubaLIF with Affine (float64 weights that float32 holds exactly, a non-zero bias), Linear, Scale and
+# Delay; float64 neuron parameters with v_reset and w_in.
+rng = np.random.default_rng(21)
+lif_chain = {
+    "input": io_node("Input", 3),
+    "aff": {"type": "Affine", "weight": rng.integers(-8, 9, (4, 3)) / 8.0, "bias": np.array([0.0, 0.125, 0.0, 0.25])},
+    "lif": {"type": "LIF", "tau": np.full(4, 2e-3), "r": np.full(4, 2.0), "v_leak": np.zeros(4),
+            "v_threshold": np.full(4, 0.5), "v_reset": np.zeros(4)},
+    "lin": {"type": "Linear", "weight": (rng.integers(0, 9, (2, 4)) / 8).astype(f32)},
+    "scale": {"type": "Scale", "scale": np.array([1.0, 0.5])},
+    "delay": {"type": "Delay", "delay": np.full(2, 2e-4)},
+    "cuba": {"type": "CubaLIF", "tau_syn": np.full(2, 5e-4), "tau_mem": np.full(2, 1e-3), "r": np.full(2, 10.0),
+             "v_leak": np.zeros(2), "v_threshold": np.ones(2), "v_reset": np.zeros(2), "w_in": np.full(2, 5.0)},
+    "output": io_node("Output", 2),
+}
+write_nir(path("rt_lif_chain.nir"), lif_chain,
+          [("input", "aff"), ("aff", "lif"), ("lif", "lin"), ("lin", "scale"), ("scale", "delay"), ("delay", "cuba"),
+           ("cuba", "output")])
+
+# float64 weights float32 cannot hold (0.1, 1/3): the file keeps them, the circuit runs their float32 rounding.
+inexact = {"input": io_node("Input", 2), "fc": {"type": "Linear", "weight": np.array([[0.1, 1.0 / 3.0]])},
+           "lif": {"type": "LIF", "tau": np.full(1, 1e-3), "r": np.ones(1), "v_leak": np.zeros(1), "v_threshold": np.full(1, 0.1)},
+           "output": io_node("Output", 1)}
+write_nir(path("rt_inexact_weights.nir"), inexact, [("input", "fc"), ("fc", "lif"), ("lif", "output")])
+
+# T3 shape (paper/03_rnn/braille_noDelay_bias_zero.nir): version 0.2.0, float32 Affine weights and biases from
+# torch, float64 CubaLIF parameters (snnTorch's mapping), dotted names, a recurrence into lif1.lif.
+rng = np.random.default_rng(33)
+
+
+def braille_cubalif(n, r, tau_mem, tau_syn, w_in):
+    return {"type": "CubaLIF", "tau_syn": np.full(n, tau_syn), "tau_mem": np.full(n, tau_mem), "r": np.full(n, r),
+            "v_leak": np.zeros(n), "v_threshold": np.ones(n), "w_in": np.full(n, w_in)}
+
+
+t3 = {
+    "input": io_node("Input", 12),
+    "fc1": {"type": "Affine", "weight": (rng.integers(-8, 9, (40, 12)) / 16).astype(f32), "bias": np.zeros(40, dtype=f32)},
+    "lif1.lif": braille_cubalif(40, 10.0, 1e-3, 2.2222222222222223e-4, 2.2222222222222223),
+    "lif1.w_rec": {"type": "Affine", "weight": (rng.integers(-4, 5, (40, 40)) / 32).astype(f32),
+                   "bias": np.zeros(40, dtype=f32)},
+    "fc2": {"type": "Affine", "weight": (rng.integers(-8, 9, (7, 40)) / 16).astype(f32), "bias": np.zeros(7, dtype=f32)},
+    "lif2": braille_cubalif(7, 2.2222222222222223, 2.2222222222222223e-4, 2e-4, 2.0),
+    "output": io_node("Output", 7),
+}
+write_nir(path("rt_t3_rnn.nir"), t3,
+          [("input", "fc1"), ("fc1", "lif1.lif"), ("lif1.lif", "lif1.w_rec"), ("lif1.w_rec", "lif1.lif"),
+           ("lif1.lif", "fc2"), ("fc2", "lif2"), ("lif2", "output")], version="0.2.0")
+
+# T2 shape (paper/02_cnn/cnn_sinabs.nir), smaller: nodes "0".."12", float32 throughout, IF without v_reset,
+# gzip-compressed arrays as NIR's main branch writes them.
+rng = np.random.default_rng(42)
+
+
+def conv2d(c_out, c_in, k, stride, padding, size):
+    return {"type": "Conv2d", "input_shape": shape(size, size), "weight": (rng.integers(-8, 9, (c_out, c_in, k, k)) / 16).astype(f32),
+            "stride": shape(stride, stride), "padding": shape(padding, padding), "dilation": shape(1, 1), "groups": 1,
+            "bias": np.zeros(c_out, dtype=f32)}
+
+
+def if_node(*extents):
+    return {"type": "IF", "r": np.ones(extents, dtype=f32), "v_threshold": np.ones(extents, dtype=f32)}
+
+
+def sum_pool():
+    return {"type": "SumPool2d", "kernel_size": shape(2, 2), "stride": shape(2, 2), "padding": shape(0, 0)}
+
+
+t2 = {
+    "input": io_node("Input", 2, 18, 18),
+    "0": conv2d(4, 2, 5, 2, 1, 18), "1": if_node(4, 8, 8),
+    "2": conv2d(4, 4, 3, 1, 1, 8), "3": if_node(4, 8, 8), "4": sum_pool(),
+    "5": conv2d(4, 4, 3, 1, 1, 4), "6": if_node(4, 4, 4), "7": sum_pool(),
+    "8": {"type": "Flatten", "start_dim": 0, "end_dim": -1, "input_type": shape(4, 2, 2)},
+    "9": {"type": "Affine", "weight": (rng.integers(-8, 9, (32, 16)) / 16).astype(f32), "bias": np.zeros(32, dtype=f32)},
+    "10": if_node(32),
+    "11": {"type": "Affine", "weight": (rng.integers(-8, 9, (10, 32)) / 16).astype(f32), "bias": np.zeros(10, dtype=f32)},
+    "12": if_node(10),
+    "output": io_node("Output", 10),
+}
+chain = ["input"] + [str(k) for k in range(13)] + ["output"]
+write_nir(path("rt_t2_cnn.nir"), t2, list(zip(chain[:-1], chain[1:])), compress=True)

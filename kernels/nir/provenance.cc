@@ -1,0 +1,327 @@
+#include "kernels/nir/provenance.h"
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <tuple>
+
+#include "kernels/nir_neuron.h"
+#include "kernels/sources.h"
+
+namespace ganglion::nir {
+namespace {
+
+using YamlNode = circuit::Node;
+using kernels::NirNeuron;
+
+// Reads the `nir:` section: each getter names the field path, and the section's location in errors.
+class SectionReader {
+ public:
+  [[noreturn]] static void fail(const YamlNode& at, const std::string& path, const std::string& what) {
+    throw ConfigError(at.location.to_string(), path, what);
+  }
+
+  static const YamlNode& get(const YamlNode& map, const std::string& path, std::string_view key) {
+    if (map.kind != YamlNode::Kind::kMap) fail(map, path, std::string("expected a map, found ") + YamlNode::kind_name(map.kind));
+    const YamlNode* n = map.find(key);
+    if (n == nullptr) fail(map, path + "." + std::string(key), "missing");
+    return *n;
+  }
+
+  static const std::string& text(const YamlNode& map, const std::string& path, std::string_view key) {
+    const YamlNode& n = get(map, path, key);
+    if (n.kind != YamlNode::Kind::kScalar) fail(n, path + "." + std::string(key), "expected a scalar");
+    return n.scalar;
+  }
+
+  static const YamlNode& list(const YamlNode& map, const std::string& path, std::string_view key) {
+    const YamlNode& n = get(map, path, key);
+    if (n.kind != YamlNode::Kind::kSequence) fail(n, path + "." + std::string(key), "expected a list");
+    return n;
+  }
+
+  static void only_keys(const YamlNode& map, const std::string& path, std::initializer_list<std::string_view> keys) {
+    for (const auto& [key, value] : map.entries) {
+      if (std::find(keys.begin(), keys.end(), key) == keys.end()) fail(value, path + "." + key, "unknown key");
+    }
+  }
+
+  static double number(const YamlNode& map, const std::string& path, std::string_view key) {
+    const std::string& t = text(map, path, key);
+    char* end = nullptr;
+    errno = 0;
+    const double v = std::strtod(t.c_str(), &end);
+    if (t.empty() || *end != '\0' || errno != 0 || !std::isfinite(v)) fail(get(map, path, key), path + "." + std::string(key), "expected a number, found '" + t + "'");
+    return v;
+  }
+
+  static Tensor tensor(const YamlNode& map, const std::string& path, const std::string& hdf5_path) {
+    only_keys(map, path, {"dtype", "shape", "values"});
+    Tensor t;
+    t.path = hdf5_path;
+    t.dtype = text(map, path, "dtype");
+    if (t.dtype != "float32" && t.dtype != "float64" && t.dtype != "int64") {
+      fail(get(map, path, "dtype"), path + ".dtype", "'" + t.dtype + "'; expected float32, float64 or int64");
+    }
+    t.integer = t.dtype == "int64";
+    const YamlNode& shape = list(map, path, "shape");
+    std::uint64_t count = 1;
+    for (std::size_t k = 0; k < shape.items.size(); ++k) {
+      const YamlNode& e = shape.items[k];
+      const std::string where = path + ".shape[" + std::to_string(k) + "]";
+      char* end = nullptr;
+      errno = 0;
+      const long long extent = e.kind == YamlNode::Kind::kScalar ? std::strtoll(e.scalar.c_str(), &end, 10) : -1;
+      if (e.kind != YamlNode::Kind::kScalar || e.scalar.empty() || *end != '\0' || errno != 0 || extent < 0 || extent > (1LL << 26)) {
+        fail(e, where, "expected an extent from 0 to 2^26");
+      }
+      count *= static_cast<std::uint64_t>(extent);
+      if (count > (1ULL << 26)) fail(e, path + ".shape", "holds more than 2^26 elements");
+      t.shape.push_back(extent);
+    }
+    const std::string& values = text(map, path, "values");
+    const char* p = values.c_str();
+    while (true) {
+      while (*p == ' ') ++p;
+      if (*p == '\0') break;
+      if (t.values.size() == count) fail(get(map, path, "values"), path + ".values", "holds more than the shape's " + std::to_string(count) + " values");
+      char* end = nullptr;
+      errno = 0;
+      double v = 0.0;
+      if (t.integer) {
+        v = static_cast<double>(std::strtoll(p, &end, 10));
+      } else if (t.dtype == "float32") {
+        v = static_cast<double>(std::strtof(p, &end));
+      } else {
+        v = std::strtod(p, &end);
+      }
+      if (end == p || (*end != ' ' && *end != '\0') || errno != 0 || !std::isfinite(v)) {
+        fail(get(map, path, "values"), path + ".values",
+             "value " + std::to_string(t.values.size()) + " is not a finite " + t.dtype + " ('" + std::string(p, std::strcspn(p, " ")) + "')");
+      }
+      t.values.push_back(v);
+      p = end;
+    }
+    if (t.values.size() != count) {
+      fail(get(map, path, "values"), path + ".values",
+           "holds " + std::to_string(t.values.size()) + " values; the shape has " + std::to_string(count));
+    }
+    return t;
+  }
+
+  static Graph graph(const YamlNode& map, const std::string& path, const std::string& hdf5_path, std::uint32_t depth) {
+    if (depth > 8) fail(map, path, "NIRGraph nodes nest deeper than 8");
+    only_keys(map, path, {"nodes", "edges"});
+    Graph g;
+    g.path = hdf5_path;
+    const YamlNode& nodes = list(map, path, "nodes");
+    for (std::size_t i = 0; i < nodes.items.size(); ++i) {
+      const YamlNode& n = nodes.items[i];
+      const std::string where = path + ".nodes[" + std::to_string(i) + "]";
+      nir::Node node;
+      node.name = text(n, where, "name");
+      node.type = text(n, where, "type");
+      node.path = hdf5_path + "/nodes/" + node.name;
+      if (node.type == "NIRGraph") {
+        only_keys(n, where, {"name", "type", "graph"});
+        node.graph = std::make_shared<Graph>(graph(get(n, where, "graph"), where + ".graph", node.path, depth + 1));
+      } else {
+        only_keys(n, where, {"name", "type", "fields", "padding_mode"});
+        const YamlNode& fields = get(n, where, "fields");
+        if (fields.kind != YamlNode::Kind::kMap) fail(fields, where + ".fields", "expected a map of field: {dtype, shape, values}");
+        for (const auto& [key, value] : fields.entries) {
+          node.fields.emplace(key, tensor(value, where + ".fields." + key, node.path + "/" + key));
+        }
+        if (n.find("padding_mode") != nullptr) node.padding_mode = text(n, where, "padding_mode");
+      }
+      g.nodes.push_back(std::move(node));
+    }
+    const YamlNode& edges = list(map, path, "edges");
+    for (std::size_t e = 0; e < edges.items.size(); ++e) {
+      const YamlNode& pair = edges.items[e];
+      const std::string where = path + ".edges[" + std::to_string(e) + "]";
+      if (pair.kind != YamlNode::Kind::kSequence || pair.items.size() != 2 || pair.items[0].kind != YamlNode::Kind::kScalar ||
+          pair.items[1].kind != YamlNode::Kind::kScalar) {
+        fail(pair, where, "expected [source, target]");
+      }
+      g.edges.emplace_back(pair.items[0].scalar, pair.items[1].scalar);
+    }
+    return g;
+  }
+};
+
+// Parameter vectors of one group compared neuron by neuron (a circuit's one value stands for every neuron).
+bool same_values(const std::vector<double>& a, const std::vector<double>& b, std::size_t n) {
+  if (a.empty() || b.empty()) return a.empty() && b.empty();
+  for (std::size_t k = 0; k < n; ++k) {
+    if (a[a.size() == 1 ? 0 : k] != b[b.size() == 1 ? 0 : k]) return false;
+  }
+  return true;
+}
+
+std::string neuron_difference(const NirNeuron::Params& a, const NirNeuron::Params& b, std::size_t n) {
+  if (a.kind != b.kind) return std::string("kind is ") + NirNeuron::kind_name(b.kind) + ", not " + NirNeuron::kind_name(a.kind);
+  if (a.dt != b.dt) return "dt differs";
+  if (a.start_tick != b.start_tick) return "start_tick is " + std::to_string(b.start_tick) + ", not " + std::to_string(a.start_tick);
+  if (a.reset != b.reset) return "reset differs";
+  if (a.current != b.current) return "current differs";
+  if (a.integration != b.integration) return "integration differs";
+  const std::pair<const char*, std::vector<double> NirNeuron::Params::*> fields[] = {
+      {"tau_mem", &NirNeuron::Params::tau_mem}, {"tau_syn", &NirNeuron::Params::tau_syn},
+      {"r", &NirNeuron::Params::r},             {"v_leak", &NirNeuron::Params::v_leak},
+      {"v_threshold", &NirNeuron::Params::v_threshold}, {"v_reset", &NirNeuron::Params::v_reset},
+      {"w_in", &NirNeuron::Params::w_in}};
+  for (const auto& [name, member] : fields) {
+    if (!same_values(a.*member, b.*member, n)) return std::string(name) + " differs";
+  }
+  return "";
+}
+
+using SynapseKey = std::tuple<std::uint32_t, std::uint32_t, std::uint32_t, float>;
+
+std::vector<SynapseKey> sorted_synapses(const std::vector<NetworkSynapse>& list) {
+  std::vector<SynapseKey> keys;
+  keys.reserve(list.size());
+  for (const auto& s : list) keys.emplace_back(s.pre, s.post, s.delay, s.weight);
+  std::sort(keys.begin(), keys.end());
+  return keys;
+}
+
+using BiasKey = std::tuple<std::string, float, std::vector<std::uint32_t>, std::int64_t, std::uint32_t>;
+
+}  // namespace
+
+std::optional<Provenance> read_provenance(const circuit::Circuit& circuit) {
+  const YamlNode* section = circuit.document.root.find("nir");
+  if (section == nullptr) return std::nullopt;
+  using R = SectionReader;
+  R::only_keys(*section, "nir", {"version", "dt", "reset", "current", "integration", "graph"});
+  Provenance out;
+  out.options.dt = R::number(*section, "nir", "dt");
+  if (!(out.options.dt > 0.0)) R::fail(R::get(*section, "nir", "dt"), "nir.dt", "must be > 0");
+  const auto reset = NirNeuron::parse_reset(R::text(*section, "nir", "reset"));
+  const auto current = NirNeuron::parse_current(R::text(*section, "nir", "current"));
+  const auto integration = NirNeuron::parse_integration(R::text(*section, "nir", "integration"));
+  if (!reset) R::fail(R::get(*section, "nir", "reset"), "nir.reset", "expected value or subtract");
+  if (!current) R::fail(R::get(*section, "nir", "current"), "nir.current", "expected previous or updated");
+  if (!integration) R::fail(R::get(*section, "nir", "integration"), "nir.integration", "expected euler or exact");
+  out.options.reset = *reset;
+  out.options.current = *current;
+  out.options.integration = *integration;
+  NirFile recorded;
+  recorded.file = section->location.to_string() + " (the nir section)";
+  if (section->find("version") != nullptr) recorded.version = R::text(*section, "nir", "version");
+  recorded.graph = R::graph(R::get(*section, "nir", "graph"), "nir.graph", "/node", 0);
+  // The same checks as a file read from disk: node types, their fields, integer fields, edge names.
+  out.file = parse_nir(Hdf5File{recorded.file, export_graph(recorded)});
+  return out;
+}
+
+std::string provenance_difference(const Provenance& provenance, const circuit::Circuit& circuit) {
+  const ImportedGraph graph = import_nir(provenance.file, provenance.options);
+  const runtime::Network& expected = *graph.network;
+  const runtime::Network& actual = *circuit.network;
+  if (expected.group_count() != actual.group_count()) {
+    return "the circuit has " + std::to_string(actual.group_count()) + " groups, the graph builds " +
+           std::to_string(expected.group_count());
+  }
+  for (GroupId g = 0; g < expected.group_count(); ++g) {
+    const runtime::GroupBase& want = expected.group(g);
+    const auto id = actual.find_group(want.name());
+    if (!id) return "the circuit has no group '" + want.name() + "'";
+    const runtime::GroupBase& have = actual.group(*id);
+    const std::string where = "group '" + want.name() + "': ";
+    if (have.model() != want.model()) return where + "model '" + std::string(have.model()) + "', not '" + std::string(want.model()) + "'";
+    if (have.size() != want.size()) return where + "size " + std::to_string(have.size()) + ", not " + std::to_string(want.size());
+    if (want.model() == kernels::RelaySource::kName) {
+      const auto& a = dynamic_cast<const runtime::NeuronGroup<kernels::RelaySource>&>(want).params();
+      const auto& b = dynamic_cast<const runtime::NeuronGroup<kernels::RelaySource>&>(have).params();
+      if (a.threshold != b.threshold) return where + "threshold differs";
+      continue;
+    }
+    const auto& a = dynamic_cast<const runtime::NeuronGroup<NirNeuron>&>(want).params();
+    const auto& b = dynamic_cast<const runtime::NeuronGroup<NirNeuron>&>(have).params();
+    if (const std::string d = neuron_difference(a, b, want.size()); !d.empty()) return where + d;
+  }
+  if (expected.projections().size() != actual.projections().size()) {
+    return "the circuit has " + std::to_string(actual.projections().size()) + " connections, the graph builds " +
+           std::to_string(expected.projections().size());
+  }
+  const auto want_synapses = synapses_by_projection(expected);
+  const auto have_synapses = synapses_by_projection(actual);
+  for (ProjectionId p = 0; p < expected.projections().size(); ++p) {
+    const auto& want = expected.projections()[p].spec;
+    const auto& projections = actual.projections();
+    const auto it = std::find_if(projections.begin(), projections.end(), [&](const runtime::Projection& q) { return q.spec.name == want.name; });
+    if (it == projections.end()) return "the circuit has no connection '" + want.name + "'";
+    const std::string where = "connection '" + want.name + "': ";
+    const auto& have = it->spec;
+    if (actual.group(have.pre).name() != expected.group(want.pre).name() ||
+        actual.group(have.post).name() != expected.group(want.post).name()) {
+      return where + "joins other groups";
+    }
+    if (have.receptor != want.receptor) return where + "receptor differs";
+    if (it->rule) return where + "has a learning rule";
+    const auto a = sorted_synapses(want_synapses[p]);
+    const auto b = sorted_synapses(have_synapses[static_cast<std::size_t>(it - projections.begin())]);
+    if (a != b) {
+      return where + "its synapses differ (" + std::to_string(b.size()) + " in the circuit, " + std::to_string(a.size()) +
+             " built by the graph, or the same count with other weights or delays)";
+    }
+  }
+  std::vector<BiasKey> want_biases, have_biases;
+  for (const auto& bias : graph.biases) {
+    for (auto& [value, neurons] : neurons_by_value(bias)) {
+      std::sort(neurons.begin(), neurons.end());
+      want_biases.emplace_back(expected.group(bias.group).name(), value, neurons, bias.start_tick, 0);
+    }
+  }
+  for (const auto& input : circuit.constant_inputs) {
+    std::vector<std::uint32_t> neurons = input.neurons;
+    std::sort(neurons.begin(), neurons.end());
+    have_biases.emplace_back(actual.group(input.group).name(), input.value, neurons, static_cast<std::int64_t>(input.begin),
+                             input.receptor);
+  }
+  std::sort(want_biases.begin(), want_biases.end());
+  std::sort(have_biases.begin(), have_biases.end());
+  if (want_biases != have_biases) {
+    return "its constant inputs are not the graph's biases (" + std::to_string(have_biases.size()) + " inputs, " +
+           std::to_string(want_biases.size()) + " bias values)";
+  }
+  return "";
+}
+
+CircuitExport export_circuit(const circuit::Circuit& circuit, const ExportOptions& options) {
+  CircuitExport out;
+  if (options.outputs.empty()) {
+    if (const auto provenance = read_provenance(circuit)) {
+      std::string difference;
+      if (provenance->options.dt != options.dt) {
+        difference = "it was converted with dt " + std::to_string(provenance->options.dt) + ", not --dt " + std::to_string(options.dt);
+      } else {
+        difference = provenance_difference(*provenance, circuit);
+      }
+      if (difference.empty()) {
+        out.tree = export_graph(provenance->file);
+        out.recorded_graph = true;
+        return out;
+      }
+      out.note = "the circuit is no longer the NIR graph of its nir: section (" + difference +
+                 "), so its network is written: Linear and Delay nodes, no biases";
+    }
+  }
+  out.outputs = options.outputs;
+  if (out.outputs.empty()) {
+    for (const auto& recorder : circuit.spike_recorders) {
+      if (std::find(out.outputs.begin(), out.outputs.end(), recorder.group) == out.outputs.end()) out.outputs.push_back(recorder.group);
+    }
+  }
+  ExportOptions network_options = options;
+  network_options.outputs = out.outputs;
+  out.tree = export_nir(*circuit.network, network_options);
+  return out;
+}
+
+}  // namespace ganglion::nir

@@ -1,0 +1,178 @@
+#include "kernels/nir/provenance.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cstring>
+
+#include "kernels/builtin_registry.h"
+#include "kernels/nir/circuit_writer.h"
+#include "nir_test_support.h"
+
+namespace ganglion::nir {
+namespace {
+
+using ::testing::HasSubstr;
+
+// A file through `ganglion-nir convert IN.nir OUT.yaml` and `convert OUT.yaml BACK.nir`, in memory.
+struct RoundTrip {
+  std::string text;                  // the circuit file
+  circuit::Circuit circuit;
+  CircuitExport exported;
+};
+
+RoundTrip convert(const std::string& file, ImportOptions options, double dt, const std::string& edit_from = "",
+                  const std::string& edit_to = "") {
+  options.dt = dt;
+  const NirFile nir = read_nir(testing::test_file(file));
+  RoundTrip out;
+  out.text = circuit_text(nir, import_nir(nir, options), options, file);
+  if (!edit_from.empty()) {
+    const auto at = out.text.find(edit_from);
+    EXPECT_NE(at, std::string::npos) << edit_from;
+    if (at != std::string::npos) out.text.replace(at, edit_from.size(), edit_to);
+  }
+  runtime::Registry registry;
+  kernels::register_builtin_kernels(registry);
+  out.circuit = circuit::parse_circuit(out.text, file + ".yaml", registry);
+  out.exported = export_circuit(out.circuit, ExportOptions{dt, {}});
+  return out;
+}
+
+// Every dataset of `back` is the one of `original` at the same path: kind, dtype width, signedness,
+// scalar or not, shape, and the values bit for bit (float32 values compare as their exact doubles).
+void expect_same_group(const Group& original, const Group& back) {
+  ASSERT_EQ(back.datasets.size(), original.datasets.size()) << original.path;
+  for (std::size_t k = 0; k < original.datasets.size(); ++k) {
+    const Dataset& a = original.datasets[k];
+    const Dataset& b = back.datasets[k];
+    SCOPED_TRACE(a.path);
+    ASSERT_EQ(b.name, a.name);
+    EXPECT_EQ(b.kind, a.kind);
+    EXPECT_EQ(b.dtype(), a.dtype());
+    EXPECT_EQ(b.element_bytes, a.element_bytes);
+    EXPECT_EQ(b.scalar, a.scalar);
+    EXPECT_EQ(b.shape, a.shape);
+    ASSERT_EQ(b.floats.size(), a.floats.size());
+    EXPECT_EQ(std::memcmp(b.floats.data(), a.floats.data(), a.floats.size() * sizeof(double)), 0);
+    EXPECT_EQ(b.integers, a.integers);
+    EXPECT_EQ(b.strings, a.strings);
+  }
+  ASSERT_EQ(back.groups.size(), original.groups.size()) << original.path;
+  for (std::size_t k = 0; k < original.groups.size(); ++k) {
+    ASSERT_EQ(back.groups[k].path, original.groups[k].path);
+    expect_same_group(original.groups[k], back.groups[k]);
+  }
+}
+
+// The round trip written to disk and read back, compared with the original file, tree for tree.
+void expect_round_trip(const std::string& file, const ImportOptions& options, double dt) {
+  const RoundTrip trip = convert(file, options, dt);
+  ASSERT_TRUE(trip.exported.recorded_graph) << trip.exported.note;
+  EXPECT_EQ(trip.exported.note, "");
+  const auto back = testing::test_files() / ("back_" + file);
+  write_hdf5_tree(back, trip.exported.tree);
+  expect_same_group(read_hdf5_tree(testing::test_file(file)).root, read_hdf5_tree(back).root);
+  // The file written back reads as a NIR graph that builds the same network again.
+  const NirFile reread = read_nir(back);
+  ImportOptions with_dt = options;
+  with_dt.dt = dt;
+  EXPECT_EQ(import_nir(reread, with_dt).network->synapse_count(), trip.circuit.network->synapse_count());
+}
+
+TEST(NirToCircuitToNir, LifChainWithAffineLinearScaleAndDelayKeepsEveryDataset) {
+  expect_round_trip("rt_lif_chain.nir", {}, 1e-4);
+}
+
+TEST(NirToCircuitToNir, PaperLifTaskKeepsItsFloat32FieldsVersionAndMissingVReset) {
+  expect_round_trip("t1_lif.nir", {}, 1e-4);
+}
+
+TEST(NirToCircuitToNir, RecurrentCubaLifOfTheT3ShapeKeepsEveryDataset) {
+  expect_round_trip("rt_t3_rnn.nir", {}, 1e-4);
+}
+
+TEST(NirToCircuitToNir, SpikingCnnOfTheT2ShapeKeepsConvPoolFlattenAndAffineNodes) {
+  expect_round_trip("rt_t2_cnn.nir", {}, 1.0);
+}
+
+TEST(NirToCircuitToNir, NestedRecurrentGraphKeepsItsSubgraphAndOptions) {
+  ImportOptions options;
+  options.reset = kernels::NirNeuron::Reset::kSubtract;
+  options.integration = kernels::NirNeuron::Integration::kExact;
+  expect_round_trip("nested_rleaky.nir", options, 1e-4);
+  const RoundTrip trip = convert("nested_rleaky.nir", options, 1e-4);
+  const auto provenance = read_provenance(trip.circuit);
+  ASSERT_TRUE(provenance.has_value());
+  EXPECT_EQ(provenance->options.reset, kernels::NirNeuron::Reset::kSubtract);
+  EXPECT_EQ(provenance->options.integration, kernels::NirNeuron::Integration::kExact);
+}
+
+TEST(NirToCircuitToNir, Float64WeightsKeepTheirBitsWhileTheCircuitRunsTheirFloat32Rounding) {
+  expect_round_trip("rt_inexact_weights.nir", {}, 1e-3);
+  const RoundTrip trip = convert("rt_inexact_weights.nir", {}, 1e-3);
+  const auto synapses = synapses_by_projection(*trip.circuit.network);
+  ASSERT_EQ(synapses.size(), 1u);
+  ASSERT_EQ(synapses[0].size(), 2u);
+  EXPECT_EQ(synapses[0][0].weight, 0.1f);
+  EXPECT_EQ(synapses[0][1].weight, static_cast<float>(1.0 / 3.0));
+  EXPECT_THAT(trip.text, HasSubstr("weight: {dtype: float64, shape: [1, 2], values: \"0.10000000000000001 0.33333333333333331\"}"));
+}
+
+TEST(NirToCircuitToNir, EditedWeightIsWrittenFromTheNetworkWithANote) {
+  const RoundTrip trip = convert("rt_t3_rnn.nir", {}, 1e-4, "        - [0, 0, ", "        - [0, 0, 0.75, 1]\n        - [0, 0, ");
+  EXPECT_FALSE(trip.exported.recorded_graph);
+  EXPECT_THAT(trip.exported.note, HasSubstr("connection 'input->lif1.lif': its synapses differ"));
+  EXPECT_EQ(trip.exported.outputs, std::vector<std::string>{"lif2"});
+}
+
+TEST(NirToCircuitToNir, EditedNeuronParameterIsWrittenFromTheNetworkWithANote) {
+  const RoundTrip trip = convert("rt_lif_chain.nir", {}, 1e-4, "v_threshold: 0.5,", "v_threshold: 0.625,");
+  EXPECT_FALSE(trip.exported.recorded_graph);
+  EXPECT_THAT(trip.exported.note, HasSubstr("group 'lif': v_threshold differs"));
+}
+
+TEST(NirToCircuitToNir, ChangedBiasIsWrittenFromTheNetworkWithANote) {
+  const RoundTrip trip = convert("rt_lif_chain.nir", {}, 1e-4, "generator: constant, target: \"lif\", value: 0.25",
+                                 "generator: constant, target: \"lif\", value: 0.5");
+  EXPECT_FALSE(trip.exported.recorded_graph);
+  EXPECT_THAT(trip.exported.note, HasSubstr("its constant inputs are not the graph's biases"));
+}
+
+TEST(NirToCircuitToNir, AnotherDtIsWrittenFromTheNetworkWithANote) {
+  ImportOptions options;
+  options.dt = 1e-4;
+  const NirFile nir = read_nir(testing::test_file("t1_lif.nir"));
+  runtime::Registry registry;
+  kernels::register_builtin_kernels(registry);
+  const circuit::Circuit c = circuit::parse_circuit(circuit_text(nir, import_nir(nir, options), options, "t1"), "t1.yaml", registry);
+  try {
+    export_circuit(c, ExportOptions{2e-4, {}});
+    ADD_FAILURE() << "a circuit of dt 1e-4 was written with dt 2e-4";
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("group '1': field 'dt': built with dt"));
+  }
+}
+
+TEST(NirToCircuitToNir, RejectsASectionWhoseValuesDoNotFillTheShape) {
+  const std::string from = "weight: {dtype: float32, shape: [1, 1], values: \"1\"}";
+  try {
+    const RoundTrip trip = convert("t1_lif.nir", {}, 1e-4, from, "weight: {dtype: float32, shape: [1, 2], values: \"1\"}");
+    ADD_FAILURE() << "the section was read";
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("field 'nir.graph.nodes[0].fields.weight.values': holds 1 values; the shape has 2"));
+  }
+}
+
+TEST(NirToCircuitToNir, RejectsASectionWithAFieldItsNodeTypeLacks) {
+  try {
+    const RoundTrip trip = convert("t1_lif.nir", {}, 1e-4, "fields:\n          bias:",
+                                   "fields:\n          tau: {dtype: float64, shape: [1], values: \"1\"}\n          bias:");
+    ADD_FAILURE() << "the section was read";
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("HDF5 path '/node/nodes/0/tau': unexpected dataset; a Affine node has weight, bias"));
+  }
+}
+
+}  // namespace
+}  // namespace ganglion::nir
