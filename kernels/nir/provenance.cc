@@ -165,9 +165,13 @@ std::string neuron_difference(const NirNeuron::Params& a, const NirNeuron::Param
   if (a.kind != b.kind) return std::string("kind is ") + NirNeuron::kind_name(b.kind) + ", not " + NirNeuron::kind_name(a.kind);
   if (a.dt != b.dt) return "dt differs";
   if (a.start_tick != b.start_tick) return "start_tick is " + std::to_string(b.start_tick) + ", not " + std::to_string(a.start_tick);
-  if (a.reset != b.reset) return "reset differs";
-  if (a.current != b.current) return "current differs";
-  if (a.integration != b.integration) return "integration differs";
+  // Options a kind does not use (reset without a threshold to reset at, ...) need not agree.
+  using K = NirNeuron::Kind;
+  const bool resets = a.kind == K::kIF || a.kind == K::kLIF || a.kind == K::kCubaLIF;
+  const bool cuba = a.kind == K::kCubaLI || a.kind == K::kCubaLIF;
+  if (resets && a.reset != b.reset) return "reset differs";
+  if (cuba && a.current != b.current) return "current differs";
+  if (a.kind != K::kThreshold && a.integration != b.integration) return "integration differs";
   const std::pair<const char*, std::vector<double> NirNeuron::Params::*> fields[] = {
       {"tau_mem", &NirNeuron::Params::tau_mem}, {"tau_syn", &NirNeuron::Params::tau_syn},
       {"r", &NirNeuron::Params::r},             {"v_leak", &NirNeuron::Params::v_leak},
@@ -320,7 +324,12 @@ CircuitExport export_circuit(const circuit::Circuit& circuit, const ExportOption
   }
   ExportOptions network_options = options;
   network_options.outputs = out.outputs;
-  out.tree = export_nir(*circuit.network, network_options);
+  try {
+    out.tree = export_nir(*circuit.network, network_options);
+  } catch (const ConfigError& e) {
+    if (out.note.empty()) throw;
+    throw ConfigError(std::string(e.what()) + "; the recorded graph was not written because " + out.note);
+  }
   return out;
 }
 

@@ -278,3 +278,11 @@ t2 = {
 }
 chain = ["input"] + [str(k) for k in range(13)] + ["output"]
 write_nir(path("rt_t2_cnn.nir"), t2, list(zip(chain[:-1], chain[1:])), compress=True)
+
+# Conv2d padding given as the string "same", 0-d int64 groups, float64 Conv weights.
+same = {"input": io_node("Input", 1, 4, 4),
+        "conv": {"type": "Conv2d", "input_shape": shape(4, 4), "weight": np.full((2, 1, 3, 3), 0.25), "stride": shape(1, 1),
+                 "padding": "same", "dilation": shape(1, 1), "groups": 1, "bias": np.array([0.0, 0.5])},
+        "if": {"type": "IF", "r": np.ones((2, 4, 4)), "v_threshold": np.ones((2, 4, 4)), "v_reset": np.zeros((2, 4, 4))},
+        "output": io_node("Output", 2, 4, 4)}
+write_nir(path("rt_conv_same.nir"), same, [("input", "conv"), ("conv", "if"), ("if", "output")])

@@ -96,6 +96,21 @@ TEST(NirToCircuitToNir, SpikingCnnOfTheT2ShapeKeepsConvPoolFlattenAndAffineNodes
   expect_round_trip("rt_t2_cnn.nir", {}, 1.0);
 }
 
+TEST(NirToCircuitToNir, ConvolutionWithPaddingSameKeepsItsPaddingString) {
+  expect_round_trip("rt_conv_same.nir", {}, 1.0);
+}
+
+// Import a graph, export it: the parsed file is written back as it was read.
+TEST(ExportGraph, WritesEveryParsedFileBackWithItsDatasets) {
+  for (const char* file : {"conv1d.nir", "avgpool_li.nir", "v020_conv_cubalif.nir", "controller.nir", "conv_counts.nir",
+                           "per_neuron_tau.nir"}) {
+    SCOPED_TRACE(file);
+    const auto back = testing::test_files() / (std::string("exported_") + file);
+    write_hdf5_tree(back, export_graph(read_nir(testing::test_file(file))));
+    expect_same_group(read_hdf5_tree(testing::test_file(file)).root, read_hdf5_tree(back).root);
+  }
+}
+
 TEST(NirToCircuitToNir, NestedRecurrentGraphKeepsItsSubgraphAndOptions) {
   ImportOptions options;
   options.reset = kernels::NirNeuron::Reset::kSubtract;

@@ -10,6 +10,8 @@ nir_h5.py, at 1 and 2 threads.   reference_test.py GANGLION_RUN WORKDIR
        layer whose neurons have tau_syn = tau_mem or not, and a CubaLI readout with equal taus.
   export  ganglion-nir convert of tests/data/circuits/nir_chain.yaml has exactly NIR's fields and dtypes.
   nir_to_circuit  ganglion-nir convert of t3.nir into a circuit file that ganglion-run runs.
+  round_trip  t1, t2 and t3 through ganglion-nir convert IN.nir OUT.yaml and OUT.yaml BACK.nir: BACK.nir
+       has the same groups, datasets (dtype, shape, bytes) and edges as IN.nir, read with h5py.
 Weights and biases are multiples of 1/16 so every float32 sum is exact and the comparison can be exact.
 """
 import os
@@ -17,7 +19,7 @@ import subprocess
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from nir_h5 import io_node, np, shape, simulate, write_nir  # noqa: E402
+from nir_h5 import h5py, io_node, np, shape, simulate, write_nir  # noqa: E402
 
 run, work = sys.argv[1], sys.argv[2]
 os.makedirs(work, exist_ok=True)
@@ -236,6 +238,45 @@ result = subprocess.run([run, t3_yaml, "--ticks", "10", "--out", t3_circuit, "--
 check("nir_to_circuit.converted_t3_runs", result.returncode == 0, f"exit {result.returncode}")
 check("nir_to_circuit.one_recorder_per_output",
       all(os.path.exists(os.path.join(t3_circuit, f)) for f in ("output_hidden.csv", "output_output.csv", "output_value_v.csv")))
+
+# ---- NIR → circuit → NIR: the original graph comes back, dataset for dataset (h5py's view of both files).
+def h5_items(file):
+    """{path: (dtype, shape, bytes)} of every dataset, and the set of every group path."""
+    datasets, groups = {}, set()
+
+    def visit(name, obj):
+        if isinstance(obj, h5py.Group):
+            groups.add(name)
+            return
+        value = obj[()]
+        if obj.dtype.kind == "O":  # variable-length strings: their text
+            data = repr(value.tolist() if isinstance(value, np.ndarray) else value).encode()
+        else:
+            data = np.asarray(value).tobytes()
+        datasets[name] = (str(obj.dtype), obj.shape, data)
+
+    with h5py.File(file, "r") as f:
+        f.visititems(visit)
+    return datasets, groups
+
+
+for task, model, task_dt, flags in (("t1", t1_model, 1e-4, []), ("t2", t2_model, 1.0, []),
+                                    ("t3", t3_model, dt, ["--reset", "subtract"])):
+    yaml_file = os.path.join(work, f"{task}_round_trip.yaml")
+    back = os.path.join(work, f"{task}_back.nir")
+    subprocess.run([nir_app, "convert", model, yaml_file, "--dt", repr(task_dt)] + flags, check=True)
+    result = subprocess.run([nir_app, "convert", yaml_file, back, "--dt", repr(task_dt)], capture_output=True, text=True)
+    check(f"round_trip.{task}_writes_the_recorded_graph",
+          result.returncode == 0 and "the NIR graph the circuit was converted from" in result.stdout, result.stdout + result.stderr)
+    if result.returncode != 0:
+        continue
+    original, original_groups = h5_items(model)
+    again, again_groups = h5_items(back)
+    check(f"round_trip.{task}_same_groups", original_groups == again_groups, f"{original_groups ^ again_groups}")
+    check(f"round_trip.{task}_same_dataset_names", set(original) == set(again), f"{set(original) ^ set(again)}")
+    differing = [k for k in original if k in again and original[k] != again[k]]
+    check(f"round_trip.{task}_same_dtypes_shapes_and_bytes", not differing,
+          "; ".join(f"{k}: {original[k][:2]} vs {again[k][:2]}" for k in differing))
 
 print(f"{passed} passed, {failed} failed")
 sys.exit(1 if failed else 0)
