@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cstdio>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -53,7 +54,9 @@ class SectionReader {
     char* end = nullptr;
     errno = 0;
     const double v = std::strtod(t.c_str(), &end);
-    if (t.empty() || *end != '\0' || errno != 0 || !std::isfinite(v)) fail(get(map, path, key), path + "." + std::string(key), "expected a number, found '" + t + "'");
+    if (t.empty() || *end != '\0' || errno != 0 || !std::isfinite(v)) {
+      fail(get(map, path, key), path + "." + std::string(key), "expected a number, found '" + t + "'");
+    }
     return v;
   }
 
@@ -74,7 +77,8 @@ class SectionReader {
       char* end = nullptr;
       errno = 0;
       const long long extent = e.kind == YamlNode::Kind::kScalar ? std::strtoll(e.scalar.c_str(), &end, 10) : -1;
-      if (e.kind != YamlNode::Kind::kScalar || e.scalar.empty() || *end != '\0' || errno != 0 || extent < 0 || extent > (1LL << 26)) {
+      if (e.kind != YamlNode::Kind::kScalar || e.scalar.empty() || *end != '\0' || errno != 0 || extent < 0 ||
+          extent > (1LL << 26)) {
         fail(e, where, "expected an extent from 0 to 2^26");
       }
       count *= static_cast<std::uint64_t>(extent);
@@ -86,7 +90,9 @@ class SectionReader {
     while (true) {
       while (*p == ' ') ++p;
       if (*p == '\0') break;
-      if (t.values.size() == count) fail(get(map, path, "values"), path + ".values", "holds more than the shape's " + std::to_string(count) + " values");
+      if (t.values.size() == count) {
+        fail(get(map, path, "values"), path + ".values", "holds more than the shape's " + std::to_string(count) + " values");
+      }
       char* end = nullptr;
       errno = 0;
       double v = 0.0;
@@ -99,7 +105,8 @@ class SectionReader {
       }
       if (end == p || (*end != ' ' && *end != '\0') || errno != 0 || !std::isfinite(v)) {
         fail(get(map, path, "values"), path + ".values",
-             "value " + std::to_string(t.values.size()) + " is not a finite " + t.dtype + " ('" + std::string(p, std::strcspn(p, " ")) + "')");
+             "value " + std::to_string(t.values.size()) + " is not a finite " + t.dtype + " ('" +
+                 std::string(p, std::strcspn(p, " ")) + "')");
       }
       t.values.push_back(v);
       p = end;
@@ -130,7 +137,9 @@ class SectionReader {
       } else {
         only_keys(n, where, {"name", "type", "fields", "padding_mode"});
         const YamlNode& fields = get(n, where, "fields");
-        if (fields.kind != YamlNode::Kind::kMap) fail(fields, where + ".fields", "expected a map of field: {dtype, shape, values}");
+        if (fields.kind != YamlNode::Kind::kMap) {
+          fail(fields, where + ".fields", "expected a map of field: {dtype, shape, values}");
+        }
         for (const auto& [key, value] : fields.entries) {
           node.fields.emplace(key, tensor(value, where + ".fields." + key, node.path + "/" + key));
         }
@@ -164,7 +173,9 @@ bool same_values(const std::vector<double>& a, const std::vector<double>& b, std
 std::string neuron_difference(const NirNeuron::Params& a, const NirNeuron::Params& b, std::size_t n) {
   if (a.kind != b.kind) return std::string("kind is ") + NirNeuron::kind_name(b.kind) + ", not " + NirNeuron::kind_name(a.kind);
   if (a.dt != b.dt) return "dt differs";
-  if (a.start_tick != b.start_tick) return "start_tick is " + std::to_string(b.start_tick) + ", not " + std::to_string(a.start_tick);
+  if (a.start_tick != b.start_tick) {
+    return "start_tick is " + std::to_string(b.start_tick) + ", not " + std::to_string(a.start_tick);
+  }
   // Options a kind does not use (reset without a threshold to reset at, ...) need not agree.
   using K = NirNeuron::Kind;
   const bool resets = a.kind == K::kIF || a.kind == K::kLIF || a.kind == K::kCubaLIF;
@@ -194,6 +205,12 @@ std::vector<SynapseKey> sorted_synapses(const std::vector<NetworkSynapse>& list)
 }
 
 using BiasKey = std::tuple<std::string, float, std::vector<std::uint32_t>, std::int64_t, std::uint32_t>;
+
+std::string seconds(double dt) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.17g", dt);
+  return text;
+}
 
 }  // namespace
 
@@ -237,7 +254,9 @@ std::string provenance_difference(const Provenance& provenance, const circuit::C
     if (!id) return "the circuit has no group '" + want.name() + "'";
     const runtime::GroupBase& have = actual.group(*id);
     const std::string where = "group '" + want.name() + "': ";
-    if (have.model() != want.model()) return where + "model '" + std::string(have.model()) + "', not '" + std::string(want.model()) + "'";
+    if (have.model() != want.model()) {
+      return where + "model '" + std::string(have.model()) + "', not '" + std::string(want.model()) + "'";
+    }
     if (have.size() != want.size()) return where + "size " + std::to_string(have.size()) + ", not " + std::to_string(want.size());
     if (want.model() == kernels::RelaySource::kName) {
       const auto& a = dynamic_cast<const runtime::NeuronGroup<kernels::RelaySource>&>(want).params();
@@ -258,7 +277,8 @@ std::string provenance_difference(const Provenance& provenance, const circuit::C
   for (ProjectionId p = 0; p < expected.projections().size(); ++p) {
     const auto& want = expected.projections()[p].spec;
     const auto& projections = actual.projections();
-    const auto it = std::find_if(projections.begin(), projections.end(), [&](const runtime::Projection& q) { return q.spec.name == want.name; });
+    const auto it = std::find_if(projections.begin(), projections.end(),
+                                 [&](const runtime::Projection& q) { return q.spec.name == want.name; });
     if (it == projections.end()) return "the circuit has no connection '" + want.name + "'";
     const std::string where = "connection '" + want.name + "': ";
     const auto& have = it->spec;
@@ -303,7 +323,7 @@ CircuitExport export_circuit(const circuit::Circuit& circuit, const ExportOption
     if (const auto provenance = read_provenance(circuit)) {
       std::string difference;
       if (provenance->options.dt != options.dt) {
-        difference = "it was converted with dt " + std::to_string(provenance->options.dt) + ", not --dt " + std::to_string(options.dt);
+        difference = "it was converted with dt " + seconds(provenance->options.dt) + ", not --dt " + seconds(options.dt);
       } else {
         difference = provenance_difference(*provenance, circuit);
       }
@@ -319,7 +339,9 @@ CircuitExport export_circuit(const circuit::Circuit& circuit, const ExportOption
   out.outputs = options.outputs;
   if (out.outputs.empty()) {
     for (const auto& recorder : circuit.spike_recorders) {
-      if (std::find(out.outputs.begin(), out.outputs.end(), recorder.group) == out.outputs.end()) out.outputs.push_back(recorder.group);
+      if (std::find(out.outputs.begin(), out.outputs.end(), recorder.group) == out.outputs.end()) {
+        out.outputs.push_back(recorder.group);
+      }
     }
   }
   ExportOptions network_options = options;
