@@ -154,7 +154,7 @@ TEST(NirToCircuitToNir, ChangedBiasIsWrittenFromTheNetworkWithANote) {
   EXPECT_THAT(trip.exported.note, HasSubstr("its constant inputs are not the graph's biases"));
 }
 
-TEST(NirToCircuitToNir, AnotherDtIsWrittenFromTheNetworkWithANote) {
+TEST(NirToCircuitToNir, AnotherDtIsRefusedSayingWhyTheRecordedGraphWasNotWritten) {
   ImportOptions options;
   options.dt = 1e-4;
   const NirFile nir = read_nir(testing::test_file("t1_lif.nir"));
@@ -166,6 +166,8 @@ TEST(NirToCircuitToNir, AnotherDtIsWrittenFromTheNetworkWithANote) {
     ADD_FAILURE() << "a circuit of dt 1e-4 was written with dt 2e-4";
   } catch (const ConfigError& e) {
     EXPECT_THAT(e.what(), HasSubstr("group '1': field 'dt': built with dt"));
+    EXPECT_THAT(e.what(), HasSubstr("the recorded graph was not written because the circuit is no longer the NIR graph of "
+                                    "its nir: section (it was converted with dt 0.0001, not --dt 0.00020000000000000001)"));
   }
 }
 
