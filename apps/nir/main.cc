@@ -177,7 +177,8 @@ int convert(const std::vector<std::string>& args) {
     const nir::ImportedGraph graph = nir::import_nir(file, import_options);
     runtime::write_file_atomically(positional[1], nir::circuit_text(file, graph, import_options, positional[0]));
     std::cout << "wrote " << positional[1] << ": " << graph.groups.size() << " groups, " << graph.network->projections().size()
-              << " connections, " << graph.biases.size() << " biased group(s), " << graph.outputs.size() << " recorder(s)\n";
+              << " connections, " << graph.biases.size() << " biased group(s), " << graph.outputs.size()
+              << " recorder(s), and the graph itself in its nir: section\n";
     return kExitOk;
   }
   if (!ends_with(positional[1], ".nir")) {
