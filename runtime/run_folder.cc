@@ -3,15 +3,61 @@
 #include <string>
 #include <system_error>
 
-namespace ganglion::runtime {
+#include <nlohmann/json.hpp>
 
-void open_run_folder(const std::filesystem::path& dir, ExistingFolder existing, bool resumable) {
+#include "runtime/atomic_file.h"
+#include "runtime/bounded_file.h"
+
+namespace ganglion::runtime {
+namespace {
+
+std::string describe(const RunFolderOwner& owner) {
+  return owner.program + "'s" + (owner.command.empty() ? std::string() : " (" + owner.command + ")");
+}
+
+}  // namespace
+
+std::optional<RunFolderOwner> run_folder_owner(const std::filesystem::path& dir) {
+  const std::filesystem::path file = dir / kOwnerFile;
+  std::error_code error;
+  if (!std::filesystem::exists(std::filesystem::symlink_status(file, error))) return std::nullopt;
+  const nlohmann::json j = read_bounded_json(file, kRunConfigFileBound);
+  try {
+    if (j.at("format").get<std::string>() != kOwnerFormat) {
+      throw ConfigError(file.string(), "format", "is not '" + std::string(kOwnerFormat) + "'");
+    }
+    return RunFolderOwner{j.at("program").get<std::string>(), j.value("command", std::string())};
+  } catch (const nlohmann::json::exception& e) {
+    throw ConfigError(file.string() + ": " + json_error_text(e));
+  }
+}
+
+void check_run_folder_owner(const std::filesystem::path& dir, const std::string& program) {
+  const auto owner = run_folder_owner(dir);
+  if (owner && owner->program != program) {
+    throw RunFolderInUse(dir.string() + ": the folder is " + describe(*owner) + ", not a " + program + " run folder");
+  }
+}
+
+void open_run_folder(const std::filesystem::path& dir, ExistingFolder existing, bool resumable,
+                     const RunFolderOwner& owner) {
   namespace fs = std::filesystem;
   const std::string where = "--out " + dir.string();
   std::error_code error;
   const auto status = fs::status(dir, error);
   if (fs::exists(status) && !fs::is_directory(status)) throw RunFolderInUse(where + ": exists and is not a folder");
   if (fs::is_directory(status) && !fs::is_empty(dir)) {
+    std::optional<RunFolderOwner> found;
+    try {
+      found = run_folder_owner(dir);
+    } catch (const ConfigError& e) {
+      throw RunFolderInUse(where + ": " + e.what());
+    }
+    if (found && found->program != owner.program) {
+      throw RunFolderInUse(where + ": the folder is " + describe(*found) + "; " + owner.program +
+                           " does not write into another program's run folder: choose another --out, or remove "
+                           "it yourself");
+    }
     if (existing == ExistingFolder::kRefuse) {
       throw RunFolderInUse(where + ": the folder exists and is not empty; give --force to start afresh (removes "
                            "what is in it)" + (resumable ? " or --resume " + dir.string() + " to go on" : std::string()));
@@ -19,6 +65,8 @@ void open_run_folder(const std::filesystem::path& dir, ExistingFolder existing, 
     for (const auto& entry : fs::directory_iterator(dir)) fs::remove_all(entry.path());
   }
   fs::create_directories(dir);
+  const nlohmann::json marker = {{"format", kOwnerFormat}, {"program", owner.program}, {"command", owner.command}};
+  write_file_atomically(dir / kOwnerFile, marker.dump(2) + "\n");
 }
 
 }  // namespace ganglion::runtime

@@ -1,16 +1,29 @@
-// ganglion/runtime/run_folder.h — opening the folder a run writes into (--out), so that it never mixes two runs.
+// ganglion/runtime/run_folder.h — opening the folder a run writes into (--out), so that it never mixes two runs
+// or two programs.
 //
 // Contract
-//   open_run_folder(dir, existing, resumable) creates `dir` (and its parents) when missing. When it exists and holds
-//   anything:
+//   open_run_folder(dir, existing, resumable, owner) creates `dir` (and its parents) when missing, and records
+//   which program made it in `dir/made_by.json` (kOwnerFile):
+//     {"format": "ganglion-run-folder/1", "program": "ganglion-run", "command": "circuit"}
+//   When `dir` exists and holds anything:
+//     made by another program   throws RunFolderInUse, also with --force: "--out DIR: the folder is
+//                               ganglion-hexapod's (learn); ganglion-run does not write into another
+//                               program's run folder: choose another --out, or remove it yourself";
 //     ExistingFolder::kRefuse   throws RunFolderInUse: "--out DIR: the folder exists and is not empty; give
 //                               --force to start afresh (removes what is in it)", with " or --resume DIR to
 //                               go on" when the program can resume (programs exit 2 on it);
 //     ExistingFolder::kReplace  (--force) removes everything in it, then starts with an empty folder.
-//   `dir` naming a file that is not a folder throws RunFolderInUse too. An empty folder is used as it is.
+//   A folder without made_by.json (a plain folder) is treated as the program's own. `dir` naming a file that
+//   is not a folder throws RunFolderInUse too. An empty folder is used as it is.
+//   check_run_folder_owner(dir, program) is for a resume: it throws RunFolderInUse "DIR: the folder is
+//   ganglion-run's (circuit), not a ganglion-hexapod run folder" when made_by.json names another program, or
+//   when made_by.json is unreadable or malformed (naming the file and what is wrong). The file is read with
+//   read_bounded_file (kRunConfigFileBound).
 #pragma once
 
 #include <filesystem>
+#include <optional>
+#include <string>
 
 #include "runtime/types.h"
 
@@ -23,6 +36,18 @@ class RunFolderInUse : public ConfigError {
   using ConfigError::ConfigError;
 };
 
-void open_run_folder(const std::filesystem::path& dir, ExistingFolder existing, bool resumable);
+struct RunFolderOwner {
+  std::string program;  // "ganglion-run", "ganglion-hexapod"
+  std::string command;  // what the program was asked to do: "circuit", "nir", "learn", "walk", "sweep"
+};
+
+inline constexpr const char* kOwnerFile = "made_by.json";
+inline constexpr const char* kOwnerFormat = "ganglion-run-folder/1";
+
+void open_run_folder(const std::filesystem::path& dir, ExistingFolder existing, bool resumable,
+                     const RunFolderOwner& owner);
+// The folder's recorded owner; nullopt when it has no made_by.json.
+std::optional<RunFolderOwner> run_folder_owner(const std::filesystem::path& dir);
+void check_run_folder_owner(const std::filesystem::path& dir, const std::string& program);
 
 }  // namespace ganglion::runtime

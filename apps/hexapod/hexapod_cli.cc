@@ -671,7 +671,7 @@ HexapodRunConfig config_from_json(const json& j, const std::string& file) {
 void open_run_folder(const fs::path& dir, const HexapodCommand& cmd, bool resumable) {
   try {
     runtime::open_run_folder(dir, cmd.force ? runtime::ExistingFolder::kReplace : runtime::ExistingFolder::kRefuse,
-                             resumable);
+                             resumable, {"ganglion-hexapod", cmd.subcommand});
   } catch (const runtime::RunFolderInUse& e) {
     throw UsageError(e.what());
   }
@@ -821,6 +821,13 @@ RunStart open_run(const HexapodCommand& cmd, std::ostream& out) {
     out << "ganglion-hexapod learn: no unfinished run in " << cmd.runs << "; a new run in " << r.dir.string() << "\n";
   }
   const fs::path config_file = r.dir / "config.json";
+  if (r.resume) {
+    try {
+      runtime::check_run_folder_owner(r.dir, "ganglion-hexapod");
+    } catch (const runtime::RunFolderInUse& e) {
+      throw UsageError(std::string("--resume ") + e.what());
+    }
+  }
   const json resumed_config = r.resume ? read_json(config_file) : json();
   r.config = r.resume ? config_from_json(resumed_config, config_file.string()) : cmd.run;
   if (r.resume && r.config.body != "robot" && (cmd.fake_bus || !cmd.robot_config.empty() || cmd.adopt_config)) {
@@ -1067,6 +1074,7 @@ int print_status(const fs::path& dir, const json& status, std::ostream& out) {
 // status DIR: exit 1 when DIR has no status.json or it lacks a field, naming the file and the field.
 int status_command(const HexapodCommand& cmd, std::ostream& out) {
   const fs::path dir(cmd.replay);
+  runtime::check_run_folder_owner(dir, "ganglion-hexapod");
   const json status = read_json(dir / "status.json");
   try {
     return print_status(dir, status, out);
@@ -1106,6 +1114,7 @@ int gait_command(const HexapodCommand& cmd, std::ostream& out) {
 
 int replay_command(const HexapodCommand& cmd, std::ostream& out, std::ostream& err) {
   const fs::path dir(cmd.replay);
+  runtime::check_run_folder_owner(dir, "ganglion-hexapod");
   const bool sweep_folder = fs::exists(dir / "runs.csv");
   std::ifstream ticks(dir / "ticks.csv");
   if (!ticks && !sweep_folder) {

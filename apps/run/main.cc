@@ -230,7 +230,8 @@ int main(int argc, char** argv) {
     copts.document.overrides = o.overrides;
     copts.seed = o.seed;
     const std::string final_weights = circuit::CircuitSession::kFinalWeightsFile;
-    copts.reserved_files = {"config.json", "energy.json", final_weights, final_weights + ".json", "dashboard_token"};
+    copts.reserved_files = {"config.json", "energy.json", final_weights, final_weights + ".json", "dashboard_token",
+                           runtime::kOwnerFile};
     circuit = circuit::load_circuit(o.circuit, registry, copts);
     // The circuit's own `plugins:` are loaded by now; list those --plugin did not name.
     for (const auto& path : circuit.plugins) {
@@ -249,7 +250,7 @@ int main(int argc, char** argv) {
 
   try {
     runtime::open_run_folder(o.out, o.force ? runtime::ExistingFolder::kReplace : runtime::ExistingFolder::kRefuse,
-                             false);
+                             false, {"ganglion-run", "circuit"});
   } catch (const runtime::RunFolderInUse& e) {
     std::cerr << "ganglion-run: " << e.what() << '\n';
     return kExitUsage;

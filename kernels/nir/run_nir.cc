@@ -234,7 +234,7 @@ int run_nir_command(const std::vector<std::string>& args, std::ostream& out, std
   }
   try {
     runtime::open_run_folder(o.out, o.force ? runtime::ExistingFolder::kReplace : runtime::ExistingFolder::kRefuse,
-                             false);
+                             false, {"ganglion-run", "nir"});
   } catch (const runtime::RunFolderInUse& e) {
     err << "ganglion-run: " << e.what() << '\n';
     return kExitUsage;

@@ -27,6 +27,7 @@
 #include "devices/sim/paper_body.h"
 #include "devices/sim/quasistatic_body.h"
 #include "devices/sim/sim_bodies.h"
+#include "runtime/run_folder.h"
 
 namespace ganglion::apps::hexapod {
 namespace {
@@ -314,6 +315,24 @@ TEST(HexapodCli, OutIntoANonEmptyFolderIsRefusedWithExit2AndLeavesItAlone) {
   EXPECT_FALSE(fs::exists(dir / "ticks.csv"));
   EXPECT_EQ(run_binary("sweep --body paper --seeds 1 --lr 0.5 --rule paper --ticks 5 --quiet --out " + dir.string()), 2);
   EXPECT_EQ(run_binary("learn --body paper --ticks 5 --quiet --force --resume " + dir.string()), 2);
+}
+
+TEST(HexapodCli, AnotherProgramsRunFolderIsNeitherReplacedNorResumed) {
+  const fs::path dir = fresh_dir("foreign");
+  runtime::open_run_folder(dir, runtime::ExistingFolder::kRefuse, false, {"ganglion-run", "circuit"});
+  { std::ofstream(dir / "config.json") << "{}\n"; }
+  std::ostringstream out, err;
+  EXPECT_EQ(hexapod_main({"learn", "--body", "paper", "--ticks", "5", "--quiet", "--force", "--out", dir.string()},
+                         out, err), 2);
+  EXPECT_EQ(err.str(), "ganglion-hexapod learn: --out " + dir.string() +
+                           ": the folder is ganglion-run's (circuit); ganglion-hexapod does not write into another "
+                           "program's run folder: choose another --out, or remove it yourself\n");
+  std::ostringstream resume_out, resume_err;
+  EXPECT_EQ(hexapod_main({"learn", "--quiet", "--resume", dir.string()}, resume_out, resume_err), 2);
+  EXPECT_EQ(resume_err.str(), "ganglion-hexapod learn: --resume " + dir.string() +
+                                  ": the folder is ganglion-run's (circuit), not a ganglion-hexapod run folder\n");
+  EXPECT_EQ(slurp(dir / "config.json"), "{}\n");
+  EXPECT_FALSE(fs::exists(dir / "ticks.csv"));
 }
 
 TEST(HexapodCli, ForceStartsAfreshWithoutTheOldRunsPlots) {

@@ -11,10 +11,12 @@
 #include <filesystem>
 #include <fstream>
 #include <set>
+#include <sstream>
 #include <string>
 
 #include "kernels/builtin_registry.h"
 #include "kernels/circuit/circuit.h"
+#include "runtime/run_folder.h"
 #include "circuit_test_support.h"
 
 namespace ganglion {
@@ -116,11 +118,11 @@ TEST(RunFolderContract, GroupsNamedLikePathsWriteOnlyInsideTheRunFolder) {
   EXPECT_EQ(WEXITSTATUS(status), 0);
   EXPECT_EQ(files_under(out), (std::set<std::string>{"_._.._escape_spikes.csv", "_._.._escape_spikes.csv.json",
                                                      "_tmp_abs_v.csv", "_tmp_abs_v.csv.json", "config.json",
-                                                     "energy.json"}));
+                                                     "energy.json", "made_by.json"}));
   EXPECT_EQ(files_under(root), (std::set<std::string>{"hostile.yaml", "a/b/run/_._.._escape_spikes.csv",
                                                       "a/b/run/_._.._escape_spikes.csv.json", "a/b/run/_tmp_abs_v.csv",
                                                       "a/b/run/_tmp_abs_v.csv.json", "a/b/run/config.json",
-                                                      "a/b/run/energy.json"}));
+                                                      "a/b/run/energy.json", "a/b/run/made_by.json"}));
   fs::remove_all(root);
 }
 
@@ -137,6 +139,29 @@ TEST(RunFolderContract, ARecorderCollisionFailsBeforeTheRunWritesAnything) {
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 3);
   EXPECT_FALSE(fs::exists(root / "run"));
+  fs::remove_all(root);
+}
+
+TEST(RunFolderContract, AHexapodRunFolderIsNotReplacedByGanglionRunEvenWithForce) {
+  const fs::path root = fs::temp_directory_path() / ("ganglion-run-owner-" + std::to_string(::getpid()));
+  fs::remove_all(root);
+  runtime::open_run_folder(root / "learn", runtime::ExistingFolder::kRefuse, true, {"ganglion-hexapod", "learn"});
+  std::ofstream(root / "learn" / "config.json") << "{\"rule\": \"improved\"}\n";
+  std::ofstream(root / "c.yaml") << "format: ganglion-circuit/1\ngroups:\n  - {name: a, model: paper_lif, size: 2}\n";
+  const std::string command = std::string(GANGLION_RUN_BINARY) + " " + (root / "c.yaml").string() +
+                              " --ticks 5 --quiet --force --out " + (root / "learn").string() + " 2> " +
+                              (root / "err.txt").string();
+  const int status = std::system(command.c_str());
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 2);
+  std::ostringstream err;
+  err << std::ifstream(root / "err.txt").rdbuf();
+  EXPECT_EQ(err.str(), "ganglion-run: --out " + (root / "learn").string() +
+                           ": the folder is ganglion-hexapod's (learn); ganglion-run does not write into another "
+                           "program's run folder: choose another --out, or remove it yourself\n");
+  std::ostringstream config;
+  config << std::ifstream(root / "learn" / "config.json").rdbuf();
+  EXPECT_EQ(config.str(), "{\"rule\": \"improved\"}\n");
   fs::remove_all(root);
 }
 #endif
