@@ -1,7 +1,11 @@
 #include "runtime/network.h"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <fstream>
 #include <limits>
 #include <optional>
 #include <sstream>
@@ -408,6 +412,7 @@ Network NetworkBuilder::build() && {
   net.config_ = config_;
   lay_out_cores(net, place_groups());
   const SynapseTally tally = count_synapses(net);
+  check_memory_plan(net, tally);
   reserve_cores(net, tally);
   fill_rows_and_routes(net);
   net.projections_.reserve(projections_.size());
@@ -542,6 +547,31 @@ NetworkBuilder::SynapseTally NetworkBuilder::count_synapses(const Network& net) 
   return tally;
 }
 
+void NetworkBuilder::check_memory_plan(const Network& net, const SynapseTally& tally) const {
+  std::uint64_t synapses = 0, rows = 0, accumulators = 0;
+  for (auto n : tally.synapses_per_core) synapses += n;
+  for (auto n : tally.rows_per_core) rows += n;
+  for (const Core& c : net.cores_) accumulators += std::uint64_t{c.local_count} * c.receptors;
+  std::uint64_t learning_values = 0;
+  for (const auto& [projection, rule] : rules_) {
+    learning_values = std::max<std::uint64_t>(learning_values, rule->synapse_state_size());
+  }
+  const double planned = 9.0 * static_cast<double>(synapses) +
+                         8.0 * static_cast<double>(learning_values) * static_cast<double>(synapses) +
+                         32.0 * static_cast<double>(rows) + 21.0 * static_cast<double>(net.neuron_count_) +
+                         4.0 * (config_.max_delay + 1.0) * static_cast<double>(accumulators);
+  const std::uint64_t limit = config_.memory_limit != 0 ? config_.memory_limit : available_memory_bytes();
+  if (limit != 0 && planned > static_cast<double>(limit)) {
+    const auto need = static_cast<std::uint64_t>(planned);
+    throw ConfigError("network", "memory",
+                      "building and running it needs about " + format_bytes(need) + " (" +
+                          std::to_string(net.neuron_count_) + " neurons, " + std::to_string(synapses) + " synapses, " +
+                          std::to_string(config_.max_delay + 1) + " delay slots) beyond its groups' state, more than the " +
+                          format_bytes(limit) +
+                          (config_.memory_limit != 0 ? " allowed" : " this machine has available"));
+  }
+}
+
 // Checks the synapse, fan-in and fan-out limits, and sizes every core's storage to the tally, so the
 // second pass only appends within capacity.
 void NetworkBuilder::reserve_cores(Network& net, const SynapseTally& tally) const {
@@ -645,6 +675,36 @@ void NetworkBuilder::complete_routes(Network& net) {
       }
     }
   }
+}
+
+std::uint64_t available_memory_bytes() {
+  std::ifstream meminfo("/proc/meminfo");
+  std::string key;
+  std::uint64_t kib = 0;
+  std::string unit;
+  while (meminfo >> key >> kib >> unit) {
+    if (key == "MemAvailable:") return kib * 1024;
+  }
+  const long pages = ::sysconf(_SC_AVPHYS_PAGES);
+  const long page_size = ::sysconf(_SC_PAGESIZE);
+  return pages > 0 && page_size > 0 ? static_cast<std::uint64_t>(pages) * static_cast<std::uint64_t>(page_size) : 0;
+}
+
+std::string format_bytes(std::uint64_t bytes) {
+  static constexpr const char* kUnits[] = {"B", "KiB", "MiB", "GiB", "TiB"};
+  double value = static_cast<double>(bytes);
+  std::size_t unit = 0;
+  while (value >= 1024.0 && unit + 1 < std::size(kUnits)) {
+    value /= 1024.0;
+    ++unit;
+  }
+  char text[32];
+  if (unit == 0) {
+    std::snprintf(text, sizeof text, "%llu B", static_cast<unsigned long long>(bytes));
+  } else {
+    std::snprintf(text, sizeof text, "%.1f %s", value, kUnits[unit]);
+  }
+  return text;
 }
 
 }  // namespace ganglion::runtime

@@ -61,7 +61,18 @@ struct NetworkConfig {
   std::uint32_t mesh_width = 8;  // cores per mesh row, for hop counting
   std::uint64_t seed = 1;
   std::uint64_t max_synapses = 1ULL << 31;  // refuse networks whose synapse storage would exceed this
+  // Bytes that building and running the network may plan for beyond its groups' state, which the groups
+  // already hold (NetworkBuilder's memory plan: synapses, rows, routes, fan-out, accumulators, learning
+  // state). A larger plan is a ConfigError naming its size, before any of it is allocated.
+  // 0: the memory this machine has available when build() runs (available_memory_bytes()).
+  std::uint64_t memory_limit = 0;
 };
+
+// The memory this machine has available now: MemAvailable from /proc/meminfo, else the free physical
+// pages (sysconf); 0 when neither can be read (then no plan is refused).
+std::uint64_t available_memory_bytes();
+// "86.9 KiB", "4.3 GiB": a byte count for people, one decimal, binary units.
+std::string format_bytes(std::uint64_t bytes);
 
 // How a projection's synapses are chosen.
 struct Connectivity {
@@ -311,6 +322,11 @@ class NetworkBuilder {
   std::vector<Slice> place_groups() const;
   void lay_out_cores(Network& net, const std::vector<Slice>& slices) const;
   SynapseTally count_synapses(const Network& net) const;
+  // What build() and a Simulator will allocate for this tally: per synapse 9 B (target, weight, delay) and
+  // 8 B per learning-state value when any projection learns, per row 32 B (row tables and its route), per
+  // neuron 21 B (core-local map, fan-out entry, spike flag), per compartment (max_delay + 1) × receptors
+  // × 4 B of accumulators. Refused when over config_.memory_limit (or what the machine has available).
+  void check_memory_plan(const Network& net, const SynapseTally& tally) const;
   void reserve_cores(Network& net, const SynapseTally& tally) const;
   void fill_rows_and_routes(Network& net) const;
   static void complete_routes(Network& net);

@@ -47,6 +47,44 @@ TEST(Network, GroupsFillCoresInOrderAndSplitWhereACoreIsFull) {
   EXPECT_EQ(net.group(1).first_id(), 3u);
 }
 
+// 1000 neurons on one core, a → a all to all: 10^6 synapses in 1000 rows, 17 delay slots of one receptor.
+// The plan is 9 B × 10^6 + 32 B × 1000 + 21 B × 1000 + 4 B × 17 × 1000 = 9 121 000 B (8.7 MiB).
+runtime::NetworkBuilder dense_thousand(std::uint64_t memory_limit) {
+  runtime::NetworkConfig config;
+  config.memory_limit = memory_limit;
+  runtime::NetworkBuilder b(config);
+  b.add_group<kernels::PaperLif>("a", 1000, {});
+  b.connect("a->a", "a", "a", runtime::Connectivity::all_to_all(),
+            runtime::WeightInit::constant(0.1f));
+  return b;
+}
+
+TEST(NetworkMemoryPlan, ANetworkOverTheMemoryLimitIsRefusedWithWhatItNeedsBeforeItIsAllocated) {
+  try {
+    (void)std::move(dense_thousand(1 << 20)).build();
+    FAIL() << "a 8.7 MiB plan was built under a 1 MiB limit";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "network: field 'memory': building and running it needs about 8.7 MiB (1000 neurons, 1000000 synapses, "
+              "17 delay slots) beyond its groups' state, more than the 1.0 MiB allowed");
+  }
+}
+
+TEST(NetworkMemoryPlan, ThePlanIsExactlyTheLimitThatBuildsItAndCoversWhatTheNetworkHolds) {
+  EXPECT_THROW((void)std::move(dense_thousand(9'120'999)).build(), ConfigError);
+  const runtime::Network net = std::move(dense_thousand(9'121'000)).build();
+  const std::size_t accumulators = 17 * 1000 * sizeof(float);
+  EXPECT_EQ(net.synapse_count(), 1'000'000u);
+  EXPECT_LE(net.synapse_bytes() + accumulators, 9'121'000u);
+}
+
+TEST(NetworkMemoryPlan, BytesAreWrittenForPeopleInBinaryUnits) {
+  EXPECT_EQ(runtime::format_bytes(512), "512 B");
+  EXPECT_EQ(runtime::format_bytes(89'000), "86.9 KiB");
+  EXPECT_EQ(runtime::format_bytes(std::uint64_t{4'617'089'843}), "4.3 GiB");
+  EXPECT_GT(runtime::available_memory_bytes(), 0u);
+}
+
 TEST(Network, APlacedGroupStartsOnItsCoreAndSkippedCoresStayEmpty) {
   NetworkBuilder b(cores_of(4));
   b.add_group<kernels::PaperLif>("a", 2, {});
