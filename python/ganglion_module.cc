@@ -45,6 +45,7 @@
 #include "kernels/cuba_network.h"
 #include "runtime/energy_profile.h"
 #include "runtime/energy_report.h"
+#include "runtime/recording.h"
 #include "runtime/simulator.h"
 #if GANGLION_HAVE_NIR
 #include "kernels/nir/circuit_graph.h"
@@ -309,6 +310,23 @@ class Network {
     }
     throw ConfigError("circuit '" + circuit_.name + "'", "recorders",
                       "no state recorder of group '" + group + "' field '" + field + "'");
+  }
+
+  // A weight recorder's snapshots: (ticks, values[snapshot, synapse id]); from the first recorder of
+  // `connection`. A snapshot at tick t holds the weights tick t delivered with, as the CSV ganglion-run writes.
+  py::tuple weight_snapshots(const std::string& connection) const {
+    check_readable();
+    const auto& recorders = circuit_.weight_recorders;
+    for (std::size_t i = 0; i < recorders.size(); ++i) {
+      if (recorders[i].connection != connection) continue;
+      const runtime::WeightMonitor& monitor = *session_->weight_monitors()[i];
+      auto ticks = adopt(std::vector<std::int64_t>(monitor.ticks().begin(), monitor.ticks().end()));
+      py::array values = adopt(std::vector<float>(monitor.values().begin(), monitor.values().end()));
+      return py::make_tuple(ticks, values.attr("reshape")(monitor.ticks().size(), monitor.synapses()));
+    }
+    throw ConfigError("circuit '" + circuit_.name + "'", "recorders",
+                      "no weight recorder of connection '" + connection + "' (add {kind: weights, connection: " +
+                          connection + ", every: N})");
   }
 
   // The group's own array of `field`, read-only, without a copy; `self` keeps the Network alive.
@@ -684,6 +702,7 @@ PYBIND11_MODULE(_ganglion, m) {
             return self.cast<const Network&>().state(self, group, field);
           },
           py::arg("group"), py::arg("field"))
+      .def("weight_snapshots", &Network::weight_snapshots, py::arg("connection"))
       .def("weights", &Network::weights, py::arg("projection"))
       .def("synapses", &Network::synapses, py::arg("projection"))
       .def("set_weights", &Network::set_weights, py::arg("projection"), py::arg("weights"))

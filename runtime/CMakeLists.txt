@@ -1,5 +1,5 @@
 # ganglion::runtime — scheduler, cores, spike queues, network storage, tick sources, event ingress,
-# energy ledger and profiles, recording, checkpoints. Knows nothing of hexapods, I2C or OpenCV.
+# energy ledger, profiles and workload metrics, recording, checkpoints. Knows nothing of hexapods, I2C or OpenCV.
 file(GLOB runtime_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 add_library(ganglion_runtime ${runtime_sources})
 add_library(ganglion::runtime ALIAS ganglion_runtime)

@@ -5,7 +5,6 @@ add_library(ganglion_energy_bench
   energy_bench_report.cc
   energy_options.cc
   host_meter.cc
-  workload_metrics.cc
   workloads.cc)
 add_library(ganglion::energy_bench ALIAS ganglion_energy_bench)
 target_link_libraries(ganglion_energy_bench PUBLIC ganglion::kernels ganglion::runtime PRIVATE ganglion_warnings)
@@ -52,4 +51,11 @@ if(GANGLION_BUILD_TESTS)
            COMMAND sh -c "${energy_emulator} \"$0\" --workload random --size ten; test $? -eq 2"
                    $<TARGET_FILE:ganglion_energy>)
   set_tests_properties(ganglion_energy.usage_error_exits_2 PROPERTIES LABELS apps)
+  # plot_energy.py on real reports: every normalisation drawn, equal work per bar, `paper` only when asked.
+  find_program(GANGLION_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+  ganglion_host_command(ganglion_energy energy_command)
+  add_test(NAME plot_energy.draws_equal_work_figures
+           COMMAND ${GANGLION_PYTHON3} ${PROJECT_SOURCE_DIR}/tests/plot/plot_energy_test.py ${energy_command}
+                   ${CMAKE_CURRENT_SOURCE_DIR}/plot_energy.py ${CMAKE_CURRENT_BINARY_DIR}/plot_test)
+  set_tests_properties(plot_energy.draws_equal_work_figures PROPERTIES LABELS apps ENVIRONMENT MPLBACKEND=Agg)
 endif()

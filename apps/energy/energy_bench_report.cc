@@ -53,97 +53,7 @@ std::string fixed(double value, int digits) {
   return buffer;
 }
 
-std::string bytes_text(std::uint64_t bytes) {
-  if (bytes < 1000) return std::to_string(bytes) + " B";
-  return std::to_string(bytes) + " B (" + runtime::format_si(static_cast<double>(bytes), "B") + ")";
-}
-
-json synaptic_operations_json(const SynapticOperations& ops) {
-  return {{"Dense", ops.dense},
-          {"Effective_MACs", ops.effective_macs},
-          {"Effective_ACs", ops.effective_acs},
-          {"delivered", ops.delivered}};
-}
-
 }  // namespace
-
-json metrics_json(const WorkloadMetrics& m) {
-  json groups = json::array();
-  for (const GroupMetrics& g : m.groups) {
-    groups.push_back({{"name", g.name},
-                      {"model", g.model},
-                      {"input", g.input},
-                      {"neurons", g.neurons},
-                      {"spikes", g.spikes},
-                      {"activation_sparsity", g.activation_sparsity},
-                      {"membrane_updates", g.membrane_updates},
-                      {"footprint_bytes", g.footprint_bytes}});
-  }
-  json projections = json::array();
-  for (const ProjectionMetrics& p : m.projections) {
-    projections.push_back({{"name", p.name},
-                           {"pre", p.pre},
-                           {"post", p.post},
-                           {"plastic", p.plastic},
-                           {"synapses", p.synapses},
-                           {"dense_weights", p.dense_weights},
-                           {"nonzero_weights", p.nonzero_weights},
-                           {"connection_sparsity", p.connection_sparsity},
-                           {"synaptic_operations", synaptic_operations_json(p.synaptic_operations)},
-                           {"footprint_bytes", p.footprint_bytes}});
-  }
-  return {{"neurons", m.neurons},
-          {"synapses", m.synapses},
-          {"possible_synapses", m.possible_synapses},
-          {"ticks", m.ticks},
-          {"synaptic_operations", synaptic_operations_json(m.synaptic_operations)},
-          {"activation_sparsity", m.activation_sparsity},
-          {"membrane_updates", m.membrane_updates},
-          {"connection_sparsity", m.connection_sparsity},
-          {"footprint_bytes", m.footprint_bytes},
-          {"synapse_bytes", m.synapse_bytes},
-          {"neuron_state_bytes", m.neuron_state_bytes},
-          {"routing_bytes", m.routing_bytes},
-          {"groups", std::move(groups)},
-          {"projections", std::move(projections)}};
-}
-
-std::string format_metrics(const WorkloadMetrics& m) {
-  const SynapticOperations& ops = m.synaptic_operations;
-  std::string out = "workload metrics (NeuroBench's, docs/energy.md)\n";
-  out += "  neurons                " + std::to_string(m.neurons) + "\n";
-  out += "  synapses               " + std::to_string(m.synapses) + " of " + std::to_string(m.possible_synapses) +
-         " possible\n";
-  out += "  synaptic operations    Dense " + std::to_string(ops.dense) + ", Effective_MACs " +
-         std::to_string(ops.effective_macs) + ", Effective_ACs " + std::to_string(ops.effective_acs) + " (delivered " +
-         std::to_string(ops.delivered) + ")\n";
-  out += "  activation sparsity    " + fixed(m.activation_sparsity, 6) + "\n";
-  out += "  membrane updates       " + std::to_string(m.membrane_updates) + "\n";
-  out += "  connection sparsity    " + fixed(m.connection_sparsity, 6) + "\n";
-  out += "  footprint              " + bytes_text(m.footprint_bytes) + ": synapses " + bytes_text(m.synapse_bytes) +
-         ", neuron state " + bytes_text(m.neuron_state_bytes) + "\n";
-  char line[256];
-  out += "  per group                          neurons      spikes  act. sparsity  membrane upd.  footprint B\n";
-  for (const GroupMetrics& g : m.groups) {
-    std::snprintf(line, sizeof line, "    %-30s %9llu %11llu %14.6f %14s %12llu\n",
-                  (g.name + (g.input ? " (input)" : "")).c_str(), static_cast<unsigned long long>(g.neurons),
-                  static_cast<unsigned long long>(g.spikes), g.activation_sparsity,
-                  g.input ? "-" : std::to_string(g.membrane_updates).c_str(),
-                  static_cast<unsigned long long>(g.footprint_bytes));
-    out += line;
-  }
-  out += "  per projection                     synapses  conn. sparsity         Dense   Eff. ACs  delivered  footprint B\n";
-  for (const ProjectionMetrics& p : m.projections) {
-    std::snprintf(line, sizeof line, "    %-30s %9llu %15.6f %13llu %10llu %10llu %12llu\n",
-                  (p.name + (p.plastic ? " (plastic)" : "")).c_str(), static_cast<unsigned long long>(p.synapses),
-                  p.connection_sparsity, static_cast<unsigned long long>(p.synaptic_operations.dense),
-                  static_cast<unsigned long long>(p.synaptic_operations.effective_acs),
-                  static_cast<unsigned long long>(p.synaptic_operations.delivered),
-                  static_cast<unsigned long long>(p.footprint_bytes));
-    out += line;
-  }
-  return out;
-}
 
 json workload_json(const WorkloadResult& result, std::span<const runtime::EnergyProfile> profiles) {
   const SeedRun& median = result.median();
@@ -164,7 +74,7 @@ json workload_json(const WorkloadResult& result, std::span<const runtime::Energy
   out["counts"] = report["counts"];
   out["profiles"] = report["profiles"];
 
-  out["metrics"] = metrics_json(median.metrics);
+  out["metrics"] = runtime::workload_metrics_json(median.metrics);
 
   const HostTotals totals = host_totals(result);
   const json host_per_synop = ratio(result.host.joules, static_cast<double>(totals.synaptic_operations));
@@ -250,7 +160,7 @@ json energy_bench_json(std::span<const WorkloadResult> results, std::span<const 
 
 std::string format_workload(const WorkloadResult& result, std::span<const runtime::EnergyProfile> profiles) {
   const SeedRun& median = result.median();
-  const WorkloadMetrics& m = median.metrics;
+  const runtime::WorkloadMetrics& m = median.metrics;
   std::string out;
   out += "== " + result.name + " ==\n" + result.description + "\n";
   out += "runs: " + std::to_string(result.runs.size()) + " (seeds " + std::to_string(result.runs.front().seed) + ".." +
@@ -265,7 +175,7 @@ std::string format_workload(const WorkloadResult& result, std::span<const runtim
                              : std::string("did not converge")) +
            ", " + std::to_string(median.cpg_spikes) + " CPG spikes during learning\n";
   }
-  out += "\n" + format_metrics(m) + "\n";
+  out += "\n" + runtime::format_workload_metrics(m) + "\n";
 
   const auto reports = price_all(median.counts, profiles);
   out += runtime::format_energy_report(median.counts, reports);

@@ -11,7 +11,7 @@
 //                       null = not modelled }, "spikes_per_joule", "synaptic_operations_per_joule",
 //                       "joules_per_tick", "joules_per_learning_update" } ]   — of the median run; the
 //                   ratios are null when their divisor is 0,
-//       "metrics":  metrics_json of the median run (below),
+//       "metrics":  runtime::workload_metrics_json of the median run (runtime/workload_metrics.h),
 //       "host":     { wall_seconds, cpu_seconds, joules, joules_source ("rapl" | "estimate"), watts,
 //                     rapl_status, threads, build_seconds, synaptic_operations, neuron_updates,
 //                     joules_per_synaptic_operation, joules_per_neuron_update,
@@ -24,18 +24,6 @@
 //                       convergence_tick, cpg_spikes, run_counts } ] }
 //     joules_per_learning_update = total_joules / learning_updates: the energy of the whole run
 //     amortised over its weight updates.
-//   metrics_json(metrics)  NeuroBench's metrics (apps/energy/workload_metrics.h has each definition):
-//     { neurons, synapses, possible_synapses, ticks,
-//       synaptic_operations: { Dense, Effective_MACs, Effective_ACs, delivered },
-//       activation_sparsity, membrane_updates, connection_sparsity,
-//       footprint_bytes, synapse_bytes, neuron_state_bytes, routing_bytes,
-//       groups: [ { name, model, input, neurons, spikes, activation_sparsity, membrane_updates,
-//                   footprint_bytes } ],
-//       projections: [ { name, pre, post, plastic, synapses, dense_weights, nonzero_weights,
-//                        connection_sparsity, synaptic_operations: {…}, footprint_bytes } ] }
-//     Format 2 made synaptic_operations this object (format 1 had the delivered count alone) and added
-//     ticks, membrane_updates, routing_bytes, groups and projections.
-//   format_metrics(metrics)  the same for the terminal: the totals, then a row per group and per projection.
 //   energy_bench_json(results, profiles, version)  { "tool": "ganglion-energy", "version", "format_version": 2,
 //     "estimate_note", "profiles": [names], "workloads": [ workload_json… ] }
 //   format_workload(result, profiles)  the same for the terminal: a heading, the metrics, the energy table
@@ -60,7 +48,5 @@ nlohmann::json workload_json(const WorkloadResult& result, std::span<const runti
 nlohmann::json energy_bench_json(std::span<const WorkloadResult> results,
                                  std::span<const runtime::EnergyProfile> profiles, std::string_view version);
 std::string format_workload(const WorkloadResult& result, std::span<const runtime::EnergyProfile> profiles);
-nlohmann::json metrics_json(const WorkloadMetrics& metrics);
-std::string format_metrics(const WorkloadMetrics& metrics);
 
 }  // namespace ganglion::apps::energy

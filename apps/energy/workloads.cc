@@ -60,7 +60,7 @@ void run_seeds(WorkloadResult& result, const WorkloadSpec& spec, Tick ticks, Hos
     const double build_start = monotonic_seconds();
     runtime::Network network = make(seed);
     runtime::Simulator simulator(network);
-    const SynapticOperationObserver observer(simulator);
+    const runtime::SynapticOperationObserver observer(simulator);
     runtime::stop_at_tick_boundary(simulator);
     result.build_seconds += monotonic_seconds() - build_start;
     meter.start();
@@ -79,7 +79,7 @@ void run_seeds(WorkloadResult& result, const WorkloadSpec& spec, Tick ticks, Hos
     run.seed = seed;
     run.counts = simulator.counts();
     run.run_counts = run.counts;
-    run.metrics = workload_metrics(network, simulator, observer, builtin_registry());
+    run.metrics = runtime::workload_metrics(network, simulator, observer, builtin_registry());
     result.runs.push_back(run);
     result.median_pool.push_back(result.runs.size() - 1);
   }
@@ -156,7 +156,7 @@ WorkloadResult run_circuit(const WorkloadSpec& spec, HostMeter& meter) {
     circuit::Circuit c = circuit::load_circuit(spec.circuit_file, registry, options);
     runtime::Simulator simulator(*c.network);
     circuit::CircuitSession session(c, simulator);
-    const SynapticOperationObserver observer(simulator);
+    const runtime::SynapticOperationObserver observer(simulator);
     runtime::stop_at_tick_boundary(simulator);
     result.build_seconds += monotonic_seconds() - build_start;
     if (s == 0) {
@@ -180,7 +180,7 @@ WorkloadResult run_circuit(const WorkloadSpec& spec, HostMeter& meter) {
     run.seed = c.network->config().seed;
     run.counts = simulator.counts();
     run.run_counts = run.counts;
-    run.metrics = workload_metrics(*c.network, simulator, observer, registry);
+    run.metrics = runtime::workload_metrics(*c.network, simulator, observer, registry);
     result.runs.push_back(run);
     result.median_pool.push_back(result.runs.size() - 1);
   }
@@ -203,7 +203,7 @@ void observe_hexapod_median(WorkloadResult& result, const hx::SweepSpec& sweep) 
   config.rule_params.learning_rate = sweep.learning_rates.front();
   config.seed = median.seed;
   hx::HexapodLoop loop(config);
-  const SynapticOperationObserver observer(loop.simulator());
+  const runtime::SynapticOperationObserver observer(loop.simulator());
   if (median.converged) {
     loop.run(median.convergence_tick);
   } else {
@@ -211,7 +211,7 @@ void observe_hexapod_median(WorkloadResult& result, const hx::SweepSpec& sweep) 
     loop.finish();
   }
   GANGLION_CHECK(loop.simulator().counts() == median.counts, "the hexapod run observed again gave other counts");
-  median.metrics = workload_metrics(loop.network(), loop.simulator(), observer, builtin_registry());
+  median.metrics = runtime::workload_metrics(loop.network(), loop.simulator(), observer, builtin_registry());
 }
 
 WorkloadResult run_hexapod(const WorkloadSpec& spec, HostMeter& meter) {

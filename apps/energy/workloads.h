@@ -38,7 +38,7 @@
 #include <vector>
 
 #include "apps/energy/host_meter.h"
-#include "apps/energy/workload_metrics.h"
+#include "runtime/workload_metrics.h"
 #include "runtime/energy_ledger.h"
 #include "runtime/types.h"
 
@@ -58,7 +58,7 @@ struct WorkloadSpec {
 struct SeedRun {
   std::uint64_t seed = 0;
   runtime::Counts counts{};       // the counts priced for this run
-  WorkloadMetrics metrics{};
+  runtime::WorkloadMetrics metrics{};
   // hexapod only
   bool has_learning_outcome = false;
   bool converged = false;

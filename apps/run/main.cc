@@ -6,7 +6,7 @@
 //
 // Writes into DIR: what the circuit's recorders name, actuators.csv when it binds actuators,
 // final_weights.csv when it has plastic connections (kernels/circuit/session.h), energy.json
-// (runtime/energy_report.h), config.json (the resolved circuit and the run's flags), and with --serve the
+// (runtime/energy_report.h, with NeuroBench's "metrics" of runtime/workload_metrics.h), config.json (the resolved circuit and the run's flags), and with --serve the
 // dashboard's control token, dashboard_token (apps/run/run_dashboard.h).
 // Prints the energy report. Exit codes: 0 success; 1 the run failed (I/O, a runtime error);
 // 2 usage error (flags); 3 the circuit, a plug-in or an energy profile was rejected.
@@ -33,6 +33,7 @@
 #include "runtime/simulator.h"
 #include "runtime/stop_signals.h"
 #include "runtime/tick_source.h"
+#include "runtime/workload_metrics.h"
 #if GANGLION_HAVE_NIR
 #include "kernels/nir/circuit_graph.h"
 #include "kernels/nir/run_nir.h"
@@ -258,6 +259,7 @@ int main(int argc, char** argv) {
     const unsigned threads = o.threads != 0 ? o.threads : runtime::auto_thread_count(*circuit.network);
     runtime::Simulator simulator(*circuit.network, runtime::SimulatorOptions{threads});
     circuit::CircuitSession session(circuit, simulator);
+    const runtime::SynapticOperationObserver observer(simulator);
     runtime::stop_at_tick_boundary(simulator);  // SIGINT/SIGTERM: the ticks run so far are written, as below
     std::unique_ptr<apps::run::CircuitDashboard> dashboard;
     if (o.serve) {
@@ -291,7 +293,10 @@ int main(int argc, char** argv) {
     const runtime::Counts counts = simulator.counts();
     std::vector<runtime::EnergyReport> reports;
     for (const auto& profile : profiles) reports.push_back(runtime::price_counts(counts, profile));
-    write_json(o.out / "energy.json", runtime::energy_report_json(counts, reports));
+    nlohmann::json energy = runtime::energy_report_json(counts, reports);
+    energy["metrics"] = runtime::workload_metrics_json(
+        runtime::workload_metrics(*circuit.network, simulator, observer, registry));
+    write_json(o.out / "energy.json", energy);
     std::vector<std::string> files = session.write_outputs(o.out);
     if (session.write_final_weights(o.out)) files.push_back(circuit::CircuitSession::kFinalWeightsFile);
     files.push_back("energy.json");

@@ -1,5 +1,5 @@
 """Pair STDP from Poisson inputs onto paper-LIF neurons (examples/circuits/poisson_stdp.yaml): the weights of
-the plastic projection, read as numpy arrays every 50 ticks, drawn over time.
+the plastic projection, from the circuit's weight recorder (a snapshot every 50 ticks), drawn over time.
 
     python3 examples/python/stdp_weights.py     # writes stdp_weights.png here
 """
@@ -7,19 +7,13 @@ the plastic projection, read as numpy arrays every 50 ticks, drawn over time.
 import _paths
 
 import matplotlib.pyplot as plt
-import numpy as np
 
 import ganglion
 
 ticks = 500 if _paths.QUICK else 3000
-every = 50
-net = ganglion.load(_paths.CIRCUITS / "poisson_stdp.yaml")
-times, weights = [0], [net.weights("poisson->out")]
-while net.tick < ticks:
-    net.run(every)
-    times.append(net.tick)
-    weights.append(net.weights("poisson->out"))  # the pending learning step applied: as ganglion-run reports
-weights = np.array(weights)  # (samples, synapses)
+net = ganglion.load(_paths.CIRCUITS / "poisson_stdp.yaml")  # its weight recorder snapshots every 50 ticks
+net.run(ticks)
+times, weights = net.weight_snapshots("poisson->out")  # ticks, and (snapshots, synapses)
 
 fig, (ax_lines, ax_hist) = plt.subplots(1, 2, figsize=(10, 4))
 ax_lines.plot(times, weights, linewidth=0.5, alpha=0.6)

@@ -8,6 +8,7 @@
 #include <optional>
 #include <stdexcept>
 
+#include "kernels/builtin_registry.h"
 #include "kernels/nir/importer.h"
 #include "kernels/nir/npy.h"
 #include "runtime/atomic_file.h"
@@ -17,6 +18,7 @@
 #include "runtime/run_folder.h"
 #include "runtime/simulator.h"
 #include "runtime/stop_signals.h"
+#include "runtime/workload_metrics.h"
 
 namespace ganglion::nir {
 namespace {
@@ -243,6 +245,7 @@ int run_nir_command(const std::vector<std::string>& args, std::ostream& out, std
     const unsigned threads = o.threads != 0 ? o.threads : runtime::auto_thread_count(*graph.network);
     runtime::Simulator simulator(*graph.network, runtime::SimulatorOptions{threads});
     NirSession session(graph, simulator, std::move(inputs), o.ticks);
+    const runtime::SynapticOperationObserver observer(simulator);
     // SIGINT/SIGTERM: the steps not run stay zero in the outputs, and config.json says where it stopped.
     runtime::stop_at_tick_boundary(simulator);
     const runtime::RunResult result = simulator.run(session.ticks());
@@ -259,7 +262,12 @@ int run_nir_command(const std::vector<std::string>& args, std::ostream& out, std
     const runtime::Counts counts = simulator.counts();
     std::vector<runtime::EnergyReport> reports;
     for (const auto& profile : profiles) reports.push_back(runtime::price_counts(counts, profile));
-    write_json(o.out / "energy.json", runtime::energy_report_json(counts, reports));
+    nlohmann::json energy = runtime::energy_report_json(counts, reports);
+    runtime::Registry registry;
+    kernels::register_builtin_kernels(registry);
+    energy["metrics"] = runtime::workload_metrics_json(
+        runtime::workload_metrics(*graph.network, simulator, observer, registry));
+    write_json(o.out / "energy.json", energy);
     files.push_back("energy.json");
     files.push_back("config.json");
     nlohmann::json groups = nlohmann::json::array();

@@ -58,6 +58,8 @@ class Network:
         """spikes(t) of the last tick run, global neuron ids."""
     def probe(self, group: str, field: str) -> tuple[npt.NDArray[np.int64], npt.NDArray[np.float64]]:
         """A state recorder's samples: ticks, and values of shape (samples, neurons)."""
+    def weight_snapshots(self, connection: str) -> tuple[npt.NDArray[np.int64], npt.NDArray[np.float32]]:
+        """A weight recorder's snapshots: ticks, and weights of shape (snapshots, synapses) by synapse id."""
     def state(self, group: str, field: str) -> npt.NDArray[Any]:
         """The group's state field now, a read-only view (no copy) that changes as the network runs."""
     def weights(self, projection: str) -> npt.NDArray[np.float32]:

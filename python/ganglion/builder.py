@@ -79,6 +79,10 @@ class CircuitBuilder:
         self._description["recorders"].append(entry)
         return self
 
+    def record_weights(self, connection, every=1, **keys):
+        self._description["recorders"].append({"kind": "weights", "connection": connection, "every": int(every), **keys})
+        return self
+
     def description(self):
         """The circuit as a dict with the keys of a circuit file (empty lists left out)."""
         return {key: value for key, value in self._description.items() if value != []}

@@ -1,9 +1,8 @@
-// NeuroBench's metrics (apps/energy/workload_metrics.h) of a 3-layer network counted by hand, the same at
+// NeuroBench's metrics (runtime/workload_metrics.h) of a 3-layer network counted by hand, the same at
 // any thread count and placement, and effective operations that follow a plastic weight to zero.
 #include <gtest/gtest.h>
 
-#include "apps/energy/energy_bench_report.h"
-#include "apps/energy/workload_metrics.h"
+#include "runtime/workload_metrics.h"
 #include "kernels/builtin_registry.h"
 #include "kernels/paper_lif.h"
 #include "kernels/sources.h"
@@ -11,7 +10,7 @@
 #include "runtime/simulator.h"
 #include "tests/runtime/test_networks_support.h"
 
-namespace ganglion::apps::energy {
+namespace ganglion::runtime {
 namespace {
 
 constexpr Tick kTicks = 6;
@@ -165,7 +164,7 @@ TEST(NeuroBenchMetrics, PlasticEffectiveOperationsSkipAWeightThatLearningMadeZer
 
 TEST(NeuroBenchMetrics, JsonHasNeuroBenchsSplitPerProjectionAndInTotal) {
   const WorkloadMetrics m = run_three_layers(1024, 1);
-  const nlohmann::json j = metrics_json(m);
+  const nlohmann::json j = workload_metrics_json(m);
   EXPECT_EQ(j["synaptic_operations"],
             (nlohmann::json{{"Dense", 72}, {"Effective_MACs", 0}, {"Effective_ACs", 12}, {"delivered", 17}}));
   EXPECT_EQ(j["projections"][1]["synaptic_operations"],
@@ -174,11 +173,11 @@ TEST(NeuroBenchMetrics, JsonHasNeuroBenchsSplitPerProjectionAndInTotal) {
   EXPECT_EQ(j["groups"][2]["membrane_updates"], 6);
   EXPECT_EQ(j["groups"][0]["input"], true);
   EXPECT_EQ(j["membrane_updates"], 12);
-  const std::string text = format_metrics(m);
+  const std::string text = format_workload_metrics(m);
   EXPECT_NE(text.find("synaptic operations    Dense 72, Effective_MACs 0, Effective_ACs 12 (delivered 17)\n"),
             std::string::npos)
       << text;
 }
 
 }  // namespace
-}  // namespace ganglion::apps::energy
+}  // namespace ganglion::runtime

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "apps/energy/random_network.h"
-#include "apps/energy/workload_metrics.h"
+#include "runtime/workload_metrics.h"
 #include "apps/energy/workloads.h"
 #include "kernels/builtin_registry.h"
 #include "kernels/cuba_network.h"
@@ -74,7 +74,7 @@ runtime::Network make_two_neuron_network(std::uint32_t compartments) {
 TEST(ExactCounts, ConstructedNetworkMatchesHandArithmetic) {
   runtime::Network network = make_two_neuron_network(1024);
   runtime::Simulator simulator(network);
-  const SynapticOperationObserver observer(simulator);
+  const runtime::SynapticOperationObserver observer(simulator);
   simulator.run(6);
   const runtime::Counts c = simulator.counts();
   EXPECT_EQ(c.spikes, 6u + 2u * 2u);               // src every tick; a0, a1 at ticks 2 and 5
@@ -88,7 +88,7 @@ TEST(ExactCounts, ConstructedNetworkMatchesHandArithmetic) {
 
   runtime::Registry registry;
   kernels::register_builtin_kernels(registry);
-  const WorkloadMetrics m = workload_metrics(network, simulator, observer, registry);
+  const runtime::WorkloadMetrics m = runtime::workload_metrics(network, simulator, observer, registry);
   EXPECT_EQ(m.neurons, 3u);
   EXPECT_EQ(m.synapses, 2u);
   EXPECT_EQ(m.possible_synapses, 2u);

@@ -10,15 +10,10 @@ import subprocess
 import sys
 import unittest
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.image  # noqa: E402
-import numpy as np  # noqa: E402
+from png_check import assert_drawn
 
 SOURCE = pathlib.Path(__file__).resolve().parents[2]
 GANGLION_RUN, GANGLION_PLOT, WORK = sys.argv[1], sys.argv[2], pathlib.Path(sys.argv[3])
-PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 
 
 def ganglion_run(circuit, out, ticks=300):
@@ -37,16 +32,6 @@ class GanglionPlot(unittest.TestCase):
         cls.run_dir = WORK / "poisson_stdp"
         ganglion_run(SOURCE / "examples" / "circuits" / "poisson_stdp.yaml", cls.run_dir)
 
-    def assert_drawn(self, png):
-        self.assertTrue(png.is_file(), png)
-        data = png.read_bytes()
-        self.assertEqual(data[:8], PNG_SIGNATURE, png)
-        image = matplotlib.image.imread(png)
-        self.assertGreaterEqual(min(image.shape[:2]), 200, png)
-        # Not a blank canvas: it has more than a handful of colours.
-        colours = np.unique(image.reshape(-1, image.shape[2]), axis=0)
-        self.assertGreater(len(colours), 10, png)
-
     def test_every_kind_is_drawn_from_a_run_folder_that_records_it(self):
         out = WORK / "plots_all"
         shutil.rmtree(out, ignore_errors=True)
@@ -56,14 +41,14 @@ class GanglionPlot(unittest.TestCase):
         self.assertEqual(result.stdout.splitlines(), [str(out / name) for name in names])
         self.assertEqual(sorted(p.name for p in out.iterdir()), names)
         for name in names:
-            self.assert_drawn(out / name)
+            assert_drawn(self, out / name)
 
     def test_default_output_folder_is_plots_inside_the_run_folder(self):
         shutil.rmtree(self.run_dir / "plots", ignore_errors=True)
         result = plot(self.run_dir, "--plot", "weights")
         self.assertEqual(result.returncode, 0, result.stderr)
         self.assertEqual(sorted(p.name for p in (self.run_dir / "plots").iterdir()), ["weights.png"])
-        self.assert_drawn(self.run_dir / "plots" / "weights.png")
+        assert_drawn(self, self.run_dir / "plots" / "weights.png")
 
     def test_asking_for_a_kind_the_run_did_not_record_names_the_recorder_to_add(self):
         run_dir = WORK / "cuba_small"

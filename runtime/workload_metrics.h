@@ -1,5 +1,6 @@
-// ganglion/apps/energy/workload_metrics.h — NeuroBench's workload and static metrics of a network and a run,
-// per group, per projection and in total.
+// ganglion/runtime/workload_metrics.h — NeuroBench's workload and static metrics of a network and a run,
+// per group, per projection and in total, and their JSON and terminal forms. ganglion-energy's "metrics"
+// and ganglion-run's energy.json "metrics" (circuits and NIR graphs) are both made here.
 //
 // Definitions follow NeuroBench (Yik et al. 2024, "NeuroBench: A Framework for Benchmarking Neuromorphic
 // Computing Algorithms and Systems"; the NeuroBench/neurobench harness, docs/metrics/). A projection is a
@@ -33,6 +34,18 @@
 //                    fan-out table and row index ends shared by all. Accumulator rings and outboxes are the
 //                    simulator's working memory, not the model's, and are not included.
 //
+//   workload_metrics_json(metrics)  the figures as JSON:
+//     { neurons, synapses, possible_synapses, ticks,
+//       synaptic_operations: { Dense, Effective_MACs, Effective_ACs, delivered },
+//       activation_sparsity, membrane_updates, connection_sparsity,
+//       footprint_bytes, synapse_bytes, neuron_state_bytes, routing_bytes,
+//       groups: [ { name, model, input, neurons, spikes, activation_sparsity, membrane_updates,
+//                   footprint_bytes } ],
+//       projections: [ { name, pre, post, plastic, synapses, dense_weights, nonzero_weights,
+//                        connection_sparsity, synaptic_operations: {…}, footprint_bytes } ] }
+//   format_workload_metrics(metrics)  the same for the terminal: the totals, then a row per group and per
+//     projection.
+//
 // SynapticOperationObserver watches a Simulator's io phase: at tick t the spikes of t − 1 have just been
 // delivered, with the weights the learn step of t − 1 left, which are the weights it sees then. It counts
 // each neuron's delivered spikes, and for plastic projections the non-zero weights of the rows they reached,
@@ -42,6 +55,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -50,12 +64,12 @@
 #include "runtime/registry.h"
 #include "runtime/simulator.h"
 
-namespace ganglion::apps::energy {
+namespace ganglion::runtime {
 
 class SynapticOperationObserver {
  public:
   // Adds an output hook; `simulator` must outlive the observer, and run no tick before it is made.
-  explicit SynapticOperationObserver(runtime::Simulator& simulator);
+  explicit SynapticOperationObserver(Simulator& simulator);
   SynapticOperationObserver(const SynapticOperationObserver&) = delete;
   SynapticOperationObserver& operator=(const SynapticOperationObserver&) = delete;
 
@@ -66,13 +80,13 @@ class SynapticOperationObserver {
 
  private:
   struct PlasticRow {
-    runtime::CoreId core;
+    CoreId core;
     std::uint32_t begin, end;  // synapses in Core::weight
     ProjectionId projection;
   };
-  void on_io(runtime::IoPhase& io);
+  void on_io(IoPhase& io);
 
-  const runtime::Network& network_;
+  const Network& network_;
   std::vector<std::uint32_t> plastic_begin_;  // per neuron + 1: its rows in plastic_rows_
   std::vector<PlasticRow> plastic_rows_;
   std::vector<NeuronId> previous_;            // spikes of the last tick, delivered by the next
@@ -129,10 +143,12 @@ struct WorkloadMetrics {
   std::vector<ProjectionMetrics> projections;  // in projection order
 };
 
-std::uint64_t neuron_state_bytes(runtime::Network& network);
+std::uint64_t neuron_state_bytes(Network& network);
 // After `simulator` ran its ticks on `network` (from tick 0) with `observer` attached from the start.
 // `registry` tells input generators from neuron models (Registry::find_generator by model name).
-WorkloadMetrics workload_metrics(runtime::Network& network, const runtime::Simulator& simulator,
-                                 const SynapticOperationObserver& observer, const runtime::Registry& registry);
+WorkloadMetrics workload_metrics(Network& network, const Simulator& simulator,
+                                 const SynapticOperationObserver& observer, const Registry& registry);
+nlohmann::json workload_metrics_json(const WorkloadMetrics& metrics);
+std::string format_workload_metrics(const WorkloadMetrics& metrics);
 
-}  // namespace ganglion::apps::energy
+}  // namespace ganglion::runtime
