@@ -85,7 +85,9 @@ TEST(RunEnergyMetrics, EnergyJsonHasTheHandCountedNeuroBenchMetricsOfTheCircuit)
 }
 
 TEST(RunEnergyMetrics, MetricsAreTheSameAtTwoThreadsOverFourCores) {
-  nlohmann::json metrics = run_energy_json("--threads 2 --set compartments=2")["metrics"];
+  const nlohmann::json energy = run_energy_json("--threads 2 --set compartments=2");
+  EXPECT_EQ(energy["counts"]["routed_messages"], 21);  // spikes now cross cores
+  nlohmann::json metrics = energy["metrics"];
   erase_placement_bytes(metrics);
   EXPECT_EQ(metrics, hand_counted_metrics()) << metrics.dump(2);
 }

@@ -19,7 +19,8 @@ namespace fs = std::filesystem;
 using testing::test_file;
 
 // T1's input has 34 spikes over its 1000 steps; the LIF fires 4 times (importer_test.cc). The run is 1000
-// steps + 1 tick of latency. The input relay group is an input; the LIF group is the one activation layer.
+// steps + 1 tick of latency. The input relay group is an input; the LIF group is the one activation
+// layer, so the total membrane updates are its own.
 // Every input spike is delivered through the one synapse (weight 1): 34 delivered and effective operations;
 // Dense is one pair every tick.
 TEST(RunNirMetrics, EnergyJsonHasTheHandCountedNeuroBenchMetricsOfTaskT1) {
@@ -44,15 +45,19 @@ TEST(RunNirMetrics, EnergyJsonHasTheHandCountedNeuroBenchMetricsOfTaskT1) {
   EXPECT_EQ(m["synaptic_operations"]["delivered"], energy["counts"]["synaptic_operations"]);
   EXPECT_EQ(m["connection_sparsity"], 0.0);
   EXPECT_EQ(m["activation_sparsity"], 1.0 - 4.0 / 1001.0);
+  // The importer makes the LIF node's group first and the Input node's relay group after it.
   ASSERT_EQ(m["groups"].size(), 2u);
-  EXPECT_EQ(m["groups"][0]["model"], "relay_source");
-  EXPECT_EQ(m["groups"][0]["input"], true);
-  EXPECT_EQ(m["groups"][0]["spikes"], 34);
-  EXPECT_EQ(m["groups"][0]["membrane_updates"], 0);
-  EXPECT_EQ(m["groups"][1]["model"], "nir_neuron");
-  EXPECT_EQ(m["groups"][1]["input"], false);
-  EXPECT_EQ(m["groups"][1]["spikes"], 4);
-  EXPECT_EQ(m["membrane_updates"], m["groups"][1]["membrane_updates"]);
+  const nlohmann::json& lif = m["groups"][0];
+  const nlohmann::json& input = m["groups"][1];
+  EXPECT_EQ(input["model"], "relay_source");
+  EXPECT_EQ(input["input"], true);
+  EXPECT_EQ(input["spikes"], 34);
+  EXPECT_EQ(input["membrane_updates"], 0);
+  EXPECT_EQ(lif["model"], "nir_neuron");
+  EXPECT_EQ(lif["input"], false);
+  EXPECT_EQ(lif["spikes"], 4);
+  EXPECT_EQ(lif["activation_sparsity"], 1.0 - 4.0 / 1001.0);
+  EXPECT_EQ(m["membrane_updates"], lif["membrane_updates"]);
   ASSERT_EQ(m["projections"].size(), 1u);
   EXPECT_EQ(m["projections"][0]["synaptic_operations"], m["synaptic_operations"]);
   EXPECT_EQ(m["projections"][0]["nonzero_weights"], 1);
