@@ -53,3 +53,13 @@ target_link_libraries(ganglion-hexapod PRIVATE ganglion_hexapod_app ganglion_war
 set_target_properties(ganglion-hexapod PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/apps)
 install(TARGETS ganglion-hexapod RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 ganglion_man_page(ganglion-hexapod ganglion-hexapod "learn a tripod gait with a spiking central pattern generator, in simulation or on a RaspClaws hexapod")
+
+if(GANGLION_BUILD_TESTS)
+  # plots.py on a real run folder and sweep folder: every figure is written and not blank.
+  find_program(GANGLION_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+  ganglion_host_command(ganglion-hexapod hexapod_command)
+  add_test(NAME hexapod_plots.draws_run_and_sweep_folders
+           COMMAND ${GANGLION_PYTHON3} ${PROJECT_SOURCE_DIR}/tests/plot/hexapod_plots_test.py ${hexapod_command}
+                   ${CMAKE_CURRENT_SOURCE_DIR}/plots.py ${CMAKE_CURRENT_BINARY_DIR}/plot_test)
+  set_tests_properties(hexapod_plots.draws_run_and_sweep_folders PROPERTIES LABELS apps ENVIRONMENT MPLBACKEND=Agg)
+endif()
