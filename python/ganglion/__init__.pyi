@@ -72,7 +72,8 @@ class Network:
     def inject(self, group: str, neuron: int, value: float, receptor: int = ...) -> None:
         """Input into a neuron, arriving at the next tick."""
     def energy(self, profiles: Sequence[str] | None = ...) -> dict[str, Any]:
-        """energy.json as a dict: counts, one entry per profile (default: the circuit's), numerical_warnings."""
+        """ganglion-run's energy.json without its metrics, as a dict: counts, one entry per profile (default: the
+        circuit's), numerical_warnings."""
     def save_checkpoint(self, path: _Path) -> None: ...
     def load_checkpoint(self, path: _Path) -> None: ...
     def write_outputs(self, dir: _Path) -> list[str]:

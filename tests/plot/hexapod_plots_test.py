@@ -33,21 +33,19 @@ class HexapodPlots(unittest.TestCase):
                         "paper", "--ticks", "300", "--threads", "1", "--out", str(cls.sweep_dir)], check=True,
                        stdout=subprocess.DEVNULL)
 
-    def test_every_figure_of_a_run_folder_is_drawn(self):
-        shutil.rmtree(self.run_dir / "plots", ignore_errors=True)
-        result = plots(self.run_dir)
+    def assert_every_figure_drawn(self, folder, figures):
+        shutil.rmtree(folder / "plots", ignore_errors=True)
+        result = plots(folder)
         self.assertEqual(result.returncode, 0, result.stderr)
-        self.assertEqual(sorted(p.name for p in (self.run_dir / "plots").iterdir()), RUN_FIGURES)
-        for name in RUN_FIGURES:
-            assert_drawn(self, self.run_dir / "plots" / name)
+        self.assertEqual(sorted(p.name for p in (folder / "plots").iterdir()), figures)
+        for name in figures:
+            assert_drawn(self, folder / "plots" / name)
+
+    def test_every_figure_of_a_run_folder_is_drawn(self):
+        self.assert_every_figure_drawn(self.run_dir, RUN_FIGURES)
 
     def test_every_figure_of_a_sweep_folder_is_drawn(self):
-        shutil.rmtree(self.sweep_dir / "plots", ignore_errors=True)
-        result = plots(self.sweep_dir)
-        self.assertEqual(result.returncode, 0, result.stderr)
-        self.assertEqual(sorted(p.name for p in (self.sweep_dir / "plots").iterdir()), SWEEP_FIGURES)
-        for name in SWEEP_FIGURES:
-            assert_drawn(self, self.sweep_dir / "plots" / name)
+        self.assert_every_figure_drawn(self.sweep_dir, SWEEP_FIGURES)
 
     def test_a_folder_of_neither_kind_is_an_error(self):
         empty = WORK / "empty"
