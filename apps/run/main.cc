@@ -6,8 +6,9 @@
 //
 // Writes into DIR: what the circuit's recorders name, actuators.csv when it binds actuators,
 // final_weights.csv when it has plastic connections (kernels/circuit/session.h), energy.json
-// (runtime/energy_report.h, with NeuroBench's "metrics" of runtime/workload_metrics.h), config.json (the resolved circuit and the run's flags), and with --serve the
-// dashboard's control token, dashboard_token (apps/run/run_dashboard.h).
+// (runtime/energy_report.h, with NeuroBench's "metrics" of runtime/workload_metrics.h), config.json (the
+// resolved circuit and the run's flags), and with --serve the dashboard's control token, dashboard_token
+// (apps/run/run_dashboard.h).
 // Prints the energy report. Exit codes: 0 success; 1 the run failed (I/O, a runtime error);
 // 2 usage error (flags); 3 the circuit, a plug-in or an energy profile was rejected.
 #include <algorithm>
