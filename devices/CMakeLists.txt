@@ -1,8 +1,6 @@
 # ganglion::devices — I2C buses, the PCA9685 and MPU-6050 drivers and register models, the RaspClaws servo
 # array and step primitive, the IMU sampler and balance detector, GPIO. Knows the runtime only through
 # event ingress (runtime/ingress.h). Optional parts are their own targets (camera/, sim/).
-find_package(yaml-cpp REQUIRED)
-
 add_library(ganglion_devices
   attitude_estimator.cc
   balance_detector.cc
@@ -26,7 +24,7 @@ target_include_directories(ganglion_devices PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/ganglion>)
 target_link_libraries(ganglion_devices
   PUBLIC ganglion::runtime Boost::headers Eigen3::Eigen Threads::Threads
-  PRIVATE yaml-cpp ganglion_warnings)
+  PRIVATE ganglion_warnings)
 set_target_properties(ganglion_devices PROPERTIES OUTPUT_NAME ganglion-devices EXPORT_NAME devices)
 
 # GPIO through libgpiod 1.6's C++ binding. Without it nothing GPIO is defined, and the build says so.

@@ -1,15 +1,10 @@
 #include "devices/servo_calibration.h"
 
-#include <yaml-cpp/yaml.h>
-
-#include <cerrno>
-#include <cstring>
-#include <fstream>
+#include <limits>
 #include <map>
 #include <optional>
-#include <set>
-#include <sstream>
 
+#include "runtime/config_tree.h"
 #include "runtime/types.h"
 
 namespace ganglion::devices {
@@ -52,97 +47,65 @@ std::string servo_field(int channel, const std::string& field) {
   return "servos." + std::string(raspclaws::kServoNames[channel]) + "." + field;
 }
 
-class Reader {
- public:
-  explicit Reader(std::string source) : source_(std::move(source)) {}
+using runtime::ConfigMap;
+using runtime::ConfigNode;
 
-  [[noreturn]] void fail(const YAML::Node& node, const std::string& field, const std::string& what) const {
-    const YAML::Mark mark = node.Mark();
-    fail_at(mark.line >= 0 ? mark.line + 1 : 1, field, what);
-  }
-  [[noreturn]] void fail_at(int line, const std::string& field, const std::string& what) const {
-    throw ConfigError(source_ + ":" + std::to_string(line), field, what);
-  }
+int integer(ConfigMap& map, std::string_view key, int fallback) {
+  return static_cast<int>(map.integer(key, fallback, std::numeric_limits<int>::min(), std::numeric_limits<int>::max()));
+}
 
-  int integer(const YAML::Node& node, const std::string& field) const {
-    if (!node.IsScalar()) fail(node, field, "must be an integer");
-    try {
-      return node.as<int>();
-    } catch (const YAML::Exception&) {
-      fail(node, field, "must be an integer, not '" + node.Scalar() + "'");
+void read_servo(const ConfigNode& node, int channel, ServoCalibration& servo) {
+  if (node.kind == ConfigNode::Kind::kNull) return;
+  ConfigMap map(node, "servos." + std::string(raspclaws::kServoNames[channel]), "a servo's trim, direction, min and max");
+  std::map<std::string, const ConfigNode*, std::less<>> given;
+  for (const char* key : {"trim", "direction", "min", "max"}) {
+    if (const ConfigNode* value = map.get(key)) given[key] = value;
+  }
+  map.reject_unknown();
+  servo.trim = integer(map, "trim", servo.trim);
+  servo.direction = integer(map, "direction", servo.direction);
+  servo.min_counts = integer(map, "min", servo.min_counts);
+  servo.max_counts = integer(map, "max", servo.max_counts);
+  if (auto problem = check_servo(servo)) {
+    auto it = given.find(problem->field);
+    if (it == given.end() && problem->field == "max") it = given.find("min");
+    const ConfigNode& at = it != given.end() ? *it->second : node;
+    runtime::config_fail(at.location, servo_field(channel, problem->field), problem->what);
+  }
+}
+
+void read_servos(const ConfigNode& servos, ServoArrayCalibration& calibration) {
+  if (servos.kind == ConfigNode::Kind::kNull) return;
+  if (servos.kind != ConfigNode::Kind::kMap) {
+    runtime::config_fail(servos.location, "servos", "expected a map from servo name to its calibration, found " +
+                                                        std::string(ConfigNode::kind_name(servos.kind)));
+  }
+  for (std::size_t i = 0; i < servos.entries.size(); ++i) {
+    const auto& [name, servo] = servos.entries[i];
+    const std::optional<int> channel = raspclaws::channel_of(name);
+    if (!channel) {
+      runtime::config_fail(servos.key_locations[i], "servos." + name,
+                           "unknown servo (known: left_I_swing, left_I_lift, ... right_III_lift, camera_pan, camera_tilt)");
     }
+    read_servo(servo, *channel, calibration.servos[*channel]);
   }
+}
 
-  ServoArrayCalibration read(const YAML::Node& root) const {
-    ServoArrayCalibration calibration = default_raspclaws_calibration();
-    calibration.source = source_;
-    if (!root || root.IsNull()) return calibration;
-    if (!root.IsMap()) fail(root, "(file)", "must be a mapping with 'servos' and 'slew_counts_per_update'");
-    std::set<std::string> seen_top;
-    for (const auto& entry : root) {
-      const std::string key = entry.first.as<std::string>();
-      if (!seen_top.insert(key).second) fail(entry.first, key, "appears twice");
-      if (key == "slew_counts_per_update") {
-        calibration.slew_counts_per_update = integer(entry.second, key);
-        if (auto problem = check_slew(calibration.slew_counts_per_update)) fail(entry.second, key, *problem);
-      } else if (key == "servos") {
-        read_servos(entry.second, calibration);
-      } else {
-        fail(entry.first, key, "unknown field (known: servos, slew_counts_per_update)");
-      }
-    }
-    return calibration;
+ServoArrayCalibration read_calibration(const ConfigNode& root, const std::string& source) {
+  ServoArrayCalibration calibration = default_raspclaws_calibration();
+  calibration.source = source;
+  if (root.kind == ConfigNode::Kind::kNull) return calibration;
+  ConfigMap top(root, "", "a calibration with servos and slew_counts_per_update");
+  const ConfigNode* slew = top.get("slew_counts_per_update");
+  const ConfigNode* servos = top.get("servos");
+  top.reject_unknown();
+  calibration.slew_counts_per_update = integer(top, "slew_counts_per_update", calibration.slew_counts_per_update);
+  if (auto problem = check_slew(calibration.slew_counts_per_update)) {
+    runtime::config_fail(slew->location, "slew_counts_per_update", *problem);
   }
-
- private:
-  void read_servos(const YAML::Node& servos, ServoArrayCalibration& calibration) const {
-    if (servos.IsNull()) return;
-    if (!servos.IsMap()) fail(servos, "servos", "must be a mapping from servo name to its calibration");
-    std::set<int> seen;
-    for (const auto& entry : servos) {
-      const std::string name = entry.first.as<std::string>();
-      const std::optional<int> channel = raspclaws::channel_of(name);
-      if (!channel) {
-        fail(entry.first, "servos." + name,
-             "unknown servo (known: left_I_swing, left_I_lift, ... right_III_lift, camera_pan, camera_tilt)");
-      }
-      if (!seen.insert(*channel).second) fail(entry.first, "servos." + name, "appears twice");
-      read_servo(entry.second, *channel, calibration.servos[*channel]);
-    }
-  }
-
-  void read_servo(const YAML::Node& node, int channel, ServoCalibration& servo) const {
-    const std::string base = "servos." + std::string(raspclaws::kServoNames[channel]);
-    if (node.IsNull()) return;
-    if (!node.IsMap()) fail(node, base, "must be a mapping with trim, direction, min, max");
-    std::map<std::string, YAML::Node> where;
-    for (const auto& entry : node) {
-      const std::string key = entry.first.as<std::string>();
-      const std::string field = base + "." + key;
-      if (where.count(key)) fail(entry.first, field, "appears twice");
-      where[key] = entry.second;
-      if (key == "trim") {
-        servo.trim = integer(entry.second, field);
-      } else if (key == "direction") {
-        servo.direction = integer(entry.second, field);
-      } else if (key == "min") {
-        servo.min_counts = integer(entry.second, field);
-      } else if (key == "max") {
-        servo.max_counts = integer(entry.second, field);
-      } else {
-        fail(entry.first, field, "unknown field (known: trim, direction, min, max)");
-      }
-    }
-    if (auto problem = check_servo(servo)) {
-      auto it = where.find(problem->field);
-      if (it == where.end() && problem->field == "max") it = where.find("min");
-      const YAML::Node& at = it != where.end() ? it->second : node;
-      fail(at, servo_field(channel, problem->field), problem->what);
-    }
-  }
-
-  std::string source_;
-};
+  if (servos != nullptr) read_servos(*servos, calibration);
+  return calibration;
+}
 
 }  // namespace
 
@@ -168,26 +131,13 @@ ServoArrayCalibration default_raspclaws_calibration() {
 }
 
 ServoArrayCalibration parse_servo_calibration(std::string_view text, const std::string& source) {
-  const Reader reader(source);
-  YAML::Node root;
-  try {
-    root = YAML::Load(std::string(text));
-  } catch (const YAML::Exception& error) {
-    reader.fail_at(error.mark.line >= 0 ? error.mark.line + 1 : 1, "(yaml)", error.msg);
-  }
-  ServoArrayCalibration calibration = reader.read(root);
+  ServoArrayCalibration calibration = read_calibration(runtime::parse_yaml(text, source), source);
   calibration.validate();
   return calibration;
 }
 
 ServoArrayCalibration load_servo_calibration(const std::string& path) {
-  std::ifstream file(path);
-  if (!file) {
-    throw ConfigError(path, "calibration", std::string("cannot read the servo calibration file: ") + std::strerror(errno));
-  }
-  std::ostringstream text;
-  text << file.rdbuf();
-  return parse_servo_calibration(text.str(), path);
+  return parse_servo_calibration(runtime::read_bounded_file(path, kServoCalibrationFileBound), path);
 }
 
 }  // namespace ganglion::devices

@@ -9,10 +9,12 @@
 //   default_raspclaws_calibration(): trim 0, limits 100..520, slew 6; direction +1 on the left side and
 //   the camera, −1 on the right (the right servos are mounted mirrored). Check it on your robot
 //   (docs/hardware.md, "Calibration").
-//   load_servo_calibration(path) reads the YAML file documented in docs/hardware.md; every field is
-//   optional and defaults as above. Any problem throws ConfigError whose message starts with
-//   "<path>:<line>" and names the field ("servos.right_I_swing.direction"): unknown keys or servo names,
-//   repeated servos, values that are not integers, and every range rule above.
+//   load_servo_calibration(path) reads the YAML file documented in docs/hardware.md, a regular file of at
+//   most kServoCalibrationFileBound bytes (runtime/bounded_file.h); every field is optional and defaults
+//   as above. Any problem throws ConfigError whose message starts with "<path>:<line>:<col>" and names
+//   the field ("servos.right_I_swing.direction"): unknown keys or servo names, repeated keys, values that
+//   are not integers, and every range rule above (runtime/config_tree.h reads the file). A file that
+//   cannot be read throws "<path>: cannot read servo calibration: <reason>".
 #pragma once
 
 #include <array>
@@ -20,8 +22,11 @@
 #include <string_view>
 
 #include "devices/raspclaws.h"
+#include "runtime/bounded_file.h"
 
 namespace ganglion::devices {
+
+inline constexpr runtime::FileBound kServoCalibrationFileBound{"servo calibration", std::uint64_t{256} << 10};
 
 inline constexpr int kServoNominalCentre = 300;
 inline constexpr int kServoMinCounts = 100;
@@ -48,7 +53,7 @@ struct ServoArrayCalibration {
 
 ServoArrayCalibration default_raspclaws_calibration();
 ServoArrayCalibration load_servo_calibration(const std::string& path);
-// The same from text; `source` names it in messages ("<source>:<line>").
+// The same from text; `source` names it in messages ("<source>:<line>:<col>").
 ServoArrayCalibration parse_servo_calibration(std::string_view text, const std::string& source);
 
 }  // namespace ganglion::devices

@@ -124,6 +124,7 @@ class NodeMaker {
       node.scalar = py::str(py::int_(py::reinterpret_borrow<py::object>(value))).cast<std::string>();
     } else {
       node.scalar = py::str(value).cast<std::string>();
+      node.quoted = true;
     }
     return node;
   }

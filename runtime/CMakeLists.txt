@@ -1,5 +1,7 @@
 # ganglion::runtime — scheduler, cores, spike queues, network storage, tick sources, event ingress,
-# energy ledger and profiles, recording, checkpoints. Knows nothing of hexapods, I2C or OpenCV.
+# energy ledger and profiles, recording, checkpoints, bounded and located file reading. Knows nothing
+# of hexapods, I2C or OpenCV.
+find_package(yaml-cpp REQUIRED)
 file(GLOB runtime_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 add_library(ganglion_runtime ${runtime_sources})
 add_library(ganglion::runtime ALIAS ganglion_runtime)
@@ -8,7 +10,7 @@ target_include_directories(ganglion_runtime PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/ganglion>)
 target_link_libraries(ganglion_runtime
   PUBLIC Boost::headers nlohmann_json::nlohmann_json Threads::Threads
-  PRIVATE $<BUILD_INTERFACE:ganglion_warnings>)
+  PRIVATE yaml-cpp $<BUILD_INTERFACE:ganglion_warnings>)
 # Shipped data is found relative to the running program (runtime/data_directory.h): no path is compiled in.
 ganglion_shipped_data(profiles ${CMAKE_CURRENT_SOURCE_DIR}/profiles)
 set_target_properties(ganglion_runtime PROPERTIES OUTPUT_NAME ganglion-runtime EXPORT_NAME runtime)

@@ -15,7 +15,9 @@
 //                               syntax errors, duplicate keys, unknown keys (top level, in a price,
 //                               unknown count names), missing keys, wrong types, negative or
 //                               non-finite prices, a format_version other than 1. LINE and COL are
-//                               1-based; COL counts UTF-8 code points. A file that cannot be read
+//                               1-based; COL counts UTF-8 code points. The file is read into a
+//                               located tree (runtime/config_tree.h): at most kEnergyProfileFileBound
+//                               bytes, 10^6 nodes, 64 levels of nesting. A file that cannot be read
 //                               throws "FILE: cannot read energy profile: REASON".
 //   find_energy_profile(x)      x containing '/' or ending in ".json" is a path and is loaded as is;
 //                               otherwise x is a profile name, looked up as x + ".json" in each

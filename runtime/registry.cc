@@ -7,43 +7,6 @@
 
 namespace ganglion::runtime {
 
-std::string SourceLocation::to_string() const {
-  if (file.empty() && line == 0) return "<unknown>";
-  if (line == 0) return file;
-  return file + ":" + std::to_string(line) + ":" + std::to_string(column);
-}
-
-std::optional<double> parse_number(std::string_view text) {
-  if (text.empty()) return std::nullopt;
-  std::string_view t = text;
-  if (t.front() == '+') t.remove_prefix(1);
-  double value = 0.0;
-  const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), value);
-  if (ec != std::errc() || end != t.data() + t.size() || !std::isfinite(value)) return std::nullopt;
-  return value;
-}
-
-std::optional<std::int64_t> parse_integer(std::string_view text) {
-  if (text.empty()) return std::nullopt;
-  std::string_view t = text;
-  if (t.front() == '+') t.remove_prefix(1);
-  std::int64_t value = 0;
-  const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), value);
-  if (ec == std::errc() && end == t.data() + t.size()) return value;
-  // Accept integral numbers written as floats ("1e3", "4.0"), exactly representable ones only.
-  const auto number = parse_number(text);
-  if (number && std::trunc(*number) == *number && std::fabs(*number) < 9.007199254740992e15) {
-    return static_cast<std::int64_t>(*number);
-  }
-  return std::nullopt;
-}
-
-std::optional<bool> parse_boolean(std::string_view text) {
-  if (text == "true") return true;
-  if (text == "false") return false;
-  return std::nullopt;
-}
-
 void ParamMap::set(std::string name, ParamValue value) {
   const bool duplicate = std::any_of(entries_.begin(), entries_.end(), [&](const auto& e) { return e.first == name; });
   if (duplicate) {

@@ -34,17 +34,11 @@
 #include <utility>
 #include <vector>
 
+#include "runtime/config_tree.h"
 #include "runtime/network.h"
 #include "runtime/types.h"
 
 namespace ganglion::runtime {
-
-struct SourceLocation {
-  std::string file;
-  std::uint32_t line = 0;    // 1-based; 0 when unknown
-  std::uint32_t column = 0;  // 1-based
-  std::string to_string() const;  // "file:line:col" (or "file" / "<unknown>")
-};
 
 struct ParamValue {
   std::string text;         // the scalar as written, after ${} substitution
@@ -94,11 +88,6 @@ class ParamMap {
   mutable std::vector<std::string> queried_;  // every name a getter asked for, in order
   ModulatorResolver resolver_;
 };
-
-// Strict scalar parsing shared by ParamMap and the circuit loader; nullopt when `text` is not one.
-std::optional<double> parse_number(std::string_view text);
-std::optional<std::int64_t> parse_integer(std::string_view text);
-std::optional<bool> parse_boolean(std::string_view text);
 
 using GroupFactory = std::function<GroupId(NetworkBuilder&, const std::string& name, std::size_t size, const ParamMap&)>;
 using RuleFactory = std::function<void(NetworkBuilder&, ProjectionId, const ParamMap&)>;

@@ -23,11 +23,10 @@ endif()
 
 # ---- the robot body (--body robot, probe, servo, --fake-bus; robot_*.cc, safe_stop.cc) when the build has it
 if(TARGET ganglion::devices_robot)
-  find_package(yaml-cpp REQUIRED)
   target_sources(ganglion_hexapod_app PRIVATE robot_config.cc robot_commands.cc robot_run.cc safe_stop.cc)
   # GCC 12's false positive inside Boost.Asio's epoll reactor, as for devices/gpio.cc.
   set_source_files_properties(safe_stop.cc PROPERTIES COMPILE_OPTIONS -Wno-null-dereference)
-  target_link_libraries(ganglion_hexapod_app PUBLIC ganglion::devices_robot PRIVATE yaml-cpp)
+  target_link_libraries(ganglion_hexapod_app PUBLIC ganglion::devices_robot)
   target_compile_definitions(ganglion_hexapod_app PUBLIC GANGLION_HAVE_ROBOT=1)
   # The component "system": the robot's configs in /etc/ganglion and the systemd unit. Absolute on purpose (the
   # unit and docs/hardware.md name /etc/ganglion/robot.yaml whatever the prefix), so it is left out of a plain

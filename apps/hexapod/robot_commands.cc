@@ -8,7 +8,6 @@
 #include <charconv>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <ostream>
 #include <sstream>
 
@@ -20,6 +19,7 @@
 #include "devices/mpu6050_registers.h"
 #include "devices/pca9685.h"
 #include "devices/pca9685_registers.h"
+#include "runtime/bounded_file.h"
 #include "runtime/types.h"
 
 #if GANGLION_HAVE_GPIOD
@@ -434,14 +434,11 @@ std::unique_ptr<RobotSession> open_robot_session(RobotConfig config, bool fake_b
 
 namespace {
 
-nlohmann::json file_json(const std::optional<std::string>& path) {
+nlohmann::json file_json(const std::optional<std::string>& path, const runtime::FileBound& bound) {
   if (!path) return {{"path", nullptr}, {"text", nullptr}};
-  std::ifstream in(*path, std::ios::binary);
-  if (!in) throw ConfigError(*path + ": cannot read");
-  std::ostringstream text;
-  text << in.rdbuf();
+  const std::string text = runtime::read_bounded_file(*path, bound);
   // Absolute, so that a resume from another folder finds the same file.
-  return {{"path", std::filesystem::absolute(*path).lexically_normal().string()}, {"text", text.str()}};
+  return {{"path", std::filesystem::absolute(*path).lexically_normal().string()}, {"text", text}};
 }
 
 std::string line_of(const std::string& text, std::size_t line) {
@@ -456,8 +453,9 @@ std::string line_of(const std::string& text, std::size_t line) {
 }  // namespace
 
 nlohmann::json robot_files_json(const RobotConfigChoice& choice, const RobotConfig& config) {
-  return {{"config", file_json(choice.path.empty() ? std::nullopt : std::optional<std::string>(choice.path))},
-          {"calibration", file_json(config.calibration_file)}};
+  return {{"config", file_json(choice.path.empty() ? std::nullopt : std::optional<std::string>(choice.path),
+                               kRobotConfigFileBound)},
+          {"calibration", file_json(config.calibration_file, devices::kServoCalibrationFileBound)}};
 }
 
 std::string robot_files_difference(const nlohmann::json& recorded, const nlohmann::json& now) {

@@ -1,20 +1,12 @@
 #include "apps/hexapod/robot_config.h"
 
-#include <yaml-cpp/yaml.h>
-
-#include <cerrno>
-#include <cmath>
+#include <charconv>
 #include <cstdlib>
-#include <cstring>
 #include <filesystem>
-#include <fstream>
-#include <functional>
 #include <ostream>
-#include <map>
-#include <set>
-#include <sstream>
 
 #include "devices/camera/frame_source.h"
+#include "runtime/config_tree.h"
 #include "runtime/types.h"
 
 namespace ganglion::apps::hexapod {
@@ -22,197 +14,148 @@ namespace {
 
 namespace fs = std::filesystem;
 
-class Reader {
- public:
-  Reader(std::string source, fs::path folder) : source_(std::move(source)), folder_(std::move(folder)) {}
+using runtime::ConfigMap;
+using runtime::ConfigNode;
 
-  [[noreturn]] void fail(const YAML::Node& node, const std::string& field, const std::string& what) const {
-    const YAML::Mark mark = node.Mark();
-    fail_at(mark, field, what);
-  }
-  [[noreturn]] void fail_at(const YAML::Mark& mark, const std::string& field, const std::string& what) const {
-    const int line = mark.line >= 0 ? mark.line + 1 : 1;
-    const int column = mark.column >= 0 ? mark.column + 1 : 1;
-    throw ConfigError(source_ + ":" + std::to_string(line) + ":" + std::to_string(column), field, what);
-  }
+[[noreturn]] void fail(const ConfigNode& node, const std::string& field, const std::string& what) {
+  runtime::config_fail(node.location, field, what);
+}
 
-  std::int64_t integer(const YAML::Node& node, const std::string& field, std::int64_t min, std::int64_t max) const {
-    if (!node.IsScalar()) fail(node, field, "must be an integer");
-    const std::string& text = node.Scalar();
-    std::int64_t value = 0;
-    try {
-      std::size_t used = 0;
-      const bool hex = text.size() > 2 && text[0] == '0' && (text[1] == 'x' || text[1] == 'X');
-      value = std::stoll(text, &used, hex ? 16 : 10);
-      if (used != text.size()) throw std::invalid_argument(text);
-    } catch (const std::exception&) {
-      fail(node, field, "must be an integer (decimal, or hex as 0x40), not '" + text + "'");
-    }
-    if (value < min || value > max) {
-      fail(node, field, "must be within " + std::to_string(min) + ".." + std::to_string(max) + ", not " + text);
-    }
-    return value;
+std::int64_t integer(const ConfigNode& node, const std::string& field, std::int64_t min, std::int64_t max) {
+  if (node.kind != ConfigNode::Kind::kScalar) fail(node, field, "must be an integer");
+  const std::string& text = node.scalar;
+  const bool hex = text.size() > 2 && text[0] == '0' && (text[1] == 'x' || text[1] == 'X');
+  std::int64_t value = 0;
+  const char* first = text.data() + (hex ? 2 : 0);
+  const char* last = text.data() + text.size();
+  const auto [end, error] = std::from_chars(first, last, value, hex ? 16 : 10);
+  if (first == last || error != std::errc() || end != last) {
+    fail(node, field, "must be an integer (decimal, or hex as 0x40), not '" + text + "'");
   }
-
-  double number(const YAML::Node& node, const std::string& field) const {
-    if (!node.IsScalar()) fail(node, field, "must be a number");
-    const std::string& text = node.Scalar();
-    double value = 0.0;
-    try {
-      std::size_t used = 0;
-      value = std::stod(text, &used);
-      if (used != text.size()) throw std::invalid_argument(text);
-    } catch (const std::exception&) {
-      fail(node, field, "must be a number, not '" + text + "'");
-    }
-    if (!std::isfinite(value)) fail(node, field, "must be finite, not '" + text + "'");
-    return value;
+  if (value < min || value > max) {
+    fail(node, field, "must be within " + std::to_string(min) + ".." + std::to_string(max) + ", not " + text);
   }
+  return value;
+}
 
-  std::string text(const YAML::Node& node, const std::string& field) const {
-    if (!node.IsScalar() || node.Scalar().empty()) fail(node, field, "must be a non-empty string");
-    return node.Scalar();
-  }
+double number(const ConfigNode& node, const std::string& field) {
+  if (node.kind != ConfigNode::Kind::kScalar) fail(node, field, "must be a number");
+  const auto value = runtime::parse_number(node.scalar);
+  if (!value) fail(node, field, "must be a finite number, not '" + node.scalar + "'");
+  return *value;
+}
 
-  std::chrono::milliseconds milliseconds(const YAML::Node& node, const std::string& field) const {
-    return std::chrono::milliseconds(integer(node, field, 1, 3600 * 1000));
-  }
+std::string text(const ConfigNode& node, const std::string& field) {
+  if (node.kind != ConfigNode::Kind::kScalar || node.scalar.empty()) fail(node, field, "must be a non-empty string");
+  return node.scalar;
+}
 
-  std::uint8_t address(const YAML::Node& node, const std::string& field) const {
-    return static_cast<std::uint8_t>(integer(node, field, 0x03, 0x77));
-  }
+std::chrono::milliseconds milliseconds(const ConfigNode& node, const std::string& field) {
+  return std::chrono::milliseconds(integer(node, field, 1, 3600 * 1000));
+}
 
-  std::optional<unsigned> optional_line(const YAML::Node& node, const std::string& field) const {
-    if (node.IsNull()) return std::nullopt;
-    return static_cast<unsigned>(integer(node, field, 0, 511));
-  }
+std::uint8_t address(const ConfigNode& node, const std::string& field) {
+  return static_cast<std::uint8_t>(integer(node, field, 0x03, 0x77));
+}
 
-  // Walks a mapping: each key must be one of `handlers`, at most once.
-  using Handler = std::function<void(const YAML::Node& value, const std::string& field)>;
-  void mapping(const YAML::Node& node, const std::string& prefix, const std::map<std::string, Handler>& handlers) const {
-    const std::string name = prefix.empty() ? "(file)" : prefix;
-    if (node.IsNull()) return;
-    if (!node.IsMap()) fail(node, name, "must be a mapping (keys: " + known(handlers) + ")");
-    std::set<std::string> seen;
-    for (const auto& entry : node) {
-      const std::string key = entry.first.Scalar();
-      const std::string field = prefix.empty() ? key : prefix + "." + key;
-      const auto it = handlers.find(key);
-      if (it == handlers.end()) fail(entry.first, field, "unknown key (known: " + known(handlers) + ")");
-      if (!seen.insert(key).second) fail(entry.first, field, "appears twice");
-      it->second(entry.second, field);
-    }
-  }
+std::optional<unsigned> optional_line(const ConfigNode& node, const std::string& field) {
+  if (node.kind == ConfigNode::Kind::kNull) return std::nullopt;
+  return static_cast<unsigned>(integer(node, field, 0, 511));
+}
 
-  RobotConfig read(const YAML::Node& root) const {
-    RobotConfig c;
-    c.source = source_;
-    std::optional<YAML::Node> calibration_node;
-    mapping(root, "", {
-      {"i2c", [&](const YAML::Node& n, const std::string& f) {
-         mapping(n, f, {{"bus", [&](const YAML::Node& v, const std::string& g) { c.bus = text(v, g); }}});
-       }},
-      {"pca9685", [&](const YAML::Node& n, const std::string& f) {
-         mapping(n, f, {
-           {"addresses", [&](const YAML::Node& v, const std::string& g) {
-              if (!v.IsSequence() || v.size() == 0) fail(v, g, "must be a non-empty list of addresses, e.g. [0x40, 0x5F]");
-              c.pca9685_addresses.clear();
-              for (std::size_t i = 0; i < v.size(); ++i) {
-                c.pca9685_addresses.push_back(address(v[i], g + "[" + std::to_string(i) + "]"));
-              }
-            }},
-           {"frequency_hz", [&](const YAML::Node& v, const std::string& g) {
-              c.pwm_frequency_hz = number(v, g);
-              if (c.pwm_frequency_hz < 24 || c.pwm_frequency_hz > 1526) fail(v, g, "must be within 24..1526 Hz (what the prescale reaches)");
-            }},
-         });
-       }},
-      {"mpu6050", [&](const YAML::Node& n, const std::string& f) {
-         mapping(n, f, {
-           {"address", [&](const YAML::Node& v, const std::string& g) { c.mpu6050_address = address(v, g); }},
-           {"dlpf", [&](const YAML::Node& v, const std::string& g) { c.dlpf_config = static_cast<std::uint8_t>(integer(v, g, 0, 6)); }},
-           {"sample_rate_divider", [&](const YAML::Node& v, const std::string& g) {
-              c.sample_rate_divider = static_cast<std::uint8_t>(integer(v, g, 0, 255));
-            }},
-         });
-       }},
-      {"gpio", [&](const YAML::Node& n, const std::string& f) {
-         mapping(n, f, {
-           {"chip", [&](const YAML::Node& v, const std::string& g) { c.gpio_chip = text(v, g); }},
-           {"data_ready_line", [&](const YAML::Node& v, const std::string& g) { c.data_ready_line = optional_line(v, g); }},
-           {"stop_button_line", [&](const YAML::Node& v, const std::string& g) { c.stop_button_line = optional_line(v, g); }},
-         });
-       }},
-      {"camera", [&](const YAML::Node& n, const std::string& f) {
-         mapping(n, f, {
-           {"source", [&](const YAML::Node& v, const std::string& g) {
-              c.camera_source = text(v, g);
-              try {
-                devices::camera::CameraSource::parse(c.camera_source);
-              } catch (const ConfigError& e) {
-                fail(v, g, e.what());
-              }
-            }},
-           {"open_timeout_ms", [&](const YAML::Node& v, const std::string& g) { c.camera_open_timeout = milliseconds(v, g); }},
-         });
-       }},
-      {"calibration", [&](const YAML::Node& n, const std::string& f) {
-         if (n.IsNull()) return;
-         const fs::path path(text(n, f));
-         c.calibration_file = (path.is_absolute() ? path : folder_ / path).lexically_normal().string();
-         calibration_node = n;
-       }},
-      {"step", [&](const YAML::Node& n, const std::string& f) {
-         mapping(n, f, {
-           {"lift_counts", [&](const YAML::Node& v, const std::string& g) { c.lift_counts = static_cast<int>(integer(v, g, 0, 210)); }},
-           {"swing_counts", [&](const YAML::Node& v, const std::string& g) { c.swing_counts = static_cast<int>(integer(v, g, 0, 210)); }},
-           {"update_period_ms", [&](const YAML::Node& v, const std::string& g) { c.update_period = milliseconds(v, g); }},
-           {"settle_time_ms", [&](const YAML::Node& v, const std::string& g) { c.settle_time = milliseconds(v, g); }},
-           {"movement_timeout_ms", [&](const YAML::Node& v, const std::string& g) { c.movement_timeout = milliseconds(v, g); }},
-         });
-       }},
-      {"imu", [&](const YAML::Node& n, const std::string& f) {
-         mapping(n, f, {
-           {"sample_period_ms", [&](const YAML::Node& v, const std::string& g) { c.sample_period = milliseconds(v, g); }},
-           {"calibration_samples", [&](const YAML::Node& v, const std::string& g) {
-              c.calibration_samples = static_cast<int>(integer(v, g, 0, 100000));
-            }},
-         });
-       }},
-    });
-    if (c.calibration_file) {
-      std::ifstream probe(*c.calibration_file);
-      if (!probe) {
-        fail(*calibration_node, "calibration",
-             "cannot read the servo calibration file " + *c.calibration_file + ": " + std::strerror(errno));
+// Calls read(value, field) when `key` is in the map.
+template <class Read>
+void read_key(ConfigMap& map, std::string_view key, Read read) {
+  if (const ConfigNode* value = map.get(key)) read(*value, map.field(key));
+}
+
+// The map at `key` of `parent`, each of its keys read by read(section); absent or null keeps the defaults.
+template <class Read>
+void read_section(ConfigMap& parent, std::string_view key, Read read) {
+  const ConfigNode* node = parent.get(key);
+  if (node == nullptr || node->kind == ConfigNode::Kind::kNull) return;
+  ConfigMap section(*node, parent.field(key), "the " + std::string(key) + " section");
+  read(section);
+  section.reject_unknown();
+}
+
+RobotConfig read_config(const ConfigNode& root, const std::string& source) {
+  RobotConfig c;
+  c.source = source;
+  if (root.kind == ConfigNode::Kind::kNull) return c;
+  ConfigMap top(root, "", "a robot config");
+  read_section(top, "i2c", [&](ConfigMap& m) { read_key(m, "bus", [&](const ConfigNode& v, const std::string& f) { c.bus = text(v, f); }); });
+  read_section(top, "pca9685", [&](ConfigMap& m) {
+    read_key(m, "addresses", [&](const ConfigNode& v, const std::string& f) {
+      if (v.kind != ConfigNode::Kind::kSequence || v.items.empty()) {
+        fail(v, f, "must be a non-empty list of addresses, e.g. [0x40, 0x5F]");
       }
-      c.calibration = devices::load_servo_calibration(*c.calibration_file);
+      c.pca9685_addresses.clear();
+      for (std::size_t i = 0; i < v.items.size(); ++i) {
+        c.pca9685_addresses.push_back(address(v.items[i], f + "[" + std::to_string(i) + "]"));
+      }
+    });
+    read_key(m, "frequency_hz", [&](const ConfigNode& v, const std::string& f) {
+      c.pwm_frequency_hz = number(v, f);
+      if (c.pwm_frequency_hz < 24 || c.pwm_frequency_hz > 1526) fail(v, f, "must be within 24..1526 Hz (what the prescale reaches)");
+    });
+  });
+  read_section(top, "mpu6050", [&](ConfigMap& m) {
+    read_key(m, "address", [&](const ConfigNode& v, const std::string& f) { c.mpu6050_address = address(v, f); });
+    read_key(m, "dlpf", [&](const ConfigNode& v, const std::string& f) { c.dlpf_config = static_cast<std::uint8_t>(integer(v, f, 0, 6)); });
+    read_key(m, "sample_rate_divider", [&](const ConfigNode& v, const std::string& f) {
+      c.sample_rate_divider = static_cast<std::uint8_t>(integer(v, f, 0, 255));
+    });
+  });
+  read_section(top, "gpio", [&](ConfigMap& m) {
+    read_key(m, "chip", [&](const ConfigNode& v, const std::string& f) { c.gpio_chip = text(v, f); });
+    read_key(m, "data_ready_line", [&](const ConfigNode& v, const std::string& f) { c.data_ready_line = optional_line(v, f); });
+    read_key(m, "stop_button_line", [&](const ConfigNode& v, const std::string& f) { c.stop_button_line = optional_line(v, f); });
+  });
+  read_section(top, "camera", [&](ConfigMap& m) {
+    read_key(m, "source", [&](const ConfigNode& v, const std::string& f) {
+      c.camera_source = text(v, f);
+      try {
+        devices::camera::CameraSource::parse(c.camera_source);
+      } catch (const ConfigError& e) {
+        fail(v, f, e.what());
+      }
+    });
+    read_key(m, "open_timeout_ms", [&](const ConfigNode& v, const std::string& f) { c.camera_open_timeout = milliseconds(v, f); });
+  });
+  read_key(top, "calibration", [&](const ConfigNode& v, const std::string& f) {
+    if (v.kind == ConfigNode::Kind::kNull) return;
+    const fs::path path(text(v, f));
+    c.calibration_file = (path.is_absolute() ? path : fs::path(source).parent_path() / path).lexically_normal().string();
+    std::string calibration_text;
+    try {
+      calibration_text = runtime::read_bounded_file(*c.calibration_file, devices::kServoCalibrationFileBound);
+    } catch (const ConfigError& e) {
+      fail(v, f, e.what());
     }
-    return c;
-  }
-
- private:
-  static std::string known(const std::map<std::string, Handler>& handlers) {
-    std::string out;
-    for (const auto& [key, handler] : handlers) out += (out.empty() ? "" : ", ") + key;
-    return out;
-  }
-
-  std::string source_;
-  fs::path folder_;
-};
+    c.calibration = devices::parse_servo_calibration(calibration_text, *c.calibration_file);
+  });
+  read_section(top, "step", [&](ConfigMap& m) {
+    read_key(m, "lift_counts", [&](const ConfigNode& v, const std::string& f) { c.lift_counts = static_cast<int>(integer(v, f, 0, 210)); });
+    read_key(m, "swing_counts", [&](const ConfigNode& v, const std::string& f) { c.swing_counts = static_cast<int>(integer(v, f, 0, 210)); });
+    read_key(m, "update_period_ms", [&](const ConfigNode& v, const std::string& f) { c.update_period = milliseconds(v, f); });
+    read_key(m, "settle_time_ms", [&](const ConfigNode& v, const std::string& f) { c.settle_time = milliseconds(v, f); });
+    read_key(m, "movement_timeout_ms", [&](const ConfigNode& v, const std::string& f) { c.movement_timeout = milliseconds(v, f); });
+  });
+  read_section(top, "imu", [&](ConfigMap& m) {
+    read_key(m, "sample_period_ms", [&](const ConfigNode& v, const std::string& f) { c.sample_period = milliseconds(v, f); });
+    read_key(m, "calibration_samples", [&](const ConfigNode& v, const std::string& f) {
+      c.calibration_samples = static_cast<int>(integer(v, f, 0, 100000));
+    });
+  });
+  top.reject_unknown();
+  return c;
+}
 
 }  // namespace
 
 RobotConfig parse_robot_config(std::string_view text, const std::string& source) {
-  const Reader reader(source, fs::path(source).parent_path());
-  YAML::Node root;
-  try {
-    root = YAML::Load(std::string(text));
-  } catch (const YAML::Exception& error) {
-    reader.fail_at(error.mark, "(yaml)", error.msg);
-  }
-  RobotConfig config = reader.read(root);
+  RobotConfig config = read_config(runtime::parse_yaml(text, source), source);
   robot_body_parameters(config).validate();
   return config;
 }
@@ -240,11 +183,7 @@ RobotConfig load_chosen_config(const RobotConfigChoice& choice, std::ostream& ou
 }
 
 RobotConfig load_robot_config(const std::string& path) {
-  std::ifstream file(path);
-  if (!file) throw ConfigError(path, "config", std::string("cannot read the robot config: ") + std::strerror(errno));
-  std::ostringstream text;
-  text << file.rdbuf();
-  return parse_robot_config(text.str(), path);
+  return parse_robot_config(runtime::read_bounded_file(path, kRobotConfigFileBound), path);
 }
 
 devices::RobotBodyParameters robot_body_parameters(const RobotConfig& c) {

@@ -3,15 +3,18 @@
 //
 // Contract
 //   load_robot_config(path) / parse_robot_config(text, source) read the file documented in
-//   apps/hexapod/config/robot.yaml and docs/hardware.md ("Robot config"). Every key is optional and
-//   defaults as RobotConfig below. Any problem throws ConfigError whose message starts with
-//   "<source>:<line>:<col>: field '<dotted.field>': " (line and column from 1): unknown keys (the message
-//   lists the known ones), repeated keys, values of the wrong type (integers may be written 0x40), and
+//   apps/hexapod/config/robot.yaml and docs/hardware.md ("Robot config"), a regular file of at most
+//   kRobotConfigFileBound bytes (runtime/bounded_file.h). Every key is optional and defaults as RobotConfig
+//   below. Any problem throws ConfigError whose message starts with
+//   "<source>:<line>:<col>: field '<dotted.field>': " (line and column from 1; runtime/config_tree.h reads
+//   the file): unknown keys (the message lists the known ones), repeated keys, values of the wrong type
+//   (integers may be written 0x40), and
 //   every range rule (addresses 0x03..0x77, timings > 0, the camera source as devices/camera's
 //   CameraSource::parse takes it).
 //   calibration  a path relative to the config file's folder (or absolute); the servo calibration file
 //                (devices/servo_calibration.h) is loaded and validated with the config, so its errors
-//                name that file. Null: the built-in calibration.
+//                name that file; one that cannot be read is an error at the `calibration` key. Null: the
+//                built-in calibration.
 //   find_robot_config(flag, system_file)  which robot config a robot command uses, first found wins:
 //                `--config FILE` (when given), $GANGLION_CONFIG (when set and not empty), `system_file`
 //                (/etc/ganglion/robot.yaml, when it exists), then the built-in defaults. load_chosen_config
@@ -33,6 +36,7 @@
 
 #include "devices/robot_body.h"
 #include "devices/servo_calibration.h"
+#include "runtime/bounded_file.h"
 
 namespace ganglion::apps::hexapod {
 
@@ -69,6 +73,7 @@ struct RobotConfig {
   int calibration_samples = 100;  // gyro-bias samples at bring-up, robot at rest
 };
 
+inline constexpr runtime::FileBound kRobotConfigFileBound{"robot config", std::uint64_t{256} << 10};
 inline constexpr const char* kSystemRobotConfig = "/etc/ganglion/robot.yaml";
 inline constexpr const char* kRobotConfigVariable = "GANGLION_CONFIG";
 

@@ -42,89 +42,7 @@ std::string join(const std::vector<std::string>& names) {
   return out;
 }
 
-// A map node being read: typed getters with exact locations, and unknown keys rejected at the end.
-class MapReader {
- public:
-  MapReader(const Node& node, std::string path, const char* what) : node_(node), path_(std::move(path)) {
-    if (node.kind != Node::Kind::kMap) {
-      fail(node.location, path_.empty() ? "(document)" : path_,
-           std::string("expected ") + what + " (a map), found " + Node::kind_name(node.kind));
-    }
-    used_.assign(node.entries.size(), false);
-  }
-
-  const std::string& path() const { return path_; }
-  std::string field(std::string_view key) const { return path_.empty() ? std::string(key) : path_ + "." + std::string(key); }
-  const SourceLocation& location() const { return node_.location; }
-
-  const Node* get(std::string_view key) {
-    if (std::find(known_.begin(), known_.end(), key) == known_.end()) known_.emplace_back(key);
-    for (std::size_t i = 0; i < node_.entries.size(); ++i) {
-      if (node_.entries[i].first == key) {
-        used_[i] = true;
-        return &node_.entries[i].second;
-      }
-    }
-    return nullptr;
-  }
-  const Node& require(std::string_view key, const std::string& expected) {
-    const Node* n = get(key);
-    if (n == nullptr) fail(node_.location, field(key), "is required (" + expected + ")");
-    return *n;
-  }
-
-  const Node& scalar_node(std::string_view key, const std::string& expected) {
-    const Node& n = require(key, expected);
-    if (n.kind != Node::Kind::kScalar) {
-      fail(n.location, field(key), "expected " + expected + ", found " + Node::kind_name(n.kind));
-    }
-    return n;
-  }
-  std::string text(std::string_view key) { return scalar_node(key, "a string").scalar; }
-  std::string text(std::string_view key, std::string fallback) { return get_present(key) ? text(key) : fallback; }
-  std::int64_t integer(std::string_view key, std::int64_t min, std::int64_t max) {
-    const std::string range = "an integer in [" + std::to_string(min) + ", " + std::to_string(max) + "]";
-    const Node& n = scalar_node(key, range);
-    const auto v = runtime::parse_integer(n.scalar);
-    if (!v || *v < min || *v > max) fail(n.location, field(key), "expected " + range + ", got '" + n.scalar + "'");
-    return *v;
-  }
-  std::int64_t integer(std::string_view key, std::int64_t fallback, std::int64_t min, std::int64_t max) {
-    return get_present(key) ? integer(key, min, max) : fallback;
-  }
-  double number(std::string_view key) {
-    const Node& n = scalar_node(key, "a finite number");
-    const auto v = runtime::parse_number(n.scalar);
-    if (!v) fail(n.location, field(key), "expected a finite number, got '" + n.scalar + "'");
-    return *v;
-  }
-  double number(std::string_view key, double fallback) { return get_present(key) ? number(key) : fallback; }
-  bool boolean(std::string_view key, bool fallback) {
-    if (!get_present(key)) return fallback;
-    const Node& n = scalar_node(key, "true or false");
-    const auto v = runtime::parse_boolean(n.scalar);
-    if (!v) fail(n.location, field(key), "expected true or false, got '" + n.scalar + "'");
-    return *v;
-  }
-
-  void reject_unknown() const {
-    for (std::size_t i = 0; i < node_.entries.size(); ++i) {
-      if (used_[i]) continue;
-      fail(node_.key_locations[i], field(node_.entries[i].first),
-           "unknown key '" + node_.entries[i].first + "'; expected one of: " + join(known_));
-    }
-  }
-
- private:
-  bool get_present(std::string_view key) {
-    const Node* n = get(key);
-    return n != nullptr && n->kind != Node::Kind::kNull;
-  }
-  const Node& node_;
-  std::string path_;
-  std::vector<bool> used_;
-  std::vector<std::string> known_;
-};
+using runtime::ConfigMap;
 
 const Node& expect_list(const Node& n, const std::string& path, const char* of) {
   if (n.kind != Node::Kind::kSequence) {
@@ -207,7 +125,7 @@ bool plugin_loaded(const fs::path& path, const runtime::Registry& registry) {
   return registry.has_plugin_file(plugin_file_key(path));
 }
 
-bool format_is_npy(MapReader& r, const std::string& file) {
+bool format_is_npy(ConfigMap& r, const std::string& file) {
   const Node* f = r.get("format");
   if (f == nullptr) return file.size() >= 4 && file.compare(file.size() - 4, 4, ".npy") == 0;
   if (f->kind == Node::Kind::kScalar && f->scalar == "csv") return false;
@@ -231,7 +149,7 @@ class Builder {
 
   Circuit build() {
     const Node& root = circuit_.document.root;
-    MapReader top(root, "", "a circuit");
+    ConfigMap top(root, "", "a circuit");
     top.get("format");
     top.get("include");
     top.get("params");
@@ -295,7 +213,7 @@ class Builder {
     runtime::NetworkConfig c;
     c.max_synapses = options_.limits.max_synapses;
     if (node != nullptr) {
-      MapReader r(*node, "network", "network settings");
+      ConfigMap r(*node, "network", "network settings");
       c.max_delay = static_cast<std::uint32_t>(r.integer("max_delay", c.max_delay, 1, 255));
       c.mesh_width = static_cast<std::uint32_t>(r.integer("mesh_width", c.mesh_width, 1, 1 << 16));
       c.seed = static_cast<std::uint64_t>(r.integer("seed", 1, 0, std::numeric_limits<std::int64_t>::max()));
@@ -305,7 +223,7 @@ class Builder {
         if (limits->kind == Node::Kind::kScalar && limits->scalar == "unlimited") {
           c.limits = runtime::CoreLimits::unlimited();
         } else {
-          MapReader l(*limits, "network.limits", "core limits or 'unlimited'");
+          ConfigMap l(*limits, "network.limits", "core limits or 'unlimited'");
           constexpr std::int64_t kMax = std::numeric_limits<std::uint32_t>::max();
           c.limits.compartments = static_cast<std::uint32_t>(l.integer("compartments", c.limits.compartments, 0, kMax));
           c.limits.fan_in = static_cast<std::uint32_t>(l.integer("fan_in", c.limits.fan_in, 0, kMax));
@@ -324,14 +242,14 @@ class Builder {
     expect_list(node, "modulators", "modulators");
     for (std::size_t i = 0; i < node.items.size(); ++i) {
       const std::string path = item_path("modulators", i);
-      MapReader r(node.items[i], path, "a modulator");
+      ConfigMap r(node.items[i], path, "a modulator");
       const Node& name = r.scalar_node("name", "a modulator name");
       ModulatorSource source;
       source.name = name.scalar;
       source.modulator = rethrow(name.location, path + ".name", [&] { return builder_->add_modulator(name.scalar); });
       modulator_ids_[name.scalar] = source.modulator;
       if (const Node* s = r.get("source")) {
-        MapReader sr(*s, path + ".source", "a modulator source");
+        ConfigMap sr(*s, path + ".source", "a modulator source");
         const Node* constant = sr.get("constant");
         const Node* event = sr.get("event");
         const Node* schedule = sr.get("schedule");
@@ -379,7 +297,7 @@ class Builder {
     expect_list(node, section, inputs ? "inputs" : "neuron groups");
     for (std::size_t i = 0; i < node.items.size(); ++i) {
       const std::string path = item_path(section, i);
-      MapReader r(node.items[i], path, inputs ? "an input" : "a neuron group");
+      ConfigMap r(node.items[i], path, inputs ? "an input" : "a neuron group");
       const Node& name = r.scalar_node("name", "a group name");
       if (name.scalar.empty()) fail(name.location, path + ".name", "must not be empty");
       if (group_info_.count(name.scalar) != 0) {
@@ -449,7 +367,7 @@ class Builder {
   // A group entry `graph: FILE` with `params`: the graph format registered for FILE's extension adds the
   // graph's groups, named NAME/<node>; its bindable Output nodes become other names of the groups whose
   // spikes they are, and its biases constant inputs.
-  void include_graph(MapReader& r, const Node& name, const Node& graph, const std::string& path) {
+  void include_graph(ConfigMap& r, const Node& name, const Node& graph, const std::string& path) {
     const std::string field = path + ".graph";
     if (graph.kind != Node::Kind::kScalar || graph.scalar.empty()) {
       fail(graph.location, field, "expected a graph file, e.g. controller.nir");
@@ -538,7 +456,7 @@ class Builder {
     return out;
   }
 
-  void constant_input(MapReader& r, const Node& name, const std::string& path) {
+  void constant_input(ConfigMap& r, const Node& name, const std::string& path) {
     ConstantInput in;
     in.name = name.scalar;
     const GroupInfo& target = group_ref(r.require("target", "the group that receives the input"), path + ".target");
@@ -552,7 +470,7 @@ class Builder {
   }
 
   void cores(const Node& node) {
-    MapReader r(node, "cores", "a map of group name: first core");
+    ConfigMap r(node, "cores", "a map of group name: first core");
     for (std::size_t i = 0; i < node.entries.size(); ++i) {
       const auto& [group, value] = node.entries[i];
       r.get(group);
@@ -588,7 +506,7 @@ class Builder {
   }
 
   void connection(const Node& node, const std::string& path) {
-    MapReader r(node, path, "a connection");
+    ConfigMap r(node, path, "a connection");
     const Node& pre_node = r.require("pre", "the presynaptic group");
     const Node& post_node = r.require("post", "the postsynaptic group");
     const GroupInfo& pre = group_ref(pre_node, path + ".pre");
@@ -608,7 +526,7 @@ class Builder {
     bool uniform = false;
     const std::string weight_path = path + ".weight";
     if (weight_node != nullptr && weight_node->kind == Node::Kind::kMap) {
-      MapReader w(*weight_node, weight_path, "a weight");
+      ConfigMap w(*weight_node, weight_path, "a weight");
       const Node& range = w.require("uniform", "[low, high]");
       if (range.kind != Node::Kind::kSequence || range.items.size() != 2) fail(range.location, weight_path + ".uniform", "expected [low, high]");
       low = scalar_number(range.items[0], weight_path + ".uniform[0]");
@@ -640,7 +558,7 @@ class Builder {
       spec.connectivity = runtime::Connectivity::one_to_one();
       expected = pre_n;
     } else if (conn.kind == Node::Kind::kMap) {
-      MapReader c(conn, conn_path, "connectivity");
+      ConfigMap c(conn, conn_path, "connectivity");
       const Node* all = c.get("all_to_all");
       const Node* probability = c.get("fixed_probability");
       const Node* list = c.get("list");
@@ -827,7 +745,7 @@ class Builder {
   void learning_rule(const Node& node, const std::string& path, ProjectionId projection) {
     const Node* name_node = nullptr;
     const Node* params_node = nullptr;
-    std::optional<MapReader> r;
+    std::optional<ConfigMap> r;
     if (node.kind == Node::Kind::kScalar) {
       name_node = &node;
     } else {
@@ -857,7 +775,7 @@ class Builder {
     files.claim("actuators.csv", "the actuator log", false);
     for (std::size_t i = 0; i < node.items.size(); ++i) {
       const std::string path = item_path("recorders", i);
-      MapReader r(node.items[i], path, "a recorder");
+      ConfigMap r(node.items[i], path, "a recorder");
       const Node& kind = r.scalar_node("kind", "spikes, state or weights");
       const Node* file_node = r.get("file");
       std::string file;
@@ -912,12 +830,12 @@ class Builder {
   }
 
   void bindings(const Node& node) {
-    MapReader r(node, "bindings", "bindings (actuators, sensors)");
+    ConfigMap r(node, "bindings", "bindings (actuators, sensors)");
     if (const Node* a = r.get("actuators")) {
       expect_list(*a, "bindings.actuators", "actuator bindings");
       for (std::size_t i = 0; i < a->items.size(); ++i) {
         const std::string path = item_path("bindings.actuators", i);
-        MapReader b(a->items[i], path, "an actuator binding");
+        ConfigMap b(a->items[i], path, "an actuator binding");
         ActuatorBinding binding;
         binding.name = b.text("name");
         const GroupInfo& group = group_ref(b.require("group", "the group whose spikes drive the actuator"), path + ".group");
@@ -941,7 +859,7 @@ class Builder {
       expect_list(*s, "bindings.sensors", "sensor bindings");
       for (std::size_t i = 0; i < s->items.size(); ++i) {
         const std::string path = item_path("bindings.sensors", i);
-        MapReader b(s->items[i], path, "a sensor binding");
+        ConfigMap b(s->items[i], path, "a sensor binding");
         SensorBinding binding;
         binding.name = b.text("name");
         const Node& event = b.scalar_node("event", "an event kind");
@@ -962,7 +880,7 @@ class Builder {
   }
 
   void energy(const Node& node) {
-    MapReader r(node, "energy", "energy settings");
+    ConfigMap r(node, "energy", "energy settings");
     if (const Node* p = r.get("profiles")) {
       expect_list(*p, "energy.profiles", "energy profile names");
       for (std::size_t i = 0; i < p->items.size(); ++i) {

@@ -1,108 +1,22 @@
 #include "kernels/circuit/document.h"
 
-#include <yaml-cpp/yaml.h>
-
 #include <set>
 #include <system_error>
 
 #include "runtime/bounded_file.h"
+#include "runtime/config_tree.h"
 
 namespace ganglion::circuit {
 namespace fs = std::filesystem;
 
-const Node* Node::find(std::string_view key) const {
-  for (const auto& [k, v] : entries) {
-    if (k == key) return &v;
-  }
-  return nullptr;
-}
-
-const char* Node::kind_name(Kind kind) {
-  switch (kind) {
-    case Kind::kNull: return "nothing";
-    case Kind::kScalar: return "a scalar";
-    case Kind::kSequence: return "a list";
-    case Kind::kMap: return "a map";
-  }
-  return "?";
-}
-
 namespace {
 
 [[noreturn]] void fail(const SourceLocation& at, const std::string& field, const std::string& what) {
-  throw ConfigError(at.to_string(), field.empty() ? "(document)" : field, what);
+  runtime::config_fail(at, field, what);
 }
 
-class Converter {
- public:
-  Converter(std::string file, const DocumentLimits& limits, std::uint64_t& nodes)
-      : file_(std::move(file)), limits_(limits), nodes_(nodes) {}
-
-  Node convert(const YAML::Node& in, const std::string& path, std::uint32_t depth) {
-    Node out;
-    out.location = at(in.Mark());
-    if (++nodes_ > limits_.max_nodes) {
-      fail(out.location, path, "the circuit has more than " + std::to_string(limits_.max_nodes) +
-                                   " YAML nodes (aliases count once per use)");
-    }
-    if (depth > limits_.max_nesting) {
-      fail(out.location, path, "nested deeper than " + std::to_string(limits_.max_nesting) + " levels");
-    }
-    switch (in.Type()) {
-      case YAML::NodeType::Undefined:
-      case YAML::NodeType::Null:
-        out.kind = Node::Kind::kNull;
-        break;
-      case YAML::NodeType::Scalar:
-        out.kind = Node::Kind::kScalar;
-        out.scalar = in.Scalar();
-        break;
-      case YAML::NodeType::Sequence: {
-        out.kind = Node::Kind::kSequence;
-        std::size_t i = 0;
-        for (const auto& item : in) {
-          out.items.push_back(convert(item, path + "[" + std::to_string(i) + "]", depth + 1));
-          ++i;
-        }
-        break;
-      }
-      case YAML::NodeType::Map: {
-        out.kind = Node::Kind::kMap;
-        for (const auto& kv : in) {
-          const SourceLocation key_at = at(kv.first.Mark());
-          if (!kv.first.IsScalar()) fail(key_at, path, "map keys must be plain names");
-          const std::string key = kv.first.Scalar();
-          const std::string child = path.empty() ? key : path + "." + key;
-          if (out.find(key) != nullptr) fail(key_at, child, "duplicate key '" + key + "'");
-          out.entries.push_back({key, convert(kv.second, child, depth + 1)});
-          out.key_locations.push_back(key_at);
-        }
-        break;
-      }
-    }
-    return out;
-  }
-
- private:
-  SourceLocation at(const YAML::Mark& mark) const {
-    if (mark.is_null() || mark.line < 0) return {file_, 0, 0};
-    return {file_, static_cast<std::uint32_t>(mark.line + 1), static_cast<std::uint32_t>(mark.column + 1)};
-  }
-  std::string file_;
-  const DocumentLimits& limits_;
-  std::uint64_t& nodes_;
-};
-
 Node parse_text(const std::string& text, const std::string& name, const DocumentLimits& limits, std::uint64_t& nodes) {
-  YAML::Node yaml;
-  try {
-    yaml = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    const SourceLocation at{name, static_cast<std::uint32_t>(e.mark.line + 1), static_cast<std::uint32_t>(e.mark.column + 1)};
-    fail(e.mark.is_null() ? SourceLocation{name, 0, 0} : at, "", "YAML syntax error: " + e.msg);
-  }
-  Converter converter(name, limits, nodes);
-  Node root = converter.convert(yaml, "", 0);
+  Node root = runtime::parse_yaml(text, name, runtime::ConfigLimits{limits.max_nodes, limits.max_nesting}, &nodes);
   if (root.kind != Node::Kind::kMap) {
     fail(root.location.line == 0 ? SourceLocation{name, 1, 1} : root.location, "",
          std::string("expected a map with 'format: ") + kFormat + "' at the top, found " + Node::kind_name(root.kind));

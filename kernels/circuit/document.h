@@ -1,8 +1,7 @@
 // ganglion/kernels/circuit/document.h — a circuit file as a located tree, with includes and ${} resolved.
 //
 // Contract
-//   load_document(path, options) reads a YAML file (yaml-cpp) into a Node tree where every node knows
-//   its file:line:col, follows `include:` (paths relative to the including file), merges the included
+//   load_document(path, options) reads a YAML file into a located tree (runtime/config_tree.h), follows `include:` (paths relative to the including file), merges the included
 //   files, and substitutes ${name} references from the merged `params:` block and the overrides.
 //   Merging (included files first, in order, then the including file):
 //     groups, inputs, connections, modulators, recorders, bindings.actuators, bindings.sensors,
@@ -10,8 +9,8 @@
 //     params, network, cores   maps, merged key by key; the including file wins
 //     name, description        the including file wins
 //   Overrides (--set name=value) win over every params block; an override naming no parameter is an error.
-//   Bounds, all checked before the memory is used: file size (max_file_bytes, checked with stat before
-//   reading), include depth, total node count (aliases are expanded and counted, so "billion laughs"
+//   Bounds, all checked before the memory is used: file size (max_file_bytes, checked on the open file
+//   before reading), include depth, total node count over all included files (aliases are expanded and counted, so "billion laughs"
 //   stops early), nesting depth. A cyclic include is an error naming the chain a -> b -> a.
 //   Errors are ConfigError(where = "FILE:LINE:COL", field = path, what).
 #pragma once
@@ -29,24 +28,7 @@ namespace ganglion::circuit {
 
 using runtime::SourceLocation;
 
-struct Node {
-  enum class Kind { kNull, kScalar, kSequence, kMap };
-  struct Entry;  // a map entry: key (first) and value (second)
-  Kind kind = Kind::kNull;
-  std::string scalar;                               // kScalar
-  std::vector<Node> items;                          // kSequence
-  std::vector<Entry> entries;                       // kMap, in file order
-  std::vector<SourceLocation> key_locations;        // kMap, one per entry
-  SourceLocation location;
-
-  const Node* find(std::string_view key) const;
-  static const char* kind_name(Kind kind);
-};
-
-struct Node::Entry {
-  std::string first;
-  Node second;
-};
+using Node = runtime::ConfigNode;  // a located tree (runtime/config_tree.h)
 
 struct DocumentLimits {
   std::uint64_t max_file_bytes = 4u << 20;

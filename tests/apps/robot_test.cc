@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <signal.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -120,8 +121,10 @@ std::string config_error(const std::string& text) {
 
 TEST(RobotConfig, RejectsUnknownKeyNamingFileLineColumnAndField) {
   EXPECT_EQ(config_error("pca9685:\n  adresses: [0x40]\n"),
-            "robot.yaml:2:3: field 'pca9685.adresses': unknown key (known: addresses, frequency_hz)");
-  EXPECT_EQ(config_error("camra: {}\n").rfind("robot.yaml:1:1: field 'camra': unknown key (known: calibration, camera,", 0), 0u);
+            "robot.yaml:2:3: field 'pca9685.adresses': unknown key 'adresses'; expected one of: addresses, frequency_hz");
+  EXPECT_EQ(config_error("camra: {}\n"),
+            "robot.yaml:1:1: field 'camra': unknown key 'camra'; expected one of: i2c, pca9685, mpu6050, gpio, camera, "
+            "calibration, step, imu");
 }
 
 TEST(RobotConfig, RejectsBadValuesNamingTheField) {
@@ -132,10 +135,30 @@ TEST(RobotConfig, RejectsBadValuesNamingTheField) {
   EXPECT_EQ(config_error("step:\n  settle_time_ms: 0\n"),
             "robot.yaml:2:19: field 'step.settle_time_ms': must be within 1..3600000, not 0");
   EXPECT_EQ(config_error("gpio: {chip: gpiochip0, chip: gpiochip1}\n"),
-            "robot.yaml:1:25: field 'gpio.chip': appears twice");
-  EXPECT_NE(config_error("calibration: /nonexistent/cal.yaml\n")
-                .find("robot.yaml:1:14: field 'calibration': cannot read the servo calibration file /nonexistent/cal.yaml"),
-            std::string::npos);
+            "robot.yaml:1:25: field 'gpio.chip': duplicate key 'chip' (first given at 1:8)");
+  EXPECT_EQ(config_error("calibration: /nonexistent/cal.yaml\n"),
+            "robot.yaml:1:14: field 'calibration': /nonexistent/cal.yaml: cannot read servo calibration: No such file or "
+            "directory");
+}
+
+TEST(RobotConfig, RefusesAFifoOrAnOversizedFileWithoutBlocking) {
+  const fs::path dir = temp_dir("config-bounds");
+  const fs::path fifo = dir / "robot.yaml";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  try {
+    load_robot_config(fifo.string());
+    ADD_FAILURE() << "a FIFO was read";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()), fifo.string() + ": cannot read robot config: is a FIFO, not a regular file");
+  }
+  const fs::path big = dir / "big.yaml";
+  std::ofstream(big) << std::string(kRobotConfigFileBound.max_bytes + 1, '#');
+  try {
+    load_robot_config(big.string());
+    ADD_FAILURE() << "an oversized file was read";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()), big.string() + ": cannot read robot config: 262145 bytes, over the limit of 262144 bytes");
+  }
 }
 
 TEST(RobotConfig, ReadsHexAddressesLinesAndRelativeCalibration) {

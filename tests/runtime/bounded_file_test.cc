@@ -1,4 +1,5 @@
-// The bounded reader (runtime/bounded_file.h): regular files only, a size cap per kind, a JSON depth cap.
+// The bounded reader (runtime/bounded_file.h): regular files only, a size cap per kind, a JSON depth cap;
+// the located readers (runtime/config_tree.h) that read through it.
 #include "runtime/bounded_file.h"
 
 #include <gtest/gtest.h>
@@ -8,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "runtime/config_tree.h"
 #include "runtime/energy_profile.h"
 #include "runtime/types.h"
 
@@ -78,7 +80,22 @@ TEST_F(BoundedFile, EnergyProfileLoaderRefusesDevicesAndDeepNesting) {
   EXPECT_EQ(error_of([] { runtime::load_energy_profile("/dev/zero"); }),
             "/dev/zero: cannot read energy profile: is a character device, not a regular file");
   const fs::path deep = write("deep.json", std::string(100000, '[') + std::string(100000, ']'));
-  EXPECT_EQ(error_of([&] { runtime::load_energy_profile(deep); }), deep.string() + ": JSON nested deeper than 64 levels");
+  std::string field;
+  for (int i = 0; i < 65; ++i) field += "[0]";
+  EXPECT_EQ(error_of([&] { runtime::load_energy_profile(deep); }),
+            deep.string() + ":1:66: field '" + field + "': nested deeper than 64 levels");
+}
+
+TEST_F(BoundedFile, LocatedReadersRefuseOversizedFilesAndFifos) {
+  const fs::path big = write("big.yaml", "a: 0123456789\n");
+  EXPECT_EQ(error_of([&] { runtime::read_yaml_file(big, kTiny); }),
+            big.string() + ": cannot read test file: 14 bytes, over the limit of 10 bytes");
+  const fs::path small = write("small.json", "{\"a\": 1}");
+  EXPECT_EQ(runtime::read_json_file(small, kTiny).entries[0].second.location.to_string(), small.string() + ":1:7");
+  const fs::path fifo = dir_ / "fifo.yaml";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  EXPECT_EQ(error_of([&] { runtime::read_yaml_file(fifo, kTiny); }),
+            fifo.string() + ": cannot read test file: is a FIFO, not a regular file");
 }
 
 }  // namespace

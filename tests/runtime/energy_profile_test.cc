@@ -165,24 +165,24 @@ TEST(EnergyProfileTest, RejectsNumberOutsideDoubleRangeAtTheNumber) {
 TEST(EnergyProfileTest, RejectsUnknownTopLevelKey) {
   EXPECT_EQ(load_error(bad("unknown_top_level_key.json")),
             bad("unknown_top_level_key.json") +
-                ":6:3: field 'colour': unknown key; expected one of format_version, name, description, estimate, "
-                "prices");
+                ":6:3: field 'colour': unknown key 'colour'; expected one of: format_version, name, description, "
+                "estimate, prices");
 }
 
 TEST(EnergyProfileTest, RejectsUnknownKeyInAPrice) {
   EXPECT_EQ(load_error(bad("unknown_price_key.json")),
             bad("unknown_price_key.json") +
-                ":7:54: field 'prices.spikes.unit': unknown key; expected one of joules, source, note");
+                ":7:54: field 'prices.spikes.unit': unknown key 'unit'; expected one of: joules, source, note");
 }
 
 TEST(EnergyProfileTest, RejectsPriceWithoutJoulesAtThePriceObject) {
   EXPECT_EQ(load_error(bad("missing_joules.json")),
-            bad("missing_joules.json") + ":8:28: field 'prices.synaptic_operations.joules': missing required key");
+            bad("missing_joules.json") + ":8:28: field 'prices.synaptic_operations.joules': is required (a finite non-negative number)");
 }
 
 TEST(EnergyProfileTest, RejectsMissingRequiredTopLevelKey) {
   EXPECT_EQ(load_error(bad("missing_prices.json")),
-            bad("missing_prices.json") + ":1:1: field 'prices': missing required key");
+            bad("missing_prices.json") + ":1:1: field 'prices': is required (an object of prices)");
 }
 
 TEST(EnergyProfileTest, RejectsNegativePrice) {
@@ -221,20 +221,20 @@ TEST(EnergyProfileTest, RejectsOtherFormatVersionBeforeAnythingElse) {
 
 TEST(EnergyProfileTest, RejectsDuplicateKeyNamingBothPlaces) {
   EXPECT_EQ(load_error(bad("duplicate_key.json")),
-            bad("duplicate_key.json") + ":8:5: field 'prices.spikes': duplicate key (first given at 7:5)");
+            bad("duplicate_key.json") + ":8:5: field 'prices.spikes': duplicate key 'spikes' (first given at 7:5)");
 }
 
 TEST(EnergyProfileTest, RejectsDocumentThatIsNotAnObject) {
   EXPECT_EQ(load_error(bad("not_an_object.json")),
-            bad("not_an_object.json") + ":1:1: field '(top level)': expected an object, found array");
+            bad("not_an_object.json") + ":1:1: field '(document)': expected an object, found array");
 }
 
 TEST(EnergyProfileTest, ColumnsCountCodePointsNotBytes) {
   // "Höppner, Größe" holds three two-byte characters before the unknown key at byte column 75.
   EXPECT_EQ(load_error(bad("utf8_columns.json")),
             bad("utf8_columns.json") +
-                ":1:72: field 'colour': unknown key; expected one of format_version, name, description, estimate, "
-                "prices");
+                ":1:72: field 'colour': unknown key 'colour'; expected one of: format_version, name, description, "
+                "estimate, prices");
 }
 
 TEST(EnergyProfileTest, MissingFileErrorNamesTheFileAndReason) {
