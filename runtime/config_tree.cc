@@ -77,6 +77,25 @@ std::optional<bool> parse_boolean(std::string_view text) {
   return std::nullopt;
 }
 
+double scalar_number(const ConfigNode& node, const std::string& field) {
+  if (node.kind != ConfigNode::Kind::kScalar) {
+    config_fail(node.location, field, std::string("expected a finite number, found ") + ConfigNode::kind_name(node.kind));
+  }
+  const auto v = parse_number(node.scalar);
+  if (!v) config_fail(node.location, field, "expected a finite number, got '" + node.scalar + "'");
+  return *v;
+}
+
+std::int64_t scalar_integer(const ConfigNode& node, const std::string& field, std::int64_t min, std::int64_t max) {
+  const std::string range = "an integer in [" + std::to_string(min) + ", " + std::to_string(max) + "]";
+  if (node.kind != ConfigNode::Kind::kScalar) {
+    config_fail(node.location, field, "expected " + range + ", found " + ConfigNode::kind_name(node.kind));
+  }
+  const auto v = parse_integer(node.scalar);
+  if (!v || *v < min || *v > max) config_fail(node.location, field, "expected " + range + ", got '" + node.scalar + "'");
+  return *v;
+}
+
 namespace {
 
 std::string item_field(const std::string& path, std::size_t index) { return path + "[" + std::to_string(index) + "]"; }
@@ -472,22 +491,14 @@ std::string ConfigMap::text(std::string_view key, std::string fallback) {
 
 std::int64_t ConfigMap::integer(std::string_view key, std::int64_t min, std::int64_t max) {
   const std::string range = "an integer in [" + std::to_string(min) + ", " + std::to_string(max) + "]";
-  const ConfigNode& n = scalar_node(key, range);
-  const auto v = parse_integer(n.scalar);
-  if (!v || *v < min || *v > max) config_fail(n.location, field(key), "expected " + range + ", got '" + n.scalar + "'");
-  return *v;
+  return scalar_integer(require(key, range), field(key), min, max);
 }
 
 std::int64_t ConfigMap::integer(std::string_view key, std::int64_t fallback, std::int64_t min, std::int64_t max) {
   return has_value(key) ? integer(key, min, max) : fallback;
 }
 
-double ConfigMap::number(std::string_view key) {
-  const ConfigNode& n = scalar_node(key, "a finite number");
-  const auto v = parse_number(n.scalar);
-  if (!v) config_fail(n.location, field(key), "expected a finite number, got '" + n.scalar + "'");
-  return *v;
-}
+double ConfigMap::number(std::string_view key) { return scalar_number(require(key, "a finite number"), field(key)); }
 
 double ConfigMap::number(std::string_view key, double fallback) { return has_value(key) ? number(key) : fallback; }
 

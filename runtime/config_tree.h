@@ -84,6 +84,11 @@ std::optional<double> parse_number(std::string_view text);
 std::optional<std::int64_t> parse_integer(std::string_view text);
 std::optional<bool> parse_boolean(std::string_view text);
 
+// A node read as a finite number or an integer in [min, max]; errors at the node, naming `field`:
+// "expected an integer in [0, 9], got '12'", "expected a finite number, found a list".
+double scalar_number(const ConfigNode& node, const std::string& field);
+std::int64_t scalar_integer(const ConfigNode& node, const std::string& field, std::int64_t min, std::int64_t max);
+
 class ConfigMap {
  public:
   // `what` names the map in the error when the node is not one: "expected a connection (a map), found a list".

@@ -38,13 +38,6 @@ std::int64_t integer(const ConfigNode& node, const std::string& field, std::int6
   return value;
 }
 
-double number(const ConfigNode& node, const std::string& field) {
-  if (node.kind != ConfigNode::Kind::kScalar) fail(node, field, "must be a number");
-  const auto value = runtime::parse_number(node.scalar);
-  if (!value) fail(node, field, "must be a finite number, not '" + node.scalar + "'");
-  return *value;
-}
-
 std::string text(const ConfigNode& node, const std::string& field) {
   if (node.kind != ConfigNode::Kind::kScalar || node.scalar.empty()) fail(node, field, "must be a non-empty string");
   return node.scalar;
@@ -96,7 +89,7 @@ RobotConfig read_config(const ConfigNode& root, const std::string& source) {
       }
     });
     read_key(m, "frequency_hz", [&](const ConfigNode& v, const std::string& f) {
-      c.pwm_frequency_hz = number(v, f);
+      c.pwm_frequency_hz = runtime::scalar_number(v, f);
       if (c.pwm_frequency_hz < 24 || c.pwm_frequency_hz > 1526) fail(v, f, "must be within 24..1526 Hz (what the prescale reaches)");
     });
   });

@@ -53,20 +53,8 @@ const Node& expect_list(const Node& n, const std::string& path, const char* of) 
 
 std::string item_path(const std::string& path, std::size_t i) { return path + "[" + std::to_string(i) + "]"; }
 
-double scalar_number(const Node& n, const std::string& path) {
-  if (n.kind != Node::Kind::kScalar) fail(n.location, path, std::string("expected a number, found ") + Node::kind_name(n.kind));
-  const auto v = runtime::parse_number(n.scalar);
-  if (!v) fail(n.location, path, "expected a finite number, got '" + n.scalar + "'");
-  return *v;
-}
-
-std::int64_t scalar_integer(const Node& n, const std::string& path, std::int64_t min, std::int64_t max) {
-  const std::string range = "an integer in [" + std::to_string(min) + ", " + std::to_string(max) + "]";
-  if (n.kind != Node::Kind::kScalar) fail(n.location, path, "expected " + range + ", found " + Node::kind_name(n.kind));
-  const auto v = runtime::parse_integer(n.scalar);
-  if (!v || *v < min || *v > max) fail(n.location, path, "expected " + range + ", got '" + n.scalar + "'");
-  return *v;
-}
+using runtime::scalar_integer;
+using runtime::scalar_number;
 
 // A `params:` map of scalars, as the registry's factories read it.
 ParamMap param_map(const Node* node, const std::string& path, const SourceLocation& owner) {

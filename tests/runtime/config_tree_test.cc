@@ -108,6 +108,15 @@ TEST(ConfigTree, NodeCountIncludesAliasExpansionAndCarriesAcrossFiles) {
             "two.json:1:8: field '[2]': the document has more than 6 JSON nodes");
 }
 
+TEST(ConfigTree, ScalarReadsRefuseOtherKindsAndOutOfRangeAtTheNode) {
+  const ConfigNode root = parse_yaml("l: [1, 2]\ni: 12\n", "r.yaml");
+  EXPECT_EQ(error_of([&] { scalar_number(root.entries[0].second, "l"); }),
+            "r.yaml:1:4: field 'l': expected a finite number, found a list");
+  EXPECT_EQ(error_of([&] { scalar_integer(root.entries[1].second, "i", 0, 9); }),
+            "r.yaml:2:4: field 'i': expected an integer in [0, 9], got '12'");
+  EXPECT_EQ(scalar_integer(root.entries[0].second.items[1], "l[1]", 0, 9), 2);
+}
+
 TEST(ConfigMapTest, ReadsTypedFieldsAndDefaults) {
   const ConfigNode root = parse_yaml("n: 2.5\ni: 7\nb: true\ns: hello\nz: ~\n", "m.yaml");
   ConfigMap map(root, "top", "a test map");
