@@ -62,7 +62,11 @@ std::int64_t ParamMap::integer(std::string_view name, std::int64_t fallback, std
 std::int64_t ParamMap::integer(std::string_view name, std::int64_t min, std::int64_t max) const {
   const ParamValue& value = required(name, "an integer");
   const auto parsed = parse_integer(value.text);
-  const std::string range = "[" + std::to_string(min) + ", " + std::to_string(max) + "]";
+  std::string range = "[";  // appended, not one chain of +: GCC 12 -O3 warns falsely (-Wrestrict) on the chain
+  range += std::to_string(min);
+  range += ", ";
+  range += std::to_string(max);
+  range += ']';
   if (!parsed) fail(name, "expected an integer in " + range + ", got '" + value.text + "'");
   if (*parsed < min || *parsed > max) fail(name, "expected an integer in " + range + ", got " + value.text);
   return *parsed;

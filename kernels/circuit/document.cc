@@ -98,7 +98,12 @@ struct Loader {
       }
       for (std::size_t i = 0; i < names.size(); ++i) {
         const Node& item = *names[i];
-        const std::string field = "include" + (include->kind == Node::Kind::kSequence ? "[" + std::to_string(i) + "]" : "");
+        std::string field = "include";
+        if (include->kind == Node::Kind::kSequence) {  // appended piece by piece: GCC 12 -O3 warns falsely
+          field += '[';                                  // (-Wrestrict) on a chain of + here
+          field += std::to_string(i);
+          field += ']';
+        }
         if (item.kind != Node::Kind::kScalar || item.scalar.empty()) fail(item.location, field, "expected a file name");
         const fs::path target = (base_dir / item.scalar).lexically_normal();
         std::error_code ec;
