@@ -15,8 +15,9 @@
 //             runs so late that the next slot has passed, the missed slots are skipped and counted as
 //             overruns. Where the MPU-6050's INT pin is wired to a GPIO, call sample_once() from the
 //             line's edge handler instead (GpioInput, gpio.h) and do not start() the timer.
-//   activate(): bring-up (Mpu6050::configure) and gyro-bias calibration; a failure is reported through
-//             the port and returned.
+//   activate(stop): bring-up (Mpu6050::configure) and gyro-bias calibration, which ends early once `stop`
+//             (optional) holds (Mpu6050::calibrate_gyro_bias); a failure is reported through the port and
+//             returned.
 //   Threads   every member runs on the executor given at construction (a strand, or a one-thread
 //             io_context); stats() may be read from any thread. Stop, and let the pending handler finish
 //             (or the io_context stop), before destroying the sampler.
@@ -28,6 +29,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <functional>
 
 #include <boost/asio/steady_timer.hpp>
 
@@ -63,9 +65,9 @@ class ImuSampler {
   ImuSampler(const ImuSampler&) = delete;
   ImuSampler& operator=(const ImuSampler&) = delete;
 
-  DeviceStatus activate() {
+  DeviceStatus activate(const std::function<bool()>& stop = nullptr) {
     DeviceStatus status = imu_.configure();
-    if (status.ok()) status = imu_.calibrate_gyro_bias(parameters_.calibration_samples);
+    if (status.ok()) status = imu_.calibrate_gyro_bias(parameters_.calibration_samples, stop);
     port_.fault(status);
     return status;
   }

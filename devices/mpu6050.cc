@@ -127,7 +127,8 @@ DeviceStatus Mpu6050::read_sample(ImuSample& out) {
   return DeviceStatus::success();
 }
 
-DeviceStatus Mpu6050::calibrate_gyro_bias(std::size_t samples) {
+DeviceStatus Mpu6050::calibrate_gyro_bias(std::size_t samples, const std::function<bool()>& stop) {
+  gyro_calibration_samples_ = 0;
   if (samples == 0) return DeviceStatus::success();
   const auto period = std::chrono::duration_cast<std::chrono::nanoseconds>(
       std::chrono::duration<double>(1.0 / parameters_.sample_rate_hz()));
@@ -137,7 +138,9 @@ DeviceStatus Mpu6050::calibrate_gyro_bias(std::size_t samples) {
   ImuSample sample;
   for (std::size_t i = 0; i < samples; ++i) {
     if (i > 0) delay_(period);
+    if (stop && stop()) return DeviceStatus::success();
     if (DeviceStatus status = read_sample(sample); !status.ok()) return status;
+    gyro_calibration_samples_ = i + 1;
     for (int axis = 0; axis < 3; ++axis) {
       const double rate = sample.gyro_rad_s[axis] + gyro_bias_[axis];
       sum[axis] += rate;

@@ -18,9 +18,13 @@
 //                 Status: a bus failure is its bus code; `stuck_bursts` identical bursts in a row is
 //                 kSensorStuck; an accel or gyro word at +32767 or −32768 is kSensorSaturated (counted).
 //                 `out` is filled whenever the bus delivered data, fault or not. Success allocates nothing.
-//   calibrate_gyro_bias(n)  reads n samples one sample period apart (delay), at rest, and sets the gyro
-//                 bias to their mean. If any sample is more than rest_tolerance_rad_s from the mean on an
+//   calibrate_gyro_bias(n, stop)  reads n samples one sample period apart (delay), at rest, and sets the
+//                 gyro bias to their mean. If any sample is more than rest_tolerance_rad_s from the mean on an
 //                 axis, the robot moved: kSensorNotAtRest and the bias is unchanged. Read faults end it.
+//                 `stop` (optional) is asked before each sample: once it holds, the calibration ends there
+//                 with success and the bias unchanged, since the caller asked for the stop (a signal during
+//                 bring-up) and stops anyway. gyro_calibration_samples() is how many samples the last
+//                 calibration read.
 //   Not thread-safe: one strand (the IMU sampler's).
 #pragma once
 
@@ -28,6 +32,7 @@
 #include <chrono>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 
 #include "devices/delay.h"
 #include "devices/faults.h"
@@ -74,10 +79,11 @@ class Mpu6050 {
 
   DeviceStatus configure();
   DeviceStatus read_sample(ImuSample& out);
-  DeviceStatus calibrate_gyro_bias(std::size_t samples);
+  DeviceStatus calibrate_gyro_bias(std::size_t samples, const std::function<bool()>& stop = nullptr);
 
   const std::array<double, 3>& gyro_bias() const { return gyro_bias_; }
   void set_gyro_bias(const std::array<double, 3>& bias) { gyro_bias_ = bias; }
+  std::size_t gyro_calibration_samples() const { return gyro_calibration_samples_; }
   const Mpu6050Parameters& parameters() const { return parameters_; }
   Stats stats() const { return stats_; }
   std::string label() const;  // "MPU-6050 at 0x68", as messages name it
@@ -92,6 +98,7 @@ class Mpu6050 {
   double accel_m_s2_per_lsb_;
   // State.
   std::array<double, 3> gyro_bias_{};
+  std::size_t gyro_calibration_samples_ = 0;  // samples the last calibrate_gyro_bias() read
   std::array<std::uint8_t, mpu6050::kDataBytes> previous_burst_{};
   int identical_bursts_ = 0;  // length of the current run of identical bursts
   Stats stats_;

@@ -13,7 +13,10 @@
 //              command() and deactivate() then complete before they return.
 //   bring_up()  on the executor's thread: ServoArray::activate (probe, prescale, safe stance), delay(settle),
 //              ImuSampler::activate (configure, gyro bias at rest), start sampling, grab one frame (its size
-//              sizes the movement decision). Returns the first failure.
+//              sizes the movement decision). Returns the first failure. A stop requested from outside
+//              (stop_requested(), asked after the safe stance, after the settle wait and before each gyro
+//              sample) ends it there with success and nothing sampling: the caller's safe stop follows, and
+//              imu().gyro_calibration_samples() says how far the gyro calibration got.
 //   Devices post into the body's own ingress (sources "imu", then "servos"); the body drains it on the
 //   executor. Each IMU sample feeds the BalanceDetector (attitude estimate, peak tilt while a movement runs).
 //   command(legs, tick)  grabs the frame before, begin_movement(), StepSequencer::start_step(legs). When the
@@ -165,9 +168,12 @@ class RobotBody : public Body {
   DeviceStatus bring_up() {
     DeviceStatus status = servos_.activate();
     if (!status.ok()) return fail(status);
+    if (stop_requested()) return DeviceStatus::success();
     delay_(parameters_.settle_before_calibration);
-    status = sampler_.activate();
+    if (stop_requested()) return DeviceStatus::success();
+    status = sampler_.activate([this] { return stop_requested(); });
     if (!status.ok()) return fail(status);
+    if (stop_requested()) return DeviceStatus::success();
     sampler_.start();
     if (!grab(before_)) return fail(DeviceStatus::failure(FaultCode::kCameraLost, "camera: " + frames_.describe() + " gave no frame"));
     decision_.emplace(parameters_.decision, before_.size());
@@ -267,7 +273,7 @@ class RobotBody : public Body {
   // Called when a calibration is applied (a simulation re-anchors its ground-truth statistics there).
   virtual void on_calibrated() {}
   // Any thread: a stop was requested from outside (the app's supervisor: a signal, the stop button). A
-  // calibration then ends at once ("calibration: stopped"), and no movement starts on the executor after
+  // bring-up or a calibration then ends at once, and no movement starts on the executor after
   // the request (the stop's park is posted after it is recorded, so a movement posted earlier but run later
   // sees it too).
   virtual bool stop_requested() const { return false; }
@@ -377,7 +383,10 @@ class RobotBody : public Body {
 
   DeviceStatus status_now() const {
     if (faulted()) return DeviceStatus::failure(FaultCode::kNone, fault());
-    return stop_requested() ? DeviceStatus::failure(FaultCode::kNone, "calibration: stopped") : DeviceStatus::success();
+    // A failure (kNone would read as success), so the calibration ends here and sets nothing; the stop's own
+    // cause is the one the caller reports.
+    return stop_requested() ? DeviceStatus::failure(FaultCode::kCalibrationFailed, "calibration: stopped")
+                            : DeviceStatus::success();
   }
 
   // One scripted movement of the calibration; it reports nothing, its verdict and decision are kept.

@@ -20,6 +20,7 @@
 #include "devices/mpu6050_registers.h"
 #include "devices/pca9685.h"
 #include "devices/pca9685_registers.h"
+#include "runtime/stop_signals.h"
 #include "runtime/types.h"
 
 #if GANGLION_HAVE_GPIOD
@@ -349,10 +350,21 @@ void RobotSession::inject_at_tick(const FakeFault& fault) {
 void RobotSession::bring_up() {
   out_ << "robot: bringing up (PCA9685, safe stance, MPU-6050 gyro bias: keep the robot still)\n" << std::flush;
   const devices::DeviceStatus status = body_->bring_up();
-  if (status.ok()) return;
-  body_->stop_and_wait({RobotStopCause::kBringUpFailed, status.fault, device_of(status.message), status.message, 0},
-                       body_->park_timeout);
-  bring_up_failed(device_of(status.message), status.message, status.fault);
+  if (!status.ok()) {
+    body_->stop_and_wait({RobotStopCause::kBringUpFailed, status.fault, device_of(status.message), status.message, 0},
+                         body_->park_timeout);
+    bring_up_failed(device_of(status.message), status.message, status.fault);
+  }
+  // A signal during bring-up ended it at its next check (RobotBody::bring_up): the same safe stop as later.
+  if (const int number = runtime::stop_signal(); number != 0) {
+    RobotStop stop = signal_stop(number);
+    stop.message += " during bring-up, with the gyro calibration at " +
+                    std::to_string(body_->imu().gyro_calibration_samples()) + " of " +
+                    std::to_string(body_->parameters().sampler.calibration_samples) + " samples";
+    body_->stop_and_wait(stop, body_->park_timeout);
+    stop.message += "; " + describe(body_->park_result());
+    throw RobotStopped(std::move(stop));
+  }
 }
 
 devices::BodyCalibration RobotSession::calibrate(const devices::CalibrationParameters& parameters) {

@@ -26,7 +26,11 @@
 //                       "fake:" source), and builds the SupervisedRobotBody (safe_stop.h). Opening failures
 //                       throw RobotStopped with cause kBringUpFailed (exit 7), naming the bus or camera.
 //     bring_up()        RobotBody::bring_up (probe, prescale, safe stance, IMU bring-up, gyro bias, first
-//                       frame); on failure parks and throws RobotStopped(kBringUpFailed).
+//                       frame); on failure parks and throws RobotStopped(kBringUpFailed). A SIGINT/SIGTERM
+//                       recorded by the program's handler (runtime/stop_signals.h), already pending at start
+//                       or sent during bring-up, ends it early, at the next sample of the gyro calibration at
+//                       the latest; then it parks and throws the signal's stop (128 + N), whose message says
+//                       how far the gyro calibration got and how the legs were parked.
 //     calibrate(p)      the self-calibration (RobotBody::calibrate: rest, tripod steps, a 4-leg lift), with
 //                       the body's threads started and SIGINT/SIGTERM watched. On success the body's balance
 //                       threshold and stride are set and the result returned; on any failure (no or saturated

@@ -88,13 +88,8 @@ class RobotSeam final : public RunSeam {
       loop.run(ticks);
     } catch (const RobotStopped& e) {
       // The legs are parked (safe stance, then PWM off); learning stops at the last whole tick, saved.
-      const auto park = robot_->body().park_result();
       const Tick saved = log.saved_tick();
-      err_ << "robot: "
-           << (park && park->ok() ? "legs in the safe stance, then PWM all-off"
-                                  : "parking failed: " + (park ? (park->stance.ok() ? park->all_off.message : park->stance.message)
-                                                               : std::string("the robot thread did not answer")))
-           << "; learning stopped; checkpoint " << (dir_ / "checkpoint.bin").string() << " at tick " << saved
+      err_ << "robot: " << describe(robot_->body().park_result()) << "; learning stopped; checkpoint " << (dir_ / "checkpoint.bin").string() << " at tick " << saved
            << " (tick " << saved << " is redone on --resume)\n";
       json status = status_json("stopped", saved, config_.ticks, log.cumulative_reward());
       status["stop"] = e.what();

@@ -36,6 +36,18 @@ int robot_stop_exit_code(const RobotStop& stop) {
   return 1;
 }
 
+RobotStop signal_stop(int number) {
+  const std::string name = runtime::signal_name(number);
+  return {RobotStopCause::kSignal, devices::FaultCode::kNone, name,
+          "received " + name + " (" + std::to_string(number) + ")", number};
+}
+
+std::string describe(const std::optional<ParkResult>& park) {
+  if (!park) return "parking failed: the robot thread did not answer";
+  if (park->ok()) return "legs in the safe stance, then PWM all-off";
+  return "parking failed: " + (park->stance.ok() ? park->all_off.message : park->stance.message);
+}
+
 std::string device_of(const std::string& message) {
   const auto colon = message.find(": ");
   return colon == std::string::npos ? message : message.substr(0, colon);
@@ -148,10 +160,7 @@ void SupervisedRobotBody::drain_stop_ingress() {
   drain_scheduled_ = false;
   for (const runtime::Event& e : stop_ingress_.drain(stop_tick_++)) {
     if (e.kind == runtime::EventKind::kStop && e.code == static_cast<std::int64_t>(devices::StopReason::kSignal)) {
-      const int number = static_cast<int>(e.value[0]);
-      const char* name = number == SIGINT ? "SIGINT" : number == SIGTERM ? "SIGTERM" : "signal";
-      request_stop({RobotStopCause::kSignal, devices::FaultCode::kNone, name,
-                    std::string("received ") + name + " (" + std::to_string(number) + ")", number});
+      request_stop(signal_stop(static_cast<int>(e.value[0])));
     } else if (e.kind == runtime::EventKind::kStop) {
       request_stop({RobotStopCause::kStopButton, devices::FaultCode::kNone, "stop button", "pressed", 0});
     } else if (e.kind == runtime::EventKind::kFault) {
@@ -213,6 +222,10 @@ void SupervisedRobotBody::request_stop(RobotStop stop) {
   }
   frames_.interrupt();  // a grab blocked on a hung camera returns, so the robot thread reaches the park
   boost::asio::post(supervisor_context, [this] { watchdog_.cancel(); });
+}
+
+bool SupervisedRobotBody::stop_requested() const {
+  return stop().has_value() || (!watching_signals_.load() && runtime::stop_signal() != 0);
 }
 
 std::optional<RobotStop> SupervisedRobotBody::stop() const {

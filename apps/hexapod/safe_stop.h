@@ -25,6 +25,9 @@
 //     kSignal           SIGINT or SIGTERM: asio::signal_set on the supervisor posts kStop with code
 //                       StopReason::kSignal (value[0] = the signal number) through the "signals" port into
 //                       the stop ingress; its drain requests the stop. No work runs in a signal handler.
+//                       Before watch_signals(), the program's own handler records a signal
+//                       (runtime/stop_signals.h) and stop_requested() holds from then: bring_up() ends at
+//                       its next check (RobotBody::bring_up), and the session requests this stop.
 //     kStopButton       the StopButton's kStop (StopReason::kButton) through the same ingress
 //     kFinished         deactivate() when no stop was requested (the run ended, or the app is leaving)
 //   The orderly stop: the camera grab is interrupted; on the robot thread the step is cancelled, the servos
@@ -76,6 +79,8 @@ struct RobotStop {
 };
 
 int robot_stop_exit_code(const RobotStop& stop);
+// The stop of signal `number`: device "SIGTERM", message "received SIGTERM (15)".
+RobotStop signal_stop(int number);
 // One line for people: "device fault bus_nack (code 1) on PCA9685 at 0x40: <message>".
 std::string describe(const RobotStop& stop);
 // The device a driver's message names: the text before its first ": " ("PCA9685 at 0x40").
@@ -96,6 +101,10 @@ struct ParkResult {
   devices::DeviceStatus all_off;
   bool ok() const { return stance.ok() && all_off.ok(); }
 };
+
+// How the legs were parked, for people: "legs in the safe stance, then PWM all-off", or what failed
+// ("parking failed: ..."; "the robot thread did not answer" when there is no result).
+std::string describe(const std::optional<ParkResult>& park);
 
 namespace detail {
 // The executors, built before the RobotBody base that runs on them (base-from-member).
@@ -144,7 +153,7 @@ class SupervisedRobotBody final : private detail::RobotExecutors, public devices
  protected:
   void on_movement_finished(const devices::MovementReport& report) override;
   void on_fault(const devices::DeviceStatus& status) override;
-  bool stop_requested() const override { return stop().has_value(); }
+  bool stop_requested() const override;
 
  private:
   void drain_stop_ingress();
@@ -174,7 +183,7 @@ class SupervisedRobotBody final : private detail::RobotExecutors, public devices
   std::optional<ParkResult> park_;
   boost::asio::io_context* loop_io_ = nullptr;
   std::atomic<bool> run_began_{false};  // attach_loop(): a fault from here on is no longer bring-up's
-  bool watching_signals_ = false;  // the caller's thread
+  std::atomic<bool> watching_signals_{false};  // set by watch_signals(), read by stop_requested() on any thread
   // Threads.
   std::optional<boost::asio::executor_work_guard<boost::asio::io_context::executor_type>> robot_work_;
   std::optional<boost::asio::executor_work_guard<boost::asio::io_context::executor_type>> supervisor_work_;

@@ -21,6 +21,8 @@
 #include "apps/hexapod/hexapod_cli.h"
 #include "apps/hexapod/hexapod_loop.h"
 #include "app_test_support.h"
+#include "runtime/stop_signals.h"
+#include "tests/pending_signal_support.h"
 
 #if GANGLION_HAVE_ROBOT
 #include "apps/hexapod/robot_commands.h"
@@ -328,6 +330,37 @@ TEST(RobotSafeStop, BringUpWithoutAPca9685FailsWithExitCode7) {
   }
 }
 
+// A SIGTERM that the program's handler recorded before bring-up (runtime/stop_signals.h) ends bring-up at its
+// first check, right after the safe stance: no gyro sample is read, and the legs park as in any safe stop.
+TEST(RobotSafeStop, ASignalBeforeBringUpParksWithoutTheGyroCalibrationAndExitCode143) {
+  const fs::path dir = temp_dir("bring-up-signal");
+  std::ostringstream log;
+  RobotSession session(parse_robot_config(kFastConfig, (dir / "robot.yaml").string()), true, log);
+  session.fake()->bus().set_record_transfers(true);
+  runtime::install_stop_signals();
+  ::raise(SIGTERM);
+  std::optional<RobotStop> stop;
+  try {
+    session.bring_up();
+  } catch (const RobotStopped& e) {
+    stop = e.stop();
+  }
+  runtime::reset_stop_signal_for_testing();
+  ASSERT_TRUE(stop) << "bring-up went on after the signal";
+  EXPECT_EQ(stop->cause, RobotStopCause::kSignal);
+  EXPECT_EQ(stop->device, "SIGTERM");
+  EXPECT_EQ(stop->message,
+            "received SIGTERM (15) during bring-up, with the gyro calibration at 0 of 5 samples; legs in the safe "
+            "stance, then PWM all-off");
+  EXPECT_EQ(robot_stop_exit_code(*stop), 143);
+  EXPECT_EQ(session.body().imu().gyro_calibration_samples(), 0u);
+  EXPECT_EQ(session.body().imu().stats().bursts, 0u);
+  EXPECT_FALSE(session.body().sampler().running());
+  ASSERT_TRUE(session.body().park_result());
+  EXPECT_TRUE(session.body().park_result()->ok());
+  expect_safe_stance_then_all_off(*session.fake());
+}
+
 // ---- the program ------------------------------------------------------------------------------------------
 
 struct Program {
@@ -619,6 +652,29 @@ TEST(RobotProgram, SigtermDuringTheCalibrationStopsItInOrderWithExitCode143) {
   EXPECT_EQ(p.out.find("robot: calibrated"), std::string::npos) << p.out;
   EXPECT_FALSE(fs::exists(dir / "run" / "calibration.json"));
   EXPECT_FALSE(fs::exists(dir / "run" / "checkpoint.bin"));
+}
+
+// SIGINT or SIGTERM already pending when the program starts (so the stop point is exact) arrives during
+// bring-up: the gyro calibration reads no sample, the legs park, one line says so, and the exit code is 128 + N.
+TEST(RobotProgram, ASignalDuringBringUpStopsItBeforeTheGyroCalibrationWithOneLineAndExitCode128PlusN) {
+  for (const int signal : {SIGINT, SIGTERM}) {
+    const std::string name = signal == SIGINT ? "SIGINT" : "SIGTERM";
+    const fs::path dir = temp_dir("program-bring-up-" + name);
+    const fs::path config = write_config(dir, kFastConfig);
+    const std::string command = std::string(GANGLION_HEXAPOD_BINARY) + " learn --body robot --fake-bus --config " +
+                                config.string() + " --ticks 100 --quiet --out " + (dir / "run").string() + " > " +
+                                (dir / "stdout.txt").string() + " 2> " + (dir / "stderr.txt").string();
+    EXPECT_EQ(ganglion::test_support::run_with_pending_signal(command, signal), 128 + signal) << slurp(dir / "stderr.txt");
+    EXPECT_EQ(slurp(dir / "stderr.txt"), "ganglion-hexapod learn: robot stopped: signal on " + name + ": received " +
+                                             name + " (" + std::to_string(signal) +
+                                             ") during bring-up, with the gyro calibration at 0 of 5 samples; legs in "
+                                             "the safe stance, then PWM all-off\n");
+    const std::string out = slurp(dir / "stdout.txt");
+    EXPECT_NE(out.find("robot: bringing up"), std::string::npos) << out;
+    EXPECT_EQ(out.find("robot: self-calibration"), std::string::npos) << out;
+    EXPECT_FALSE(fs::exists(dir / "run" / "calibration.json"));
+    EXPECT_FALSE(fs::exists(dir / "run" / "checkpoint.bin"));
+  }
 }
 
 TEST(RobotProgram, CalibrateOnTheFakeBusWritesTheCalibrationAndParks) {

@@ -165,6 +165,24 @@ TEST_F(Mpu6050Test, CalibrationWhileMovingIsNotAtRestAndKeepsTheOldBias) {
   EXPECT_THAT(imu.gyro_bias(), ElementsAre(0.0, 0.0, 0.0));
 }
 
+// A stop asked for during bring-up (a signal) ends the gyro calibration at the next sample: the robot then
+// parks without waiting for the rest of it, and a bias from part of the samples is never set.
+TEST_F(Mpu6050Test, GyroCalibrationEndsAtTheSampleAfterAStopAndKeepsTheOldBias) {
+  Mpu6050 imu(bus, {}, delays.delay());
+  ASSERT_TRUE(imu.configure().ok());
+  set_state(at_rest({0.02, -0.01, 0.005}));
+  const std::uint64_t bursts_before = imu.stats().bursts;
+  delays.waits.clear();
+  int asked = 0;
+  const DeviceStatus status = imu.calibrate_gyro_bias(100, [&] { return ++asked > 3; });
+  EXPECT_TRUE(status.ok()) << status.message;
+  EXPECT_EQ(asked, 4);
+  EXPECT_EQ(imu.gyro_calibration_samples(), 3u);
+  EXPECT_EQ(imu.stats().bursts - bursts_before, 3u);
+  EXPECT_EQ(delays.waits.size(), 3u);
+  EXPECT_THAT(imu.gyro_bias(), ElementsAre(0.0, 0.0, 0.0));
+}
+
 TEST_F(Mpu6050Test, IdenticalBurstsInARowAreAStuckSensor) {
   Mpu6050Parameters parameters;
   parameters.stuck_bursts = 5;
