@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <mutex>
 
-#if defined(GANGLION_HAVE_MUJOCO) || defined(GANGLION_HAVE_ROBOT)
+#if defined(GANGLION_HAVE_MUJOCO) || GANGLION_HAVE_ROBOT
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -11,7 +11,7 @@
 #if defined(GANGLION_HAVE_MUJOCO)
 #include "devices/sim/mujoco/mujoco_body.h"
 #endif
-#if defined(GANGLION_HAVE_ROBOT)
+#if GANGLION_HAVE_ROBOT
 #include <boost/asio/steady_timer.hpp>
 
 #include "devices/robot_body.h"
@@ -19,7 +19,7 @@
 
 namespace ganglion::apps::hexapod {
 
-#if defined(GANGLION_HAVE_MUJOCO) || defined(GANGLION_HAVE_ROBOT)
+#if defined(GANGLION_HAVE_MUJOCO) || GANGLION_HAVE_ROBOT
 
 struct CameraView::State {
   std::chrono::milliseconds period;
@@ -59,7 +59,7 @@ std::shared_ptr<CameraView> CameraView::tap(devices::Body& body, std::chrono::mi
 #if defined(GANGLION_HAVE_MUJOCO)
   if (auto* m = dynamic_cast<devices::sim::mujoco::MujocoBody*>(&body)) return tap_robot_body(*m, period, width);
 #endif
-#if defined(GANGLION_HAVE_ROBOT)
+#if GANGLION_HAVE_ROBOT
   if (auto* r = dynamic_cast<devices::RobotBody<boost::asio::steady_timer>*>(&body)) {
     return tap_robot_body(*r, period, width);
   }

@@ -89,8 +89,9 @@ class RobotSeam final : public RunSeam {
     } catch (const RobotStopped& e) {
       // The legs are parked (safe stance, then PWM off); learning stops at the last whole tick, saved.
       const Tick saved = log.saved_tick();
-      err_ << "robot: " << describe(robot_->body().park_result()) << "; learning stopped; checkpoint " << (dir_ / "checkpoint.bin").string() << " at tick " << saved
-           << " (tick " << saved << " is redone on --resume)\n";
+      err_ << "robot: " << describe(robot_->body().park_result()) << "; learning stopped; checkpoint "
+           << (dir_ / "checkpoint.bin").string() << " at tick " << saved << " (tick " << saved
+           << " is redone on --resume)\n";
       json status = status_json("stopped", saved, config_.ticks, log.cumulative_reward());
       status["stop"] = e.what();
       write_json(dir_ / "status.json", status);

@@ -664,7 +664,8 @@ TEST(RobotProgram, ASignalDuringBringUpStopsItBeforeTheGyroCalibrationWithOneLin
     const std::string command = std::string(GANGLION_HEXAPOD_BINARY) + " learn --body robot --fake-bus --config " +
                                 config.string() + " --ticks 100 --quiet --out " + (dir / "run").string() + " > " +
                                 (dir / "stdout.txt").string() + " 2> " + (dir / "stderr.txt").string();
-    EXPECT_EQ(ganglion::test_support::run_with_pending_signal(command, signal), 128 + signal) << slurp(dir / "stderr.txt");
+    EXPECT_EQ(ganglion::test_support::run_with_pending_signal(command, signal), 128 + signal)
+        << slurp(dir / "stderr.txt");
     EXPECT_EQ(slurp(dir / "stderr.txt"), "ganglion-hexapod learn: robot stopped: signal on " + name + ": received " +
                                              name + " (" + std::to_string(signal) +
                                              ") during bring-up, with the gyro calibration at 0 of 5 samples; legs in "

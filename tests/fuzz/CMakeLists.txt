@@ -17,3 +17,12 @@ if(TARGET ganglion::nir)
   target_link_libraries(nir_import_fuzz PRIVATE ganglion::nir ganglion::kernels ganglion::runtime)
   target_link_options(nir_import_fuzz PRIVATE -fsanitize=fuzzer)
 endif()
+
+# The hexapod run-folder resume, in process (hexapod_main); the shipped energy profiles from this build tree.
+if(TARGET ganglion::hexapod_app)
+  add_executable(run_folder_resume_fuzz run_folder_resume_fuzz.cc)
+  target_link_libraries(run_folder_resume_fuzz PRIVATE ganglion::hexapod_app ganglion::runtime)
+  target_compile_definitions(run_folder_resume_fuzz PRIVATE
+    GANGLION_FUZZ_DATA_DIR="${PROJECT_BINARY_DIR}/share/ganglion")
+  target_link_options(run_folder_resume_fuzz PRIVATE -fsanitize=fuzzer)
+endif()
