@@ -112,16 +112,23 @@ CoreId Network::core_of(NeuronId id) const {
   return static_cast<CoreId>(std::distance(core_first_.begin(), it) - 1);
 }
 
+const Core::ProjectionRows* Core::rows_holding(std::uint32_t row) const {
+  auto it = std::upper_bound(projection_rows.begin(), projection_rows.end(), row,
+                             [](std::uint32_t r, const ProjectionRows& rows) { return r < rows.end_row; });
+  return it != projection_rows.end() && row >= it->first_row ? &*it : nullptr;
+}
+
+const Core::ProjectionRows* Core::rows_of(ProjectionId projection) const {
+  auto it = std::lower_bound(projection_rows.begin(), projection_rows.end(), projection,
+                             [](const ProjectionRows& rows, ProjectionId p) { return rows.projection < p; });
+  return it != projection_rows.end() && it->projection == projection ? &*it : nullptr;
+}
+
 std::vector<Network::SynapseSlot> Network::synapse_slots(ProjectionId projection) const {
   std::vector<SynapseSlot> out(projections_.at(projection).synapse_count);
-  for (const Core& core : cores_) {
-    for (std::size_t r = 0; r < core.rows(); ++r) {
-      if (core.row_projection[r] != projection) continue;
-      for (std::uint32_t k = core.row_begin[r]; k < core.row_begin[r + 1]; ++k) {
-        out[core.row_first_synapse[r] + (k - core.row_begin[r])] = {core.id, k};
-      }
-    }
-  }
+  for_each_row(projection, [&](const RowView& row) {
+    for (std::uint32_t k = row.begin; k < row.end; ++k) out[row.first_synapse + (k - row.begin)] = {row.core, k};
+  });
   return out;
 }
 
@@ -152,12 +159,15 @@ std::string weight_problem(const Projection& p, float w) {
 
 std::string Network::weight_violation(CoreId core_id) const {
   const Core& core = cores_.at(core_id);
-  for (std::size_t r = 0; r < core.rows(); ++r) {
-    const Projection& p = projections_[core.row_projection[r]];
-    for (std::uint32_t k = core.row_begin[r]; k < core.row_begin[r + 1]; ++k) {
+  for (const Core::ProjectionRows& rows : core.projection_rows) {
+    const Projection& p = projections_[rows.projection];
+    for (std::uint32_t k = rows.first_synapse; k < rows.end_synapse; ++k) {
       if (std::string problem = weight_problem(p, core.weight[k]); !problem.empty()) {
-        return projection_where(p.spec.name) + " synapse " +
-               std::to_string(core.row_first_synapse[r] + (k - core.row_begin[r])) + ": " + problem;
+        // Only a refusal needs the synapse's id: find it among the projection's slots.
+        const std::vector<SynapseSlot> slots = synapse_slots(rows.projection);
+        const auto id = std::find_if(slots.begin(), slots.end(),
+                                     [&](const SynapseSlot& s) { return s.core == core_id && s.index == k; });
+        return projection_where(p.spec.name) + " synapse " + std::to_string(id - slots.begin()) + ": " + problem;
       }
     }
   }
@@ -181,13 +191,9 @@ void Network::set_weights(ProjectionId projection, const std::vector<float>& wei
 }
 
 float Network::weight(ProjectionId projection, std::uint32_t synapse) const {
-  for (const Core& core : cores_) {
-    for (std::size_t r = 0; r < core.rows(); ++r) {
-      if (core.row_projection[r] != projection) continue;
-      const std::uint32_t first = core.row_first_synapse[r];
-      const std::uint32_t n = core.row_begin[r + 1] - core.row_begin[r];
-      if (synapse >= first && synapse < first + n) return core.weight[core.row_begin[r] + (synapse - first)];
-    }
+  if (synapse < projections_.at(projection).synapse_count) {
+    const SynapseSlot slot = synapse_slots(projection)[synapse];
+    return cores_[slot.core].weight[slot.index];
   }
   throw ConfigError(projection_where(projections_.at(projection).spec.name), "synapse",
                     "no synapse with id " + std::to_string(synapse));
@@ -198,15 +204,12 @@ std::vector<Network::SynapseEnds> Network::synapse_ends(ProjectionId projection)
   std::vector<SynapseEnds> out(p.synapse_count);
   const NeuronId pre_first = groups_[p.spec.pre]->first_id();
   const NeuronId post_first = groups_[p.spec.post]->first_id();
-  for (const Core& core : cores_) {
-    for (std::size_t r = 0; r < core.rows(); ++r) {
-      if (core.row_projection[r] != projection) continue;
-      for (std::uint32_t k = core.row_begin[r]; k < core.row_begin[r + 1]; ++k) {
-        out[core.row_first_synapse[r] + (k - core.row_begin[r])] = {
-            core.row_pre[r] - pre_first, core.local_to_global[core.target[k]] - post_first};
-      }
+  for_each_row(projection, [&](const RowView& row) {
+    const Core& core = cores_[row.core];
+    for (std::uint32_t k = row.begin; k < row.end; ++k) {
+      out[row.first_synapse + (k - row.begin)] = {row.pre - pre_first, core.local_to_global[core.target[k]] - post_first};
     }
-  }
+  });
   return out;
 }
 
@@ -214,8 +217,7 @@ std::size_t Network::synapse_bytes() const {
   std::size_t bytes = 0;
   for (const Core& c : cores_) {
     bytes += c.target.size() * sizeof(std::uint32_t) + c.weight.size() * sizeof(float) + c.delay.size();
-    bytes += c.row_begin.size() * sizeof(std::uint32_t) + c.row_projection.size() * sizeof(ProjectionId) +
-             c.row_pre.size() * sizeof(NeuronId) + c.row_first_synapse.size() * sizeof(std::uint32_t);
+    bytes += c.projection_rows.size() * sizeof(Core::ProjectionRows) + c.learned_rows.size() * sizeof(Core::LearnedRow);
     bytes += c.fan_out.size() * sizeof(Core::FanOut) + c.routes.size() * sizeof(RowMessage);
   }
   return bytes;
@@ -225,10 +227,13 @@ RowMessage Network::row_message(CoreId core, std::uint32_t row) const {
   if (core >= cores_.size() || row >= cores_[core].rows()) {
     throw ConfigError("core " + std::to_string(core), "row", "no row " + std::to_string(row));
   }
-  const Core& k = cores_[core];
-  const Projection& p = projections_.at(k.row_projection[row]);
-  return {row, k.row_begin[row], k.row_begin[row + 1], static_cast<std::uint16_t>(core),
-          static_cast<std::uint8_t>(p.spec.receptor), static_cast<std::uint8_t>(p.rule != nullptr ? 1 : 0)};
+  // Every row has exactly one route, from its presynaptic neuron's core.
+  for (const Core& source : cores_) {
+    for (const RowMessage& route : source.routes) {
+      if (route.core == core && route.row == row) return route;
+    }
+  }
+  invariant_failure("Network::row_message", "a row of a built network has no route");
 }
 
 std::uint64_t Network::synapse_count() const {
@@ -422,6 +427,7 @@ Network NetworkBuilder::build() && {
         Projection{projections_[p], tally.synapses_per_projection[p], it == rules_.end() ? nullptr : it->second});
   }
   complete_routes(net);
+  net.groups_ = std::move(groups_);
   // A plastic projection's initial weights must lie in its rule's clip range: a checkpoint is checked
   // against the same range, so every state a run can reach is one it can resume from.
   for (CoreId c = 0; c < net.cores_.size(); ++c) {
@@ -429,7 +435,6 @@ Network NetworkBuilder::build() && {
   }
   net.modulator_names_ = modulators_;
   for (auto& init : initialisers_) init(config_.seed);
-  net.groups_ = std::move(groups_);
   net.built_ = true;
   return net;
 }
@@ -520,10 +525,14 @@ void NetworkBuilder::lay_out_cores(Network& net, const std::vector<Slice>& slice
 NetworkBuilder::SynapseTally NetworkBuilder::count_synapses(const Network& net) const {
   const std::size_t core_count = net.cores_.size();
   SynapseTally tally{std::vector<std::uint64_t>(core_count, 0), std::vector<std::uint64_t>(core_count, 0),
+                     std::vector<std::uint32_t>(core_count, 0), std::vector<std::uint64_t>(core_count, 0),
                      std::vector<std::uint32_t>(net.neuron_count_, 0),
                      std::vector<std::uint64_t>(projections_.size(), 0)};
+  // Per core: the last projection with synapses there.
+  std::vector<std::int64_t> last_projection(core_count, -1);
   for (ProjectionId p = 0; p < projections_.size(); ++p) {
     const auto& spec = projections_[p];
+    const bool learns = rules_.contains(p);
     const NeuronId pre_first = groups_[spec.pre]->first_id();
     const NeuronId post_first = groups_[spec.post]->first_id();
     std::int64_t last_pre = -1;
@@ -533,6 +542,11 @@ NetworkBuilder::SynapseTally NetworkBuilder::count_synapses(const Network& net) 
                        const CoreId c = net.core_of(post_first + j);
                        if (static_cast<std::int64_t>(i) != last_pre || c != last_core) {
                          ++tally.rows_per_core[c];
+                         if (learns) ++tally.learned_rows_per_core[c];
+                         if (last_projection[c] != p) {
+                           ++tally.projections_per_core[c];
+                           last_projection[c] = p;
+                         }
                          ++tally.routes_per_neuron[pre_first + i];
                          last_pre = i;
                          last_core = c;
@@ -548,9 +562,11 @@ NetworkBuilder::SynapseTally NetworkBuilder::count_synapses(const Network& net) 
 }
 
 void NetworkBuilder::check_memory_plan(const Network& net, const SynapseTally& tally) const {
-  std::uint64_t synapses = 0, rows = 0, accumulators = 0;
+  std::uint64_t synapses = 0, rows = 0, learned_rows = 0, projection_rows = 0, accumulators = 0;
   for (auto n : tally.synapses_per_core) synapses += n;
   for (auto n : tally.rows_per_core) rows += n;
+  for (auto n : tally.learned_rows_per_core) learned_rows += n;
+  for (auto n : tally.projections_per_core) projection_rows += n;
   for (const Core& c : net.cores_) accumulators += std::uint64_t{c.local_count} * c.receptors;
   std::uint64_t learning_values = 0;
   for (const auto& [projection, rule] : rules_) {
@@ -558,7 +574,8 @@ void NetworkBuilder::check_memory_plan(const Network& net, const SynapseTally& t
   }
   const double planned = 9.0 * static_cast<double>(synapses) +
                          8.0 * static_cast<double>(learning_values) * static_cast<double>(synapses) +
-                         32.0 * static_cast<double>(rows) + 21.0 * static_cast<double>(net.neuron_count_) +
+                         16.0 * static_cast<double>(rows) + 16.0 * static_cast<double>(learned_rows) +
+                         24.0 * static_cast<double>(projection_rows) + 21.0 * static_cast<double>(net.neuron_count_) +
                          4.0 * (config_.max_delay + 1.0) * static_cast<double>(accumulators);
   const std::uint64_t limit = config_.memory_limit != 0 ? config_.memory_limit : available_memory_bytes();
   if (limit != 0 && planned > static_cast<double>(limit)) {
@@ -597,10 +614,8 @@ void NetworkBuilder::reserve_cores(Network& net, const SynapseTally& tally) cons
                         std::to_string(routes) + " outgoing routes exceed the limit of " +
                             std::to_string(config_.limits.fan_out));
     }
-    k.row_begin.reserve(tally.rows_per_core[c] + 1);
-    k.row_projection.reserve(tally.rows_per_core[c]);
-    k.row_pre.reserve(tally.rows_per_core[c]);
-    k.row_first_synapse.reserve(tally.rows_per_core[c]);
+    k.projection_rows.reserve(tally.projections_per_core[c]);
+    k.learned_rows.reserve(tally.learned_rows_per_core[c]);
     k.target.reserve(tally.synapses_per_core[c]);
     k.weight.reserve(tally.synapses_per_core[c]);
     k.delay.reserve(tally.synapses_per_core[c]);
@@ -613,34 +628,40 @@ void NetworkBuilder::reserve_cores(Network& net, const SynapseTally& tally) cons
   }
 }
 
-// Second pass: appends every synapse to its row on the target's core, and gives each row a route from
-// its presynaptic neuron (destination core and row; the rest is filled by complete_routes()).
+// Second pass: appends every synapse to its row on the target's core, and gives each row its route from
+// its presynaptic neuron (the whole row message), its core's ProjectionRows entry and, when the
+// projection learns, its learned-row table entry.
 void NetworkBuilder::fill_rows_and_routes(Network& net) const {
   std::vector<std::uint32_t> route_cursor(net.neuron_count_, 0);
   for (ProjectionId p = 0; p < projections_.size(); ++p) {
     const auto& spec = projections_[p];
+    const bool learns = rules_.contains(p);
     const NeuronId pre_first = groups_[spec.pre]->first_id();
     const NeuronId post_first = groups_[spec.post]->first_id();
     std::int64_t last_pre = -1;
     CoreId last_core = 0;
     std::uint32_t synapse = 0;
+    RowMessage* open_route = nullptr;  // the row being filled; routes never reallocate after reserve_cores()
     for_each_synapse(spec, p, groups_[spec.pre]->size(), groups_[spec.post]->size(), config_.seed,
                      [&](std::uint32_t i, std::uint32_t j, float w, std::uint32_t d) {
                        const NeuronId post_global = post_first + j;
                        const CoreId c = net.core_of(post_global);
                        Core& k = net.cores_[c];
+                       const auto begin = static_cast<std::uint32_t>(k.target.size());
                        if (static_cast<std::int64_t>(i) != last_pre || c != last_core) {
-                         const auto row = static_cast<std::uint32_t>(k.row_projection.size());
-                         k.row_begin.push_back(static_cast<std::uint32_t>(k.target.size()));
-                         k.row_projection.push_back(p);
-                         k.row_pre.push_back(pre_first + i);
-                         k.row_first_synapse.push_back(synapse);
+                         const auto row = static_cast<std::uint32_t>(k.rows());
+                         if (k.projection_rows.empty() || k.projection_rows.back().projection != p) {
+                           k.projection_rows.push_back(
+                               {p, row, row, begin, begin, static_cast<std::uint32_t>(k.learned_rows.size())});
+                         }
+                         k.projection_rows.back().end_row = row + 1;
                          const NeuronId pre_global = pre_first + i;
+                         if (learns) k.learned_rows.push_back({begin, begin, pre_global, synapse});
                          Core& source = net.cores_[net.core_of(pre_global)];
                          const std::uint32_t local = pre_global - source.first_global;
-                         RowMessage& route = source.routes[source.fan_out[local].begin + route_cursor[pre_global]++];
-                         route.core = static_cast<std::uint16_t>(c);
-                         route.row = row;  // the rest once every row is complete
+                         open_route = &source.routes[source.fan_out[local].begin + route_cursor[pre_global]++];
+                         *open_route = {row, begin, begin, static_cast<std::uint16_t>(c),
+                                        static_cast<std::uint8_t>(spec.receptor), static_cast<std::uint8_t>(learns)};
                          ++source.routes_to_core[c];
                          last_pre = i;
                          last_core = c;
@@ -648,14 +669,16 @@ void NetworkBuilder::fill_rows_and_routes(Network& net) const {
                        k.target.push_back(post_global - k.first_global);
                        k.weight.push_back(w);
                        k.delay.push_back(static_cast<std::uint8_t>(d));
+                       // The open row is the last of its core.
+                       open_route->end = begin + 1;
+                       k.projection_rows.back().end_synapse = begin + 1;
+                       if (learns) k.learned_rows.back().end = begin + 1;
                        ++synapse;
                      });
   }
-  for (Core& k : net.cores_) k.row_begin.push_back(static_cast<std::uint32_t>(k.target.size()));
 }
 
-// Turns each route into its full row message (the rows and projections are complete now), and counts
-// what a spike of each neuron costs the mesh: one routed message per other core it reaches, and hops.
+// Counts what a spike of each neuron costs the mesh: one routed message per other core it reaches, and hops.
 void NetworkBuilder::complete_routes(Network& net) {
   // Per destination core: the last neuron routed to it.
   std::vector<std::uint32_t> reached(net.cores_.size(), ~0U);
@@ -663,8 +686,7 @@ void NetworkBuilder::complete_routes(Network& net) {
     for (std::uint32_t i = 0; i < source.local_count; ++i) {
       Core::FanOut& fan = source.fan_out[i];
       for (std::uint32_t k = fan.begin; k < source.fan_out[i + 1].begin; ++k) {
-        RowMessage& route = source.routes[k];
-        route = net.row_message(route.core, route.row);
+        const RowMessage& route = source.routes[k];
         const NeuronId neuron = source.first_global + i;
         if (route.core == source.id || reached[route.core] == neuron) continue;
         reached[route.core] = neuron;

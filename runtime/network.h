@@ -10,10 +10,13 @@
 //   * neurons are placed on cores in contiguous id ranges (Loihi-like capacity limits per core);
 //   * synapses live in the core that owns their target, as compressed rows, one row per
 //     (presynaptic neuron, projection, core): target (u32, core-local), weight (f32), delay (u8);
+//     a projection's rows on a core are one contiguous range (Core::ProjectionRows), and only the
+//     rows of a projection that learns have a row table (Core::learned_rows);
 //   * each neuron has a fan-out list of (destination core, row message) routes: a spike becomes one
 //     message per route, and a message to another core is counted as routed, with Manhattan hops on a
 //     2D mesh. The message carries the row's synapse range and receptor, as a Loihi axon carries its
-//     synapse pointer, so the destination reads no row table to deliver it.
+//     synapse pointer, so the destination reads no row table to deliver it. Each row has exactly one
+//     route, so the routes are also where a static row's range is kept (Network::for_each_row).
 //
 // Who owns which mutable state. A built Network is the model: its structure (cores, rows, targets,
 // delays, routes, projections, placement) never changes after build(). Two parts of it do change
@@ -157,12 +160,31 @@ struct Core {
   NeuronId first_global = 0;    // cores hold contiguous global ranges
   std::vector<NeuronId> local_to_global;
 
-  // Incoming synapses, compressed rows.
-  std::vector<std::uint32_t> row_begin;        // rows + 1
-  std::vector<ProjectionId> row_projection;
-  std::vector<NeuronId> row_pre;
-  std::vector<std::uint32_t> row_first_synapse;
-  std::vector<std::uint32_t> target;           // core-local
+  // Incoming synapses, compressed rows. Rows are numbered per core in build order, which is projection
+  // order and, within a projection, presynaptic order (synapse ids are pre-major, post ascending), so the
+  // rows of one projection on a core are contiguous, and so are their synapses: one ProjectionRows entry
+  // per projection with synapses here, in projection order, stands for all of them. A row's own synapse
+  // range, receptor and presynaptic neuron are in its route (RowMessage, from the presynaptic core's
+  // fan-out); Network::for_each_row() recovers them for readers. Only the rows of a projection that
+  // learns keep a row table (learned_rows), because the learn phase needs a row's presynaptic neuron and
+  // first synapse id at once, for rows that have no message in hand.
+  struct ProjectionRows {
+    ProjectionId projection = 0;
+    std::uint32_t first_row = 0;      // rows [first_row, end_row)
+    std::uint32_t end_row = 0;
+    std::uint32_t first_synapse = 0;  // synapses [first_synapse, end_synapse) of target, weight, delay
+    std::uint32_t end_synapse = 0;
+    std::uint32_t first_learned = 0;  // learned_rows index of first_row, when the projection learns
+  };
+  struct LearnedRow {
+    std::uint32_t begin = 0;          // synapses [begin, end) of target, weight, delay
+    std::uint32_t end = 0;
+    NeuronId pre = 0;                 // global id of the presynaptic neuron
+    std::uint32_t first_synapse = 0;  // projection-local id of the synapse at begin
+  };
+  std::vector<ProjectionRows> projection_rows;
+  std::vector<LearnedRow> learned_rows;  // the rows of projections with a learning rule, in row order
+  std::vector<std::uint32_t> target;     // core-local
   std::vector<float> weight;
   std::vector<std::uint8_t> delay;
 
@@ -180,7 +202,15 @@ struct Core {
   std::vector<RowMessage> routes;
   std::vector<std::uint32_t> routes_to_core;  // per destination core: routes from this core (outbox bound)
 
-  std::size_t rows() const { return row_projection.size(); }
+  std::size_t rows() const { return projection_rows.empty() ? 0 : projection_rows.back().end_row; }
+  // The entry holding row `row`, or the one of `projection`; null when there is none (a few entries: a
+  // binary search).
+  const ProjectionRows* rows_holding(std::uint32_t row) const;
+  const ProjectionRows* rows_of(ProjectionId projection) const;
+  // The table entry of a row of a projection that learns (`rows` holds the row).
+  const LearnedRow& learned_row(const ProjectionRows& rows, std::uint32_t row) const {
+    return learned_rows[rows.first_learned + (row - rows.first_row)];
+  }
   std::size_t synapses() const { return target.size(); }
 };
 
@@ -217,8 +247,21 @@ class Network {
     return *typed;
   }
 
-  // The message that delivers row `row` of core `core`. Throws ConfigError if there is no such row.
+  // The message that delivers row `row` of core `core`, found among the routes (slow lookup, for tests and
+  // tools). Throws ConfigError if there is no such row.
   RowMessage row_message(CoreId core, std::uint32_t row) const;
+
+  // Calls visit(row) for every row of `projection`, in synapse-id order, with what a row table would
+  // hold: walks the fan-out of the projection's presynaptic neurons in id order (O(their routes)).
+  struct RowView {
+    CoreId core;
+    std::uint32_t row;
+    NeuronId pre;                 // global id
+    std::uint32_t first_synapse;  // projection-local id of the synapse at begin
+    std::uint32_t begin, end;     // synapses of Core::target, weight, delay
+  };
+  template <class Visit>
+  void for_each_row(ProjectionId projection, Visit&& visit) const;
 
   // Weight of the synapse with projection-local id `synapse` (slow lookup, for tests and tools).
   float weight(ProjectionId projection, std::uint32_t synapse) const;
@@ -242,7 +285,8 @@ class Network {
   };
   std::vector<SynapseSlot> synapse_slots(ProjectionId projection) const;
 
-  // Bytes held by synapse storage (synapses, rows, routes), for footprint figures.
+  // Bytes held by synapse storage, for footprint figures: synapses (target, weight, delay), the rows'
+  // ProjectionRows entries and learned-row tables, fan-out entries and routes.
   std::size_t synapse_bytes() const;
   std::uint64_t synapse_count() const;
 
@@ -260,6 +304,23 @@ class Network {
   std::size_t neuron_count_ = 0;
   bool built_ = false;
 };
+
+template <class Visit>
+void Network::for_each_row(ProjectionId projection, Visit&& visit) const {
+  const GroupBase& pre = *groups_[projections_.at(projection).spec.pre];
+  std::uint32_t first_synapse = 0;
+  for (NeuronId n = pre.first_id(); n < pre.first_id() + pre.size(); ++n) {
+    const Core& source = cores_[core_of(n)];
+    const std::uint32_t local = n - source.first_global;
+    // A neuron's routes are in build order: projection order, then post ascending, as synapse ids are.
+    for (std::uint32_t k = source.fan_out[local].begin; k < source.fan_out[local + 1].begin; ++k) {
+      const RowMessage& route = source.routes[k];
+      if (cores_[route.core].rows_holding(route.row)->projection != projection) continue;
+      visit(RowView{route.core, route.row, n, first_synapse, route.begin, route.end});
+      first_synapse += route.end - route.begin;
+    }
+  }
+}
 
 class NetworkBuilder {
  public:
@@ -315,6 +376,8 @@ class NetworkBuilder {
   };
   struct SynapseTally {
     std::vector<std::uint64_t> rows_per_core;
+    std::vector<std::uint64_t> learned_rows_per_core;  // rows of projections with a learning rule
+    std::vector<std::uint32_t> projections_per_core;   // projections with synapses on the core
     std::vector<std::uint64_t> synapses_per_core;
     std::vector<std::uint32_t> routes_per_neuron;  // by global neuron id
     std::vector<std::uint64_t> synapses_per_projection;
@@ -323,9 +386,11 @@ class NetworkBuilder {
   void lay_out_cores(Network& net, const std::vector<Slice>& slices) const;
   SynapseTally count_synapses(const Network& net) const;
   // What build() and a Simulator will allocate for this tally: per synapse 9 B (target, weight, delay) and
-  // 8 B per learning-state value when any projection learns, per row 32 B (row tables and its route), per
-  // neuron 21 B (core-local map, fan-out entry, spike flag), per compartment (max_delay + 1) × receptors
-  // × 4 B of accumulators. Refused when over config_.memory_limit (or what the machine has available).
+  // 8 B per learning-state value when any projection learns, per row 16 B (its route) and 16 B more for a
+  // row of a projection that learns (its learned-row table entry), 24 B per projection on each core it
+  // reaches (ProjectionRows), per neuron 21 B (core-local map, fan-out entry, spike flag), per compartment
+  // (max_delay + 1) × receptors × 4 B of accumulators. Refused when over config_.memory_limit (or what
+  // the machine has available).
   void check_memory_plan(const Network& net, const SynapseTally& tally) const;
   void reserve_cores(Network& net, const SynapseTally& tally) const;
   void fill_rows_and_routes(Network& net) const;

@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <limits>
+#include <numeric>
 #include <stdexcept>
 #include <utility>
 
@@ -102,7 +103,9 @@ Simulator::Simulator(Network& network, SimulatorOptions options)
     state.spiked_flag.assign(core.local_count, 0);
     state.segment_activity.assign(core.segments.size(), GroupActivity{});
     std::size_t plastic_rows = 0;
-    for (std::size_t r = 0; r < core.rows(); ++r) plastic_rows += plastic_[core.row_projection[r]] ? 1 : 0;
+    for (const Core::ProjectionRows& rows : core.projection_rows) {
+      if (plastic_[rows.projection]) plastic_rows += rows.end_row - rows.first_row;
+    }
     state.arrived_rows.reserve(plastic_rows);
     state.learn_rows.reserve(plastic_rows);
     // Delays are structure (fixed once the network is built, and part of the checkpoint's structure
@@ -114,10 +117,8 @@ Simulator::Simulator(Network& network, SimulatorOptions options)
     state.synapse_state.assign(core.synapses() * state_stride_, 0.0);
     if (any_every_row) {
       state.row_arrived.assign(core.rows(), 0);
-      state.projection_rows.resize(network_.projections().size());
-      for (std::uint32_t r = 0; r < core.rows(); ++r) {
-        if (every_row_[core.row_projection[r]]) state.projection_rows[core.row_projection[r]].push_back(r);
-      }
+      state.learns_every_row = std::any_of(core.projection_rows.begin(), core.projection_rows.end(),
+                                           [&](const Core::ProjectionRows& rows) { return every_row_[rows.projection]; });
       state.learn_rows.reserve(core.rows());
     }
     for (CoreId to = 0; to < cores_; ++to) {
@@ -218,14 +219,15 @@ WeightMonitor& Simulator::add_weight_monitor(ProjectionId projection, Tick every
 void Simulator::learn(CoreId c) {
   Core& core = network_.mutable_cores()[c];
   CoreState& state = core_state_[c];
-  if (state.arrived_rows.empty() && state.projection_rows.empty()) return;
+  if (state.arrived_rows.empty() && !state.learns_every_row) return;
   const Tick learned_tick = tick_ - 1;
   const auto& projections = network_.projections();
   const bool any_post_spiked = !state.spiked.empty();  // spikes of the learned tick; update(t+1) has not run
-  auto make_row = [&](std::uint32_t r, bool pre_spiked) {
-    const std::uint32_t begin = core.row_begin[r];
-    const std::uint32_t n = core.row_begin[r + 1] - begin;
-    LearnRow row{learned_tick, network_.config().seed, core.row_pre[r], core.row_first_synapse[r],
+  auto make_row = [&](const Core::ProjectionRows& rows, std::uint32_t r, bool pre_spiked) {
+    const Core::LearnedRow& learned = core.learned_row(rows, r);
+    const std::uint32_t begin = learned.begin;
+    const std::uint32_t n = learned.end - begin;
+    LearnRow row{learned_tick, network_.config().seed, learned.pre, learned.first_synapse,
                  std::span<const std::uint32_t>(core.target.data() + begin, n),
                  std::span<float>(core.weight.data() + begin, n), state.spiked_flag, core.local_to_global,
                  modulators_, pre_spiked, {}, 0};
@@ -242,12 +244,16 @@ void Simulator::learn(CoreId c) {
   // arrived_rows are in delivery order; learn per projection in projection order.
   for (ProjectionId p = 0; p < projections.size(); ++p) {
     if (!plastic_[p]) continue;
+    const Core::ProjectionRows* rows = core.rows_of(p);
+    if (rows == nullptr) continue;
     state.learn_rows.clear();
     if (every_row_[p] && projections[p].rule->learn_every_row(modulators_, any_post_spiked)) {
-      for (std::uint32_t r : state.projection_rows[p]) state.learn_rows.push_back(make_row(r, state.row_arrived[r] != 0));
+      for (std::uint32_t r = rows->first_row; r < rows->end_row; ++r) {
+        state.learn_rows.push_back(make_row(*rows, r, state.row_arrived[r] != 0));
+      }
     } else {
       for (std::uint32_t r : state.arrived_rows) {
-        if (core.row_projection[r] == p) state.learn_rows.push_back(make_row(r, true));
+        if (r >= rows->first_row && r < rows->end_row) state.learn_rows.push_back(make_row(*rows, r, true));
       }
     }
     if (!state.learn_rows.empty()) {
@@ -661,6 +667,7 @@ std::vector<std::byte> Simulator::load_checkpoint_image(std::vector<std::byte> i
     group.visit_state(reader);
   }
   std::vector<std::uint32_t> rows;
+  std::vector<std::uint32_t> routes_by_row;  // indices of core c's routes
   for (CoreId c = 0; c < cores_; ++c) {
     Core& core = network_.mutable_cores()[c];
     CoreState& state = core_state_[c];
@@ -678,7 +685,8 @@ std::vector<std::byte> Simulator::load_checkpoint_image(std::vector<std::byte> i
     if (!flags_agree) in.fail(where + " spikes and spike flags disagree");
     in.vector_bounded(state.arrived_rows, state.arrived_rows.capacity(), where + " rows");
     for (std::uint32_t row : state.arrived_rows) {
-      if (row >= core.rows() || !plastic_[core.row_projection[row]]) {
+      const Core::ProjectionRows* held = core.rows_holding(row);
+      if (held == nullptr || !plastic_[held->projection]) {
         in.fail(where + " rows: row " + std::to_string(row) + " is not a plastic row of the core");
       }
     }
@@ -691,15 +699,34 @@ std::vector<std::byte> Simulator::load_checkpoint_image(std::vector<std::byte> i
     state.counts = in.counts();
     state.segment_activity.assign(state.segment_activity.size(), GroupActivity{});
     const unsigned parity = static_cast<unsigned>((tick - 1) & 1);
+    // A message in an outbox of core c is one of core c's routes: it is found by (destination, row)
+    // among the routes sorted so, once the checkpoint holds any message of the core.
+    const auto destination_row = [&](std::uint32_t k) {
+      return std::pair<CoreId, std::uint32_t>(core.routes[k].core, core.routes[k].row);
+    };
+    routes_by_row.clear();
     for (CoreId to = 0; to < cores_; ++to) {
       const std::string box_where = where + " outbox to core " + std::to_string(to);
       in.vector_bounded(rows, core.routes_to_core[to], box_where);
       outbox(parity ^ 1u, c, to).clear();
       auto& box = outbox(parity, c, to);
       box.clear();
+      if (!rows.empty() && routes_by_row.empty()) {
+        routes_by_row.resize(core.routes.size());
+        std::iota(routes_by_row.begin(), routes_by_row.end(), 0u);
+        std::sort(routes_by_row.begin(), routes_by_row.end(),
+                  [&](std::uint32_t a, std::uint32_t b) { return destination_row(a) < destination_row(b); });
+      }
       for (std::uint32_t row : rows) {
         if (row >= network_.cores()[to].rows()) in.fail(box_where + ": no row " + std::to_string(row));
-        box.push_back(network_.row_message(to, row));
+        const auto it = std::lower_bound(routes_by_row.begin(), routes_by_row.end(), std::pair(to, row),
+                                         [&](std::uint32_t k, const std::pair<CoreId, std::uint32_t>& wanted) {
+                                           return destination_row(k) < wanted;
+                                         });
+        if (it == routes_by_row.end() || destination_row(*it) != std::pair(to, row)) {
+          in.fail(box_where + ": row " + std::to_string(row) + " is not fed from core " + std::to_string(c));
+        }
+        box.push_back(core.routes[*it]);
       }
     }
   }

@@ -207,7 +207,7 @@ class Simulator {
     std::vector<LearnRow> learn_rows;           // scratch for the learn phase
     std::vector<double> synapse_state;          // [synapse][state_stride_] for rules with kSynapseState
     std::vector<std::uint8_t> row_arrived;      // per row: carried a spike this learn step (every-row rules)
-    std::vector<std::vector<std::uint32_t>> projection_rows;  // per projection: its rows here (every-row rules)
+    bool learns_every_row = false;              // holds rows of a projection whose rule may learn every row
     std::uint8_t uniform_delay = 0;             // the delay of every synapse here, or 0 if they differ
     Counts counts;
     NumericalWarnings warnings;                 // not checkpointed

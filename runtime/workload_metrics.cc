@@ -28,10 +28,8 @@ double sparsity(std::uint64_t part, std::uint64_t whole, double empty) {
   return whole > 0 ? 1.0 - static_cast<double>(part) / static_cast<double>(whole) : empty;
 }
 
-// Bytes of a row and a route (Network::synapse_bytes counts the same arrays).
+// Bytes of a synapse (Network::synapse_bytes counts the same arrays).
 constexpr std::uint64_t kSynapseBytes = sizeof(std::uint32_t) + sizeof(float) + sizeof(std::uint8_t);
-constexpr std::uint64_t kRowBytes =
-    sizeof(std::uint32_t) + sizeof(ProjectionId) + sizeof(NeuronId) + sizeof(std::uint32_t);
 
 std::string bytes_text(std::uint64_t bytes) {
   if (bytes < 1000) return std::to_string(bytes) + " B";
@@ -64,7 +62,7 @@ SynapticOperationObserver::SynapticOperationObserver(Simulator& simulator)
       for (std::uint32_t r = core.fan_out[local].begin; r < core.fan_out[local + 1].begin; ++r) {
         const RowMessage& m = core.routes[r];
         if (m.plastic == 0) continue;
-        plastic_rows_.push_back({m.core, m.begin, m.end, network_.cores()[m.core].row_projection[m.row]});
+        plastic_rows_.push_back({m.core, m.begin, m.end, network_.cores()[m.core].rows_holding(m.row)->projection});
         ++plastic_begin_[neuron + 1];
       }
     }
@@ -169,14 +167,18 @@ WorkloadMetrics workload_metrics(Network& network, const Simulator& simulator,
     m.projections.push_back(std::move(pm));
   }
   m.connection_sparsity = sparsity(nonzero_weights, m.possible_synapses, 0.0);
-  // Rows and routes, by the projection of the row they feed.
+  // Rows (their ProjectionRows entries and learned-row tables) and routes, by the projection of the row
+  // they feed.
   for (const Core& core : network.cores()) {
-    for (std::size_t r = 0; r < core.rows(); ++r) m.projections[core.row_projection[r]].footprint_bytes += kRowBytes;
-    for (const RowMessage& route : core.routes) {
-      m.projections[network.cores()[route.core].row_projection[route.row]].footprint_bytes += sizeof(RowMessage);
+    for (const Core::ProjectionRows& rows : core.projection_rows) {
+      const bool learns = network.projections()[rows.projection].rule != nullptr;
+      m.projections[rows.projection].footprint_bytes +=
+          sizeof(Core::ProjectionRows) + (learns ? (rows.end_row - rows.first_row) * sizeof(Core::LearnedRow) : 0);
     }
-    m.routing_bytes += (core.row_begin.size() - core.rows()) * sizeof(std::uint32_t) +
-                       core.fan_out.size() * sizeof(Core::FanOut);
+    for (const RowMessage& route : core.routes) {
+      m.projections[network.cores()[route.core].rows_holding(route.row)->projection].footprint_bytes += sizeof(RowMessage);
+    }
+    m.routing_bytes += core.fan_out.size() * sizeof(Core::FanOut);
   }
   m.synapse_bytes = network.synapse_bytes();
   m.footprint_bytes = m.synapse_bytes + m.neuron_state_bytes;

@@ -28,11 +28,12 @@
 //                    generators have no membrane and report 0.
 //   connection_sparsity  per projection: 1 − non-zero weights / (|pre| × |post|), the weights as the run
 //                    left them; total: 1 − Σ non-zero / Σ |pre| × |post| (0 without projections).
-//   footprint_bytes  per group its state fields; per projection its synapses (9 B), rows (16 B) and routes
-//                    (16 B); total = synapse_bytes + neuron_state_bytes, where synapse_bytes
+//   footprint_bytes  per group its state fields; per projection its synapses (9 B), routes (16 B a row),
+//                    a ProjectionRows entry (24 B) on each core it reaches and, when it learns, a learned-row
+//                    table entry (16 B a row); total = synapse_bytes + neuron_state_bytes, where synapse_bytes
 //                    (Network::synapse_bytes) is the projections' bytes plus routing_bytes, the per-neuron
-//                    fan-out table and row index ends shared by all. Accumulator rings and outboxes are the
-//                    simulator's working memory, not the model's, and are not included.
+//                    fan-out table shared by all. Accumulator rings and outboxes are the simulator's working
+//                    memory, not the model's, and are not included.
 //
 //   workload_metrics_json(metrics)  the figures as JSON:
 //     { neurons, synapses, possible_synapses, ticks,

@@ -305,14 +305,20 @@ class Exporter {
 
 std::vector<std::vector<NetworkSynapse>> synapses_by_projection(const runtime::Network& network) {
   std::vector<std::vector<NetworkSynapse>> out(network.projections().size());
-  for (const auto& core : network.cores()) {
-    for (std::size_t row = 0; row < core.rows(); ++row) {
-      const ProjectionId p = core.row_projection[row];
-      const auto& spec = network.projections()[p].spec;
-      const NeuronId pre_first = network.group(spec.pre).first_id();
-      const NeuronId post_first = network.group(spec.post).first_id();
-      for (std::uint32_t s = core.row_begin[row]; s < core.row_begin[row + 1]; ++s) {
-        out[p].push_back({core.row_pre[row] - pre_first, core.first_global + core.target[s] - post_first, core.weight[s],
+  std::vector<runtime::Network::RowView> rows;
+  for (ProjectionId p = 0; p < network.projections().size(); ++p) {
+    const auto& spec = network.projections()[p].spec;
+    const NeuronId pre_first = network.group(spec.pre).first_id();
+    const NeuronId post_first = network.group(spec.post).first_id();
+    rows.clear();
+    network.for_each_row(p, [&](const runtime::Network::RowView& row) { rows.push_back(row); });
+    std::sort(rows.begin(), rows.end(), [](const runtime::Network::RowView& a, const runtime::Network::RowView& b) {
+      return std::pair(a.core, a.row) < std::pair(b.core, b.row);
+    });
+    for (const runtime::Network::RowView& row : rows) {
+      const runtime::Core& core = network.cores()[row.core];
+      for (std::uint32_t s = row.begin; s < row.end; ++s) {
+        out[p].push_back({row.pre - pre_first, core.first_global + core.target[s] - post_first, core.weight[s],
                           core.delay[s]});
       }
     }

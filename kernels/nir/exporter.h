@@ -54,7 +54,7 @@ struct NetworkSynapse {
   float weight;
   std::uint32_t delay;
 };
-// Every synapse of every projection (indexed by ProjectionId), read from the cores' rows, row by row.
+// Every synapse of every projection (indexed by ProjectionId), core by core and row by row within a core.
 std::vector<std::vector<NetworkSynapse>> synapses_by_projection(const runtime::Network& network);
 void write_nir_file(const std::filesystem::path& path, const runtime::Network& network, const ExportOptions& options);
 

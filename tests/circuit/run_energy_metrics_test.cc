@@ -71,15 +71,15 @@ void erase_placement_bytes(nlohmann::json& metrics) {
 
 TEST(RunEnergyMetrics, EnergyJsonHasTheHandCountedNeuroBenchMetricsOfTheCircuit) {
   nlohmann::json metrics = run_energy_json("--threads 1")["metrics"];
-  // One core: synapses 9 B, rows and routes 16 B each (in: 2 rows, 2 routes; hidden: 3 and 3); the row
-  // index end and the fan-out table of 7 neurons and one past; 3 + 2 paper LIF neurons of a double and
-  // an int32.
-  EXPECT_EQ(metrics["projections"][0]["footprint_bytes"], 3 * 9 + 2 * 16 + 2 * 16);
-  EXPECT_EQ(metrics["projections"][1]["footprint_bytes"], 5 * 9 + 3 * 16 + 3 * 16);
-  EXPECT_EQ(metrics["routing_bytes"], 4 + 8 * 16);
-  EXPECT_EQ(metrics["synapse_bytes"], 91 + 141 + 132);
+  // One core: synapses 9 B, routes 16 B a row (in: 2 rows; hidden: 3), 24 B for each projection's rows on
+  // the core and no row table (neither learns); the fan-out table of 7 neurons and one past; 3 + 2 paper
+  // LIF neurons of a double and an int32.
+  EXPECT_EQ(metrics["projections"][0]["footprint_bytes"], 3 * 9 + 24 + 2 * 16);
+  EXPECT_EQ(metrics["projections"][1]["footprint_bytes"], 5 * 9 + 24 + 3 * 16);
+  EXPECT_EQ(metrics["routing_bytes"], 8 * 16);
+  EXPECT_EQ(metrics["synapse_bytes"], 83 + 117 + 128);
   EXPECT_EQ(metrics["neuron_state_bytes"], 60);
-  EXPECT_EQ(metrics["footprint_bytes"], 91 + 141 + 132 + 60);
+  EXPECT_EQ(metrics["footprint_bytes"], 83 + 117 + 128 + 60);
   erase_placement_bytes(metrics);
   EXPECT_EQ(metrics, hand_counted_metrics()) << metrics.dump(2);
 }

@@ -107,10 +107,11 @@ TEST(NeuroBenchMetrics, ThreeLayerNetworkMatchesTheHandCount) {
   EXPECT_EQ(second.synaptic_operations.delivered, 2u * 2u + 2u * 2u);  // h0, h1: 2 delivered spikes, 2 synapses
   EXPECT_EQ(second.synaptic_operations.effective_acs, 2u * 2u + 2u * 1u);  // h1→o1 is 0
   EXPECT_EQ(second.synaptic_operations.effective_macs, 0u);
-  // Synapses 9 B, rows and routes 16 B: in has 2 rows and routes, hidden 3.
-  EXPECT_EQ(first.footprint_bytes, 3u * 9u + 2u * 16u + 2u * 16u);
-  EXPECT_EQ(second.footprint_bytes, 5u * 9u + 3u * 16u + 3u * 16u);
-  EXPECT_EQ(m.routing_bytes, 4u + 8u * 16u);  // the row index end; 7 neurons' fan-out entries and one past
+  // Synapses 9 B, routes 16 B a row, 24 B for the projection's rows on the one core, and no row table
+  // (neither projection learns): in has 2 rows, hidden 3.
+  EXPECT_EQ(first.footprint_bytes, 3u * 9u + 24u + 2u * 16u);
+  EXPECT_EQ(second.footprint_bytes, 5u * 9u + 24u + 3u * 16u);
+  EXPECT_EQ(m.routing_bytes, 8u * 16u);  // 7 neurons' fan-out entries and one past
 
   EXPECT_EQ(m.ticks, kTicks);
   EXPECT_EQ(m.synaptic_operations.dense, 72u);
@@ -121,7 +122,7 @@ TEST(NeuroBenchMetrics, ThreeLayerNetworkMatchesTheHandCount) {
   EXPECT_EQ(m.membrane_updates, 12u);
   EXPECT_DOUBLE_EQ(m.connection_sparsity, 1.0 - 6.0 / 12.0);
   EXPECT_EQ(m.neuron_state_bytes, 60u);
-  EXPECT_EQ(m.synapse_bytes, 91u + 141u + 132u);
+  EXPECT_EQ(m.synapse_bytes, 83u + 117u + 128u);
   EXPECT_EQ(m.synapse_bytes, network.synapse_bytes());
   EXPECT_EQ(m.footprint_bytes, m.synapse_bytes + m.neuron_state_bytes);
 }

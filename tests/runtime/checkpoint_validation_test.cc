@@ -40,6 +40,17 @@ std::size_t first_core_with_synapses(const runtime::Network& net) {
   return 0;
 }
 
+// The projection-local id of the synapse core `c` stores first, and its projection.
+std::pair<ProjectionId, std::uint32_t> first_synapse_of_core(const runtime::Network& net, std::size_t c) {
+  const ProjectionId p = net.cores()[c].projection_rows.front().projection;
+  const auto slots = net.synapse_slots(p);
+  for (std::uint32_t s = 0; s < slots.size(); ++s) {
+    if (slots[s].core == c && slots[s].index == 0) return {p, s};
+  }
+  ADD_FAILURE() << "core " << c << " stores no synapse first";
+  return {p, 0};
+}
+
 class CheckpointValidation : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -107,11 +118,12 @@ TEST_F(CheckpointValidation, NanModulatorIsRefused) {
 TEST_F(CheckpointValidation, NanWeightIsRefusedNamingCoreProjectionAndSynapse) {
   Simulator& sim = run_and_save(20);
   const runtime::Core& core = net_.cores()[first_core_with_synapses(net_)];
+  const auto first = first_synapse_of_core(net_, first_core_with_synapses(net_));
   const std::size_t at = find(std::as_bytes(std::span(core.weight.data(), 4)));
   forge(at, std::numeric_limits<float>::quiet_NaN());
   EXPECT_EQ(load_error(sim), prefix() + "'weights': core " + std::to_string(first_core_with_synapses(net_)) +
-                                 ": projection '" + net_.projections()[core.row_projection[0]].spec.name + "' synapse " +
-                                 std::to_string(core.row_first_synapse[0]) + ": weight nan is not finite");
+                                 ": projection '" + net_.projections()[first.first].spec.name + "' synapse " +
+                                 std::to_string(first.second) + ": weight nan is not finite");
 }
 
 runtime::Network make_stdp_network() {
@@ -135,7 +147,7 @@ TEST_F(CheckpointValidation, WeightOutsideTheRulesClipRangeIsRefused) {
   const runtime::Core& core = net.cores()[c];
   forge(find(std::as_bytes(std::span(core.weight.data(), 4))), 5.0f);
   EXPECT_EQ(load_error(sim), prefix() + "'weights': core " + std::to_string(c) + ": projection 'drive->lif' synapse " +
-                                 std::to_string(core.row_first_synapse[0]) +
+                                 std::to_string(first_synapse_of_core(net, c).second) +
                                  ": weight 5 is outside rule 'pair_stdp''s clip range [0, 1]");
 }
 

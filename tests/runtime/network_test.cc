@@ -2,12 +2,14 @@
 // costs, and the builder's lifecycle.
 #include <gtest/gtest.h>
 
+#include <tuple>
 #include <type_traits>
 #include <utility>
 #include <vector>
 
 #include "kernels/paper_lif.h"
 #include "kernels/sources.h"
+#include "kernels/stdp.h"
 #include "runtime/network.h"
 #include "runtime/simulator.h"
 
@@ -47,8 +49,9 @@ TEST(Network, GroupsFillCoresInOrderAndSplitWhereACoreIsFull) {
   EXPECT_EQ(net.group(1).first_id(), 3u);
 }
 
-// 1000 neurons on one core, a → a all to all: 10^6 synapses in 1000 rows, 17 delay slots of one receptor.
-// The plan is 9 B × 10^6 + 32 B × 1000 + 21 B × 1000 + 4 B × 17 × 1000 = 9 121 000 B (8.7 MiB).
+// 1000 neurons on one core, a → a all to all: 10^6 synapses in 1000 rows of one static projection, 17 delay
+// slots of one receptor. The plan is 9 B × 10^6 + 16 B × 1000 (routes) + 24 B (the projection's rows on the
+// core) + 21 B × 1000 + 4 B × 17 × 1000 = 9 105 024 B (8.7 MiB).
 runtime::NetworkBuilder dense_thousand(std::uint64_t memory_limit) {
   runtime::NetworkConfig config;
   config.memory_limit = memory_limit;
@@ -71,11 +74,23 @@ TEST(NetworkMemoryPlan, ANetworkOverTheMemoryLimitIsRefusedWithWhatItNeedsBefore
 }
 
 TEST(NetworkMemoryPlan, ThePlanIsExactlyTheLimitThatBuildsItAndCoversWhatTheNetworkHolds) {
-  EXPECT_THROW((void)std::move(dense_thousand(9'120'999)).build(), ConfigError);
-  const runtime::Network net = std::move(dense_thousand(9'121'000)).build();
+  EXPECT_THROW((void)std::move(dense_thousand(9'105'023)).build(), ConfigError);
+  const runtime::Network net = std::move(dense_thousand(9'105'024)).build();
   const std::size_t accumulators = 17 * 1000 * sizeof(float);
   EXPECT_EQ(net.synapse_count(), 1'000'000u);
-  EXPECT_LE(net.synapse_bytes() + accumulators, 9'121'000u);
+  EXPECT_LE(net.synapse_bytes() + accumulators, 9'105'024u);
+}
+
+// The dense network with a learning rule: its 1000 rows add a 16 B learned-row table entry each, and each
+// synapse PairStdp's 4 learning-state values of 8 B: 9 105 024 + 16 000 + 32 000 000 B.
+TEST(NetworkMemoryPlan, ALearningProjectionAddsItsRowTablesAndLearningStateToThePlan) {
+  runtime::NetworkBuilder refused = dense_thousand(41'121'023);
+  refused.set_learning_rule<kernels::PairStdp>(0, {});
+  EXPECT_THROW((void)std::move(refused).build(), ConfigError);
+  runtime::NetworkBuilder fits = dense_thousand(41'121'024);
+  fits.set_learning_rule<kernels::PairStdp>(0, {});
+  const runtime::Network net = std::move(fits).build();
+  EXPECT_EQ(net.cores()[0].learned_rows.size(), 1000u);
 }
 
 TEST(NetworkMemoryPlan, BytesAreWrittenForPeopleInBinaryUnits) {
@@ -83,6 +98,47 @@ TEST(NetworkMemoryPlan, BytesAreWrittenForPeopleInBinaryUnits) {
   EXPECT_EQ(runtime::format_bytes(89'000), "86.9 KiB");
   EXPECT_EQ(runtime::format_bytes(std::uint64_t{4'617'089'843}), "4.3 GiB");
   EXPECT_GT(runtime::available_memory_bytes(), 0u);
+}
+
+// a (2 neurons) on core 0 and b (2) on core 1; a → b all to all (static), b → b one to one, learning or not.
+// Core 1 holds rows 0 and 1 (a[i] → b, 2 synapses each), then rows 2 and 3 (b[i] → b[i]).
+runtime::Network two_projections(bool b_learns) {
+  NetworkBuilder b(cores_of(2));
+  b.add_group<kernels::PaperLif>("a", 2, {});
+  b.add_group<kernels::PaperLif>("b", 2, {});
+  b.connect("a->b", "a", "b", Connectivity::all_to_all(), WeightInit::constant(1.0f));
+  const auto recurrent = b.connect("b->b", "b", "b", Connectivity::one_to_one(), WeightInit::constant(0.5f));
+  if (b_learns) b.set_learning_rule<kernels::PairStdp>(recurrent, {});
+  return std::move(b).build();
+}
+
+bool same_rows(const runtime::Core::ProjectionRows& x, const runtime::Core::ProjectionRows& y) {
+  return std::tie(x.projection, x.first_row, x.end_row, x.first_synapse, x.end_synapse, x.first_learned) ==
+         std::tie(y.projection, y.first_row, y.end_row, y.first_synapse, y.end_synapse, y.first_learned);
+}
+
+// Static: 6 synapses × 9 B + 2 ProjectionRows × 24 B + 6 fan-out entries × 16 B + 4 routes × 16 B = 262 B,
+// no row table. Learning b → b adds its 2 rows' table entries, 16 B each.
+TEST(Network, RowsOfAProjectionThatNeverLearnsHoldNoRowTable) {
+  const runtime::Network fixed = two_projections(false);
+  ASSERT_EQ(fixed.cores().size(), 2u);
+  EXPECT_EQ(fixed.synapse_bytes(), 262u);
+  EXPECT_TRUE(fixed.cores()[1].learned_rows.empty());
+  ASSERT_EQ(fixed.cores()[1].projection_rows.size(), 2u);
+  EXPECT_TRUE(same_rows(fixed.cores()[1].projection_rows[0], {0, 0, 2, 0, 4, 0}));
+  EXPECT_TRUE(same_rows(fixed.cores()[1].projection_rows[1], {1, 2, 4, 4, 6, 0}));
+  EXPECT_TRUE(fixed.cores()[0].projection_rows.empty());
+
+  const runtime::Network learning = two_projections(true);
+  EXPECT_EQ(learning.synapse_bytes(), 262u + 2u * 16u);
+  const auto& learned = learning.cores()[1].learned_rows;
+  ASSERT_EQ(learned.size(), 2u);
+  // Rows 2 and 3: synapses [4, 5) and [5, 6), from b[0] and b[1] (global ids 2 and 3), synapse ids 0 and 1.
+  EXPECT_EQ(std::tie(learned[0].begin, learned[0].end, learned[0].pre, learned[0].first_synapse),
+            std::make_tuple(4u, 5u, 2u, 0u));
+  EXPECT_EQ(std::tie(learned[1].begin, learned[1].end, learned[1].pre, learned[1].first_synapse),
+            std::make_tuple(5u, 6u, 3u, 1u));
+  EXPECT_EQ(learning.cores()[1].learned_row(learning.cores()[1].projection_rows[1], 3).pre, 3u);
 }
 
 TEST(Network, APlacedGroupStartsOnItsCoreAndSkippedCoresStayEmpty) {
