@@ -163,11 +163,12 @@ std::string Network::weight_violation(CoreId core_id) const {
     const Projection& p = projections_[rows.projection];
     for (std::uint32_t k = rows.first_synapse; k < rows.end_synapse; ++k) {
       if (std::string problem = weight_problem(p, core.weight[k]); !problem.empty()) {
-        // Only a refusal needs the synapse's id: find it among the projection's slots.
-        const std::vector<SynapseSlot> slots = synapse_slots(rows.projection);
-        const auto id = std::find_if(slots.begin(), slots.end(),
-                                     [&](const SynapseSlot& s) { return s.core == core_id && s.index == k; });
-        return projection_where(p.spec.name) + " synapse " + std::to_string(id - slots.begin()) + ": " + problem;
+        // Only a refusal needs the synapse's id: find the row that holds it.
+        std::uint32_t id = 0;
+        for_each_row(rows.projection, [&](const RowView& row) {
+          if (row.core == core_id && k >= row.begin && k < row.end) id = row.first_synapse + (k - row.begin);
+        });
+        return projection_where(p.spec.name) + " synapse " + std::to_string(id) + ": " + problem;
       }
     }
   }
@@ -191,10 +192,13 @@ void Network::set_weights(ProjectionId projection, const std::vector<float>& wei
 }
 
 float Network::weight(ProjectionId projection, std::uint32_t synapse) const {
-  if (synapse < projections_.at(projection).synapse_count) {
-    const SynapseSlot slot = synapse_slots(projection)[synapse];
-    return cores_[slot.core].weight[slot.index];
-  }
+  std::optional<float> found;
+  for_each_row(projection, [&](const RowView& row) {
+    if (synapse >= row.first_synapse && synapse - row.first_synapse < row.end - row.begin) {
+      found = cores_[row.core].weight[row.begin + (synapse - row.first_synapse)];
+    }
+  });
+  if (found) return *found;
   throw ConfigError(projection_where(projections_.at(projection).spec.name), "synapse",
                     "no synapse with id " + std::to_string(synapse));
 }
