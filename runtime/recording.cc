@@ -251,7 +251,10 @@ void WeightMonitor::write_csv(const std::filesystem::path& path) const {
   text += "\n";
   for (std::size_t k = 0; k < ticks_.size(); ++k) {
     text += std::to_string(ticks_[k]);
-    for (std::size_t s = 0; s < where_.size(); ++s) text += "," + float_text(values_[k * where_.size() + s]);
+    for (std::size_t s = 0; s < where_.size(); ++s) {
+      text += ',';
+      text += float_text(values_[k * where_.size() + s]);
+    }
     text += "\n";
   }
   write_file_atomically(path, text);
