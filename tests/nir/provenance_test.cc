@@ -54,7 +54,9 @@ void expect_same_group(const Group& original, const Group& back) {
     EXPECT_EQ(b.scalar, a.scalar);
     EXPECT_EQ(b.shape, a.shape);
     ASSERT_EQ(b.floats.size(), a.floats.size());
-    EXPECT_EQ(std::memcmp(b.floats.data(), a.floats.data(), a.floats.size() * sizeof(double)), 0);
+    if (!a.floats.empty()) {  // (memcmp of an empty vector's null data() is undefined)
+      EXPECT_EQ(std::memcmp(b.floats.data(), a.floats.data(), a.floats.size() * sizeof(double)), 0);
+    }
     EXPECT_EQ(b.integers, a.integers);
     EXPECT_EQ(b.strings, a.strings);
   }
