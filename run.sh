@@ -27,7 +27,7 @@ run_demo() {
 required_packages=(
   cmake ninja-build g++ pkg-config
   libgtest-dev libgmock-dev libbenchmark-dev
-  libboost-dev libeigen3-dev nlohmann-json3-dev libyaml-cpp-dev
+  libboost-dev libeigen3-dev nlohmann-json3-dev libyaml-cpp-dev libcli11-dev
   libgpiod-dev
   libopencv-core-dev libopencv-imgproc-dev libopencv-videoio-dev libopencv-imgcodecs-dev
   libhdf5-dev

@@ -4,6 +4,7 @@
 if(GANGLION_BUILD_TESTS)
   enable_testing()
 endif()
+add_subdirectory(common)  # the command-line layer, before the programs that parse with it
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/dashboard/CMakeLists.txt)
   add_subdirectory(dashboard)  # before the programs that serve it
 endif()

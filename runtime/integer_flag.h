@@ -5,8 +5,8 @@
 //   parse_integer_flag<T>(text, min, max) reads `text` straight into T with std::from_chars, so a value
 //   that does not fit T is out of range, never wrapped or narrowed after the check ("4294967297" for an
 //   int32 flag is refused, not 1), and accepts it when min <= value <= max; otherwise std::nullopt.
-//   integer_flag_message(flag, text, min, max) is the refusal every program prints:
-//     "--refractory: expected an integer in [0, 2147483647], got '4294967297'"
+//   integer_range_refusal(text, min, max) is the refusal, and integer_flag_message(flag, text, min, max) the line
+//   every program prints: "--refractory: expected an integer in [0, 2147483647], got '4294967297'"
 //   The bounds are checked before anything is allocated from the value.
 #pragma once
 
@@ -36,9 +36,14 @@ std::optional<T> parse_integer_flag(std::string_view text, T min, T max) {
 }
 
 template <std::integral T>
+std::string integer_range_refusal(std::string_view text, T min, T max) {
+  return "expected an integer in [" + std::to_string(min) + ", " + std::to_string(max) + "], got '" +
+         std::string(text) + "'";
+}
+
+template <std::integral T>
 std::string integer_flag_message(std::string_view flag, std::string_view text, T min, T max) {
-  return std::string(flag) + ": expected an integer in [" + std::to_string(min) + ", " + std::to_string(max) +
-         "], got '" + std::string(text) + "'";
+  return std::string(flag) + ": " + integer_range_refusal(text, min, max);
 }
 
 }  // namespace ganglion::runtime

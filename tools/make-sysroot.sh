@@ -20,11 +20,11 @@ stamp="${sysroot}/.ganglion-sysroot.stamp"
 
 triple=aarch64-linux-gnu
 suite=bookworm
-recipe_version=2
+recipe_version=3
 packages=(
   libc6-dev libstdc++-12-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  libboost-dev libeigen3-dev nlohmann-json3-dev libyaml-cpp-dev
+  libboost-dev libeigen3-dev nlohmann-json3-dev libyaml-cpp-dev libcli11-dev
   libgpiod-dev
   libopencv-core-dev libopencv-imgproc-dev libopencv-videoio-dev libopencv-imgcodecs-dev
   python3-dev python3-numpy pybind11-dev

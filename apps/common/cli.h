@@ -1,0 +1,81 @@
+// ganglion/apps/common/cli.h — the command-line layer every program shares, on CLI11 (libcli11-dev).
+//
+// Contract
+//   Each program builds a CLI::App with its options and subcommands, so every command has its own --help,
+//   and parses with parse_command_line(). Typed options are added with the helpers below, so that every
+//   integer flag in every program is read by the one strict reader, runtime::parse_integer_flag, and every
+//   number flag by finite_number():
+//     - add_integer(app, "--ticks", ticks, 1, kMaxTicks, "ticks to run") refuses "1e3", "0x10", "+5", "-1" for
+//       an unsigned flag, and any value outside [min, max], before anything is allocated from it. The text
+//       CLI11 converts afterwards is the canonical decimal of the checked value, so CLI11's own conversion
+//       (which reads "010" as octal) never sees anything else: there is no narrowing after the check.
+//     - add_number(app, "--alpha", alpha, "...") refuses non-finite and malformed numbers; the (lo, hi] form
+//       refuses values outside its range.
+//   A refusal reads "PROGRAM: --refractory: expected an integer in [0, 2147483647], got '4294967297'" and
+//   names the command's help; it is exit code 2 (kExitUsage) in every program.
+//   UsageError is the one exception for usage errors found after parsing (flags that exclude each other,
+//   flags that do not apply to the chosen body); parse_command_line() does not throw it, the program's own
+//   checks do, and report_usage_error() prints it in the same form.
+//   Cost: parsing runs once per process; nothing here is on a hot path.
+#pragma once
+
+#include <concepts>
+#include <iosfwd>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "runtime/integer_flag.h"
+
+namespace ganglion::cli {
+
+inline constexpr int kExitUsage = 2;
+
+class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// A transform accepting a decimal integer in [min, max] (runtime::parse_integer_flag) and rewriting the text to
+// the value's canonical decimal.
+template <std::integral T>
+CLI::Validator integer_in(T min, T max) {
+  return CLI::Validator(
+      [min, max](std::string& text) -> std::string {
+        const auto value = runtime::parse_integer_flag<T>(text, min, max);
+        if (!value) return runtime::integer_range_refusal(text, min, max);
+        text = std::to_string(*value);
+        return {};
+      },
+      "", "");
+}
+
+// A transform accepting a finite number (std::from_chars, general format) and, when given, only within
+// [min, max] (min_open: (min, max]); the text is rewritten to a round-tripping decimal of the value.
+CLI::Validator finite_number();
+CLI::Validator number_in(double min, double max, bool min_open = false);
+
+template <std::integral T>
+CLI::Option* add_integer(CLI::App& app, const std::string& name, T& target, T min, T max, const std::string& help) {
+  return app.add_option(name, target, help)->transform(integer_in<T>(min, max))->type_name("N");
+}
+CLI::Option* add_number(CLI::App& app, const std::string& name, double& target, const std::string& help);
+CLI::Option* add_number(CLI::App& app, const std::string& name, double& target, double min, double max,
+                        bool min_open, const std::string& help);
+
+// Parses `args` (without the program name) into `app`. std::nullopt: go on and run. Otherwise the exit code the
+// program returns at once: 0 after printing --help (the selected command's) or --version to `out`, kExitUsage
+// after printing the refusal to `err`.
+std::optional<int> parse_command_line(CLI::App& app, const std::vector<std::string>& args, std::ostream& out,
+                                      std::ostream& err);
+
+// Prints a usage error found after parsing in the form parse_command_line() uses, and returns kExitUsage.
+int report_usage_error(const CLI::App& app, const std::string& message, std::ostream& err);
+
+// argv[1..argc) as strings, for parse_command_line().
+std::vector<std::string> arguments(int argc, char** argv);
+
+}  // namespace ganglion::cli
