@@ -1,4 +1,4 @@
-// bench/host_cost_bench.cc — host cost per operation against network size and activity (issue 7).
+// bench/host_cost_bench.cc — host cost per operation against network size and activity.
 //
 // What it shows: where the event-driven design pays. The random sparse network of
 // apps/energy/random_network.h (half Poisson sources, half LIF neurons, expected fan-out 100) runs for

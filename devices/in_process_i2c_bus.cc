@@ -67,6 +67,14 @@ void InProcessI2cBus::attach(std::uint8_t address, I2cPeripheral& peripheral) {
   peripherals_[address] = &peripheral;
 }
 
+void InProcessI2cBus::detach(std::uint8_t address) {
+  if (address > 0x7F) {
+    throw ConfigError("in-process I2C bus", "address", hex_address(address) + " is not a 7-bit address");
+  }
+  std::lock_guard lock(mutex_);
+  peripherals_[address] = nullptr;
+}
+
 I2cResult InProcessI2cBus::write(std::uint8_t address, std::span<const std::uint8_t> tx) {
   return transact(address, tx, {}, true, false);
 }

@@ -97,6 +97,8 @@ class InProcessI2cBus final : public I2cBus {
   explicit InProcessI2cBus(Parameters parameters);
 
   void attach(std::uint8_t address, I2cPeripheral& peripheral);
+  // Removes the peripheral at `address`; a transaction there then NACKs, as on a bus with nothing at that address.
+  void detach(std::uint8_t address);
 
   I2cResult write(std::uint8_t address, std::span<const std::uint8_t> tx) override;
   I2cResult read(std::uint8_t address, std::span<std::uint8_t> rx) override;

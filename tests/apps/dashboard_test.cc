@@ -174,7 +174,7 @@ TEST(DashboardServer, MalformedOversizedAndHalfOpenRequestsAreRefusedAndItGoesOn
                                    std::string(100000, 'a')),
             "HTTP/1.1 413 Payload Too Large");
   // Hundreds of connections that never send a request: those over the limit are closed at once, the others
-  // when their request time runs out; then the server answers as before.
+  // when their request time runs out; then the server still answers.
   net::io_context io;
   std::vector<tcp::socket> idle;
   for (int i = 0; i < 400; ++i) {  // well inside the usual 1024 descriptors, with the server's in this process

@@ -14,6 +14,7 @@
 
 #include "app_test_support.h"
 #include "apps/hexapod/hexapod_cli.h"
+#include "apps/hexapod/hexapod_run_folder.h"
 #include "tests/fuzz/run_folder_fuzz_input.h"
 #include "tests/pending_signal_support.h"
 
@@ -70,6 +71,57 @@ TEST(ResumeFuzzSeeds, CommittedSeedsAreThePackedFoldersOfRealRunsAndResume) {
     ASSERT_EQ(hexapod_main({"learn", "--resume", resumed.string(), "--quiet"}, out, err), 0) << err.str();
     EXPECT_EQ(nlohmann::json::parse(slurp(resumed / "status.json")).at("state"), "finished");
   }
+}
+
+// The fuzz target stamps an edited config's identity into the checkpoint, as a forger would: without that, an
+// edited config stops at the run-identity check, and the fuzzer would never reach the checks behind it.
+TEST(ResumeFuzzSeeds, AnEditedConfigStopsAtTheIdentityCheckUnlessItsIdentityIsStampedIntoTheCheckpoint) {
+  const fs::path committed = fs::path(GANGLION_SOURCE_DIR) / "tests" / "fuzz" / "resume_corpus";
+  const std::string seed_bytes = slurp(committed / "paper_stopped_at_tick_1");
+  const std::size_t config_end = seed_bytes.find(fuzz::kRunFolderFuzzSeparator);
+  ASSERT_NE(config_end, std::string::npos);
+  nlohmann::json config = nlohmann::json::parse(seed_bytes.substr(0, config_end));
+  ASSERT_EQ(config.at("ticks"), 12);
+  config["ticks"] = 14;
+  const std::string edited = config.dump(2) + seed_bytes.substr(config_end);
+  const auto identity_of = [](std::string_view text) -> std::optional<runtime::RunIdentity> {
+    return run_identity(nlohmann::json::parse(text), "config.json");
+  };
+  const fs::path dir = test_support::fresh_dir("resume-fuzz-seeds", "edited-config");
+
+  fuzz::unpack_run_folder(edited, dir / "as-edited");
+  std::ostringstream out, err;
+  EXPECT_EQ(hexapod_main({"learn", "--resume", (dir / "as-edited").string(), "--quiet"}, out, err), 1);
+  EXPECT_NE(err.str().find("field 'config_digest': it belongs to another run"), std::string::npos) << err.str();
+
+  fuzz::unpack_run_folder(edited, dir / "restamped", identity_of);
+  std::ostringstream out2, err2;
+  ASSERT_EQ(hexapod_main({"learn", "--resume", (dir / "restamped").string(), "--quiet"}, out2, err2), 0) << err2.str();
+  const nlohmann::json status = nlohmann::json::parse(slurp(dir / "restamped" / "status.json"));
+  EXPECT_EQ(status.at("state"), "finished");
+  EXPECT_EQ(status.at("tick"), 14);
+}
+
+TEST(ResumeFuzzSeeds, RestampingReplacesOnlyTheIdentityAndRefusesAnImageTooShortToHoldOne) {
+  std::string image(runtime::kCheckpointMagic, sizeof runtime::kCheckpointMagic);
+  image += std::string(4 + 8, 'v');  // version and structure hash
+  const std::uint64_t old_fields[] = {7, 99, 3};
+  image.append(reinterpret_cast<const char*>(old_fields), sizeof old_fields);
+  image += "abc";
+  image += "TAIL";
+  std::string stamped = image;
+  ASSERT_TRUE(fuzz::restamp_identity(stamped, runtime::RunIdentity{5, 42, "run-x"}));
+  std::string expected(image, 0, 20);
+  const std::uint64_t new_fields[] = {5, 42, 5};
+  expected.append(reinterpret_cast<const char*>(new_fields), sizeof new_fields);
+  expected += "run-xTAIL";
+  EXPECT_EQ(stamped, expected);
+
+  std::string short_image = image.substr(0, 40);
+  EXPECT_FALSE(fuzz::restamp_identity(short_image, runtime::RunIdentity{5, 42, "run-x"}));
+  EXPECT_EQ(short_image, image.substr(0, 40));
+  std::string lying = image.substr(0, 44);  // says the run id has 3 bytes, and holds none
+  EXPECT_FALSE(fuzz::restamp_identity(lying, runtime::RunIdentity{5, 42, "run-x"}));
 }
 
 }  // namespace

@@ -29,6 +29,7 @@
 #include "apps/hexapod/robot_commands.h"
 #include "apps/hexapod/robot_config.h"
 #include "apps/hexapod/safe_stop.h"
+#include "devices/mpu6050_registers.h"
 #include "devices/pca9685_registers.h"
 
 namespace ganglion::apps::hexapod {
@@ -378,6 +379,65 @@ TEST(RobotSafeStop, ASignalBeforeBringUpParksWithoutTheGyroCalibrationAndExitCod
   EXPECT_EQ(robot_stop_exit_code(*stop), 143);
   EXPECT_EQ(session.body().imu().gyro_calibration_samples(), 0u);
   EXPECT_EQ(session.body().imu().stats().bursts, 0u);
+  EXPECT_FALSE(session.body().sampler().running());
+  ASSERT_TRUE(session.body().park_result());
+  EXPECT_TRUE(session.body().park_result()->ok());
+  expect_safe_stance_then_all_off(*session.fake());
+}
+
+// The IMU at the robot's address, seen through a tap that raises SIGTERM once the gyro calibration has read
+// `samples` bursts, as a signal arriving between two calibration samples would.
+class SignalAfterBursts final : public devices::I2cPeripheral {
+ public:
+  SignalAfterBursts(devices::Mpu6050Model& imu, int samples) : imu_(imu), samples_(samples) {}
+  int bursts() const { return bursts_; }
+
+ protected:
+  std::uint8_t read_register(std::uint8_t reg) override {
+    if (reg == devices::mpu6050::kAccelXoutH && ++bursts_ == samples_) ::raise(SIGTERM);
+    const std::uint8_t address[] = {reg};
+    std::uint8_t value = 0;
+    imu_.receive(address);
+    imu_.transmit(std::span(&value, 1));
+    return value;
+  }
+  void write_register(std::uint8_t reg, std::uint8_t value) override {
+    const std::uint8_t bytes[] = {reg, value};
+    imu_.receive(bytes);
+  }
+
+ private:
+  devices::Mpu6050Model& imu_;
+  int samples_;
+  int bursts_ = 0;
+};
+
+// A signal in the middle of the gyro calibration ends bring-up before the next sample: the calibration stops at
+// the samples it has read, nothing is calibrated from them, and the legs park as in any safe stop.
+TEST(RobotSafeStop, ASignalInTheMiddleOfTheGyroCalibrationStopsItBeforeTheNextSampleAndParks) {
+  const fs::path dir = temp_dir("bring-up-signal-mid-calibration");
+  std::ostringstream log;
+  RobotSession session(parse_robot_config(kFastConfig, (dir / "robot.yaml").string()), true, log);
+  SignalAfterBursts tap(session.fake()->imu(), 3);
+  session.fake()->bus().detach(0x68);
+  session.fake()->bus().attach(0x68, tap);
+  session.fake()->bus().set_record_transfers(true);
+  runtime::install_stop_signals();
+  std::optional<RobotStop> stop;
+  try {
+    session.bring_up();
+  } catch (const RobotStopped& e) {
+    stop = e.stop();
+  }
+  runtime::reset_stop_signal_for_testing();
+  ASSERT_TRUE(stop) << "bring-up went on after the signal";
+  EXPECT_EQ(stop->cause, RobotStopCause::kSignal);
+  EXPECT_EQ(stop->message,
+            "received SIGTERM (15) during bring-up, with the gyro calibration at 3 of 5 samples; legs in the safe "
+            "stance, then PWM all-off");
+  EXPECT_EQ(robot_stop_exit_code(*stop), 143);
+  EXPECT_EQ(tap.bursts(), 3);
+  EXPECT_EQ(session.body().imu().gyro_calibration_samples(), 3u);
   EXPECT_FALSE(session.body().sampler().running());
   ASSERT_TRUE(session.body().park_result());
   EXPECT_TRUE(session.body().park_result()->ok());

@@ -130,6 +130,18 @@ TEST_F(InProcessI2cBusTest, AttachingTwoPeripheralsAtOneAddressIsAConfigError) {
   EXPECT_THROW(bus.attach(0x80, other), ConfigError);
 }
 
+TEST_F(InProcessI2cBusTest, ADetachedAddressNacksAndTakesAnotherPeripheral) {
+  bus.detach(0x20);
+  std::array<std::uint8_t, 1> rx{};
+  EXPECT_EQ(bus.read(0x20, rx).status, I2cStatus::kNack);
+  RegisterFile other;
+  other.registers[0x20] = 0x5A;
+  bus.attach(0x20, other);
+  ASSERT_TRUE(bus.write_read(0x20, std::array<std::uint8_t, 1>{0x20}, rx).ok());
+  EXPECT_EQ(rx[0], 0x5A);
+  EXPECT_THROW(bus.detach(0x80), ConfigError);
+}
+
 TEST_F(InProcessI2cBusTest, RecordingOffLogsNothing) {
   bus.set_record_transfers(false);
   std::array<std::uint8_t, 1> rx{};

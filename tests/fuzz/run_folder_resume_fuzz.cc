@@ -9,6 +9,8 @@
 // A SIGTERM is recorded before the first input (runtime/stop_signals.h), so an accepted resume runs one tick
 // and stops there as a signalled run does: it saves its checkpoint, weights and status.json, and the run
 // length in config.json cannot make an input slow.
+// An edited config.json has its identity stamped into the checkpoint, as a forger would, so the fuzzer gets past
+// the run-identity check to the checks behind it.
 // Seeds (resume_corpus/): real run folders, packed by ganglion_apps_tests (ResumeFuzzSeeds).
 #include <signal.h>
 #include <unistd.h>
@@ -19,12 +21,16 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "apps/hexapod/hexapod_cli.h"
+#include "apps/hexapod/hexapod_run_folder.h"
 #include "runtime/stop_signals.h"
 #include "tests/fuzz/run_folder_fuzz_input.h"
 
@@ -40,6 +46,17 @@ const std::filesystem::path& scratch() {
   return dir;
 }
 
+// The identity a resume expects of the run folder whose config.json is `config`, where it has one.
+std::optional<ganglion::runtime::RunIdentity> identity_of(std::string_view config) {
+  const auto parsed = nlohmann::json::parse(config, nullptr, /*allow_exceptions=*/false);
+  if (!parsed.is_object()) return std::nullopt;
+  try {
+    return ganglion::apps::hexapod::run_identity(parsed, "config.json");
+  } catch (const std::exception&) {  // no run_id, or a seed that is not an integer: the resume refuses it anyway
+    return std::nullopt;
+  }
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
@@ -53,7 +70,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const fs::path run = scratch() / "run";
   fs::remove_all(scratch());
   const std::string_view input(reinterpret_cast<const char*>(data), size);
-  ganglion::fuzz::unpack_run_folder(input, run);
+  ganglion::fuzz::unpack_run_folder(input, run, identity_of);
   std::ostringstream out, err;
   const int code = ganglion::apps::hexapod::hexapod_main(
       {"learn", "--resume", run.string(), "--quiet", "--data-dir", GANGLION_FUZZ_DATA_DIR}, out, err);

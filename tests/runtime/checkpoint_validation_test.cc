@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -176,6 +177,45 @@ TEST_F(CheckpointValidation, ForeignRunIsRefusedByTheFieldThatDiffers) {
   EXPECT_EQ(load_error(sim, {.identity = {7, 0x1234, "run-b"}}),
             prefix() + "'run_id': it belongs to another run: 'run-a' stored, this run's is 'run-b'");
   EXPECT_EQ(load_error(sim, {.identity = mine}), "(loaded)");
+}
+
+// A message in flight names a row of its destination core, and the row must be one the sending core's routes feed:
+// a forged row id that exists there but is fed from another core is refused, as is one that does not exist.
+TEST_F(CheckpointValidation, AnInFlightRowThatTheSendingCoreDoesNotFeedIsRefused) {
+  runtime::NetworkConfig config;
+  config.limits = {40, 0, 0};
+  runtime::NetworkBuilder b(config);
+  b.add_group<kernels::RelaySource>("a", 40, {});
+  b.add_group<kernels::PaperLif>("b", 2, {1.1, 1.0, 0.0, 1});
+  b.connect("a->b", "a", "b", runtime::Connectivity::all_to_all(), runtime::WeightInit::constant(0.5f));
+  b.connect("b->b", "b", "b", runtime::Connectivity::one_to_one(), runtime::WeightInit::constant(0.5f));
+  auto net = std::move(b).build();
+  ASSERT_EQ(net.cores().size(), 2u);
+  // Core 1's rows: a[i]->b are rows 0..39, fed from core 0; b[i]->b[i] are rows 40 and 41, fed from core 1.
+  ASSERT_EQ(net.cores()[1].rows(), 42u);
+  Simulator sim(net);
+  sim.inject(37, 1.0f);  // a[37] spikes at tick 0; its message to core 1 is in flight after that tick
+  sim.run(1);
+  sim.save_checkpoint(path_);
+  // Core 0's outbox to core 1: one message, row 37 (a u64 count, then the row ids).
+  std::vector<std::byte> needle(12);
+  const std::uint64_t one = 1;
+  const std::uint32_t row = 37;
+  std::memcpy(needle.data(), &one, sizeof one);
+  std::memcpy(needle.data() + 8, &row, sizeof row);
+  // The same bytes come first as core 0's spikes(t) ([37]); the outbox is saved after them.
+  const std::vector<std::byte> bytes = image();
+  const auto spiked = std::search(bytes.begin(), bytes.end(), needle.begin(), needle.end());
+  ASSERT_NE(spiked, bytes.end());
+  const auto in_flight = std::search(spiked + 1, bytes.end(), needle.begin(), needle.end());
+  ASSERT_NE(in_flight, bytes.end());
+  const std::size_t at = static_cast<std::size_t>(in_flight - bytes.begin()) + 8;
+  EXPECT_EQ(load_error(sim), "(loaded)");
+
+  forge<std::uint32_t>(at, 40);
+  EXPECT_EQ(load_error(sim), "checkpoint " + path_.string() + ": field 'contents': core 0 outbox to core 1: row 40 is not fed from core 0");
+  forge<std::uint32_t>(at, 42);
+  EXPECT_EQ(load_error(sim), "checkpoint " + path_.string() + ": field 'contents': core 0 outbox to core 1: no row 42");
 }
 
 TEST_F(CheckpointValidation, SameStateGivesTheSameCheckpointBytes) {
