@@ -1,20 +1,20 @@
-# ganglion-bench — the Google Benchmark suites (docs/benchmarks.md). Every bench/*.cc is a suite;
-# hexapod_bench.cc joins only when the hexapod app's library is part of this build.
+# ganglion-bench — the Google Benchmark suites (docs/benchmarks.md), one per file listed here;
+# hexapod_bench.cc joins only when the hexapod app's library is part of this build, devices_bench.cc only
+# with the devices.
 find_package(benchmark REQUIRED)
-file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
-if(NOT TARGET ganglion_hexapod_app)
-  list(FILTER bench_sources EXCLUDE REGEX "/hexapod_bench\\.cc$")
-endif()
-if(NOT TARGET ganglion::devices)
-  list(FILTER bench_sources EXCLUDE REGEX "/devices_bench\\.cc$")
-endif()
-add_executable(ganglion_bench ${bench_sources})
+add_executable(ganglion_bench
+  host_cost_bench.cc
+  mujoco_bench.cc
+  runtime_bench.cc
+)
 target_link_libraries(ganglion_bench PRIVATE ganglion::kernels ganglion::runtime benchmark::benchmark_main
                       ganglion_warnings)
 if(TARGET ganglion_hexapod_app)
+  target_sources(ganglion_bench PRIVATE hexapod_bench.cc)
   target_link_libraries(ganglion_bench PRIVATE ganglion_hexapod_app)
 endif()
 if(TARGET ganglion::devices)
+  target_sources(ganglion_bench PRIVATE devices_bench.cc)
   target_link_libraries(ganglion_bench PRIVATE ganglion::devices)
 endif()
 # mujoco_bench.cc is empty unless this link brings its GANGLION_HAVE_OSMESA definition.

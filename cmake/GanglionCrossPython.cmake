@@ -11,6 +11,7 @@
 # Sets Python3_EXECUTABLE, Python3_INCLUDE_DIR and PYTHON_MODULE_EXTENSION; without python3-dev in the sysroot it
 # sets nothing and find_package(Python3) finds no headers, so the module is left out.
 
+# A lookup of the sysroot's header, not a source list.
 file(GLOB ganglion_target_python_headers "${CMAKE_SYSROOT}/usr/include/python3.*/Python.h")
 list(LENGTH ganglion_target_python_headers ganglion_count)
 if(NOT ganglion_count EQUAL 1)

@@ -2,8 +2,25 @@
 # energy ledger, profiles and workload metrics, recording, checkpoints, bounded and located file reading.
 # Knows nothing of hexapods, I2C or OpenCV.
 find_package(yaml-cpp REQUIRED)
-file(GLOB runtime_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
-add_library(ganglion_runtime ${runtime_sources})
+add_library(ganglion_runtime
+  atomic_file.cc
+  bounded_file.cc
+  check.cc
+  checkpoint_format.cc
+  config_tree.cc
+  data_directory.cc
+  energy_profile.cc
+  energy_report.cc
+  ingress.cc
+  network.cc
+  recording.cc
+  registry.cc
+  run_folder.cc
+  simulator.cc
+  stop_signals.cc
+  tick_source.cc
+  workload_metrics.cc
+)
 add_library(ganglion::runtime ALIAS ganglion_runtime)
 target_include_directories(ganglion_runtime PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>

@@ -1,7 +1,16 @@
 # apps/hexapod — the closed loop as a library (ganglion_hexapod_app, so tests and benches link it) and the
 # ganglion-hexapod program.
-file(GLOB hexapod_app_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/hexapod_*.cc)
-add_library(ganglion_hexapod_app ${hexapod_app_sources})
+add_library(ganglion_hexapod_app
+  hexapod_bodies.cc
+  hexapod_camera_view.cc
+  hexapod_cli.cc
+  hexapod_dashboard.cc
+  hexapod_loop.cc
+  hexapod_run_folder.cc
+  hexapod_service_notify.cc
+  hexapod_summary.cc
+  hexapod_sweep.cc
+)
 add_library(ganglion::hexapod_app ALIAS ganglion_hexapod_app)
 target_link_libraries(ganglion_hexapod_app PUBLIC ganglion::kernels ganglion::circuit ganglion::devices_sim ganglion::runtime
   ganglion::dashboard PRIVATE ganglion_warnings)

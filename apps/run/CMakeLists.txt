@@ -24,7 +24,8 @@ ganglion_script_man_page(${CMAKE_CURRENT_SOURCE_DIR}/ganglion-plot ganglion-plot
 file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR}/ganglion-plot ${CMAKE_BINARY_DIR}/apps/ganglion-plot SYMBOLIC)
 
 if(GANGLION_BUILD_TESTS)
-  # Every example circuit runs through the program and writes its run folder.
+  # Every example circuit runs through the program and writes its run folder. A glob over data, not sources
+  # (sources are listed): a new example circuit becomes a test at the next configure.
   file(GLOB example_circuits CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/examples/circuits/*.yaml)
   foreach(circuit ${example_circuits})
     get_filename_component(stem ${circuit} NAME_WE)

@@ -1,9 +1,17 @@
-# Tests of the hexapod app and the simulated bodies: one GoogleTest executable over tests/apps/*_test.cc.
+# Tests of the hexapod app and the simulated bodies: one GoogleTest executable over the tests/apps files listed.
 if(NOT TARGET ganglion_hexapod_app OR NOT TARGET ganglion::devices_sim)
   return()
 endif()
-file(GLOB apps_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
-add_executable(ganglion_apps_tests ${apps_test_sources})
+add_executable(ganglion_apps_tests
+  dashboard_test.cc
+  hexapod_checkpoint_test.cc
+  hexapod_circuit_test.cc
+  hexapod_mujoco_test.cc
+  hexapod_signal_test.cc
+  hexapod_test.cc
+  resume_fuzz_seeds_test.cc
+  robot_test.cc
+)
 target_link_libraries(ganglion_apps_tests PRIVATE ganglion_hexapod_app ganglion::devices_sim ganglion::kernels
   ganglion::runtime GTest::gtest GTest::gtest_main ganglion_warnings)
 # The tests start the program themselves (through the emulator in a cross build: cmake/GanglionEmulator.cmake).
