@@ -10,156 +10,139 @@
 
 #include "kernels/nir_neuron.h"
 #include "kernels/sources.h"
+#include "runtime/config_tree.h"
 
 namespace ganglion::nir {
 namespace {
 
 using YamlNode = circuit::Node;
 using kernels::NirNeuron;
+using runtime::ConfigMap;
+using runtime::config_fail;
 
-// Reads the `nir:` section: each getter names the field path, and the section's location in errors.
-class SectionReader {
- public:
-  [[noreturn]] static void fail(const YamlNode& at, const std::string& path, const std::string& what) {
-    throw ConfigError(at.location.to_string(), path, what);
+// The `nir:` section is read with ConfigMap (runtime/config_tree.h): every error is located at the value or
+// key it is about and names its field path.
+
+// A required list: "expected <expected>, found a map" at the value otherwise.
+const YamlNode& required_list(ConfigMap& map, std::string_view key, const std::string& expected) {
+  const YamlNode& n = map.require(key, expected);
+  if (n.kind != YamlNode::Kind::kSequence) {
+    config_fail(n.location, map.field(key), "expected " + expected + ", found " + YamlNode::kind_name(n.kind));
   }
+  return n;
+}
 
-  static const YamlNode& get(const YamlNode& map, const std::string& path, std::string_view key) {
-    if (map.kind != YamlNode::Kind::kMap) fail(map, path, std::string("expected a map, found ") + YamlNode::kind_name(map.kind));
-    const YamlNode* n = map.find(key);
-    if (n == nullptr) fail(map, path + "." + std::string(key), "missing");
-    return *n;
+// A required word that `parse` turns into an option: "expected value or subtract, got 'zero'".
+template <typename Parse>
+auto required_choice(ConfigMap& map, std::string_view key, const std::string& expected, Parse parse) {
+  const YamlNode& n = map.scalar_node(key, expected);
+  const auto value = parse(n.scalar);
+  if (!value) config_fail(n.location, map.field(key), "expected " + expected + ", got '" + n.scalar + "'");
+  return *value;
+}
+
+// {dtype, shape, values}: the values are read from the scalar text with strtof (float32) or strtod
+// (float64), so they come back exactly as written.
+Tensor read_tensor(const YamlNode& node, const std::string& path, const std::string& hdf5_path) {
+  ConfigMap map(node, path, "a dataset {dtype, shape, values}");
+  const YamlNode& dtype = map.scalar_node("dtype", "float32, float64 or int64");
+  const YamlNode& shape = required_list(map, "shape", "a list of extents");
+  const YamlNode& values = map.scalar_node("values", "the values, separated by spaces");
+  map.reject_unknown();
+  Tensor t;
+  t.path = hdf5_path;
+  t.dtype = dtype.scalar;
+  if (t.dtype != "float32" && t.dtype != "float64" && t.dtype != "int64") {
+    config_fail(dtype.location, map.field("dtype"), "expected float32, float64 or int64, got '" + t.dtype + "'");
   }
-
-  static const std::string& text(const YamlNode& map, const std::string& path, std::string_view key) {
-    const YamlNode& n = get(map, path, key);
-    if (n.kind != YamlNode::Kind::kScalar) fail(n, path + "." + std::string(key), "expected a scalar");
-    return n.scalar;
-  }
-
-  static const YamlNode& list(const YamlNode& map, const std::string& path, std::string_view key) {
-    const YamlNode& n = get(map, path, key);
-    if (n.kind != YamlNode::Kind::kSequence) fail(n, path + "." + std::string(key), "expected a list");
-    return n;
-  }
-
-  static void only_keys(const YamlNode& map, const std::string& path, std::initializer_list<std::string_view> keys) {
-    for (const auto& [key, value] : map.entries) {
-      if (std::find(keys.begin(), keys.end(), key) == keys.end()) fail(value, path + "." + key, "unknown key");
+  t.integer = t.dtype == "int64";
+  constexpr std::int64_t kMaxElements = std::int64_t{1} << 26;
+  std::uint64_t count = 1;
+  for (std::size_t k = 0; k < shape.items.size(); ++k) {
+    const YamlNode& e = shape.items[k];
+    const std::int64_t extent =
+        runtime::scalar_integer(e, map.field("shape") + "[" + std::to_string(k) + "]", 0, kMaxElements);
+    count *= static_cast<std::uint64_t>(extent);
+    if (count > static_cast<std::uint64_t>(kMaxElements)) {
+      config_fail(e.location, map.field("shape"), "holds more than 2^26 elements");
     }
+    t.shape.push_back(extent);
   }
-
-  static double number(const YamlNode& map, const std::string& path, std::string_view key) {
-    const std::string& t = text(map, path, key);
+  const std::string values_field = map.field("values");
+  const char* p = values.scalar.c_str();
+  while (true) {
+    while (*p == ' ') ++p;
+    if (*p == '\0') break;
+    if (t.values.size() == count) {
+      config_fail(values.location, values_field, "holds more than the shape's " + std::to_string(count) + " values");
+    }
     char* end = nullptr;
     errno = 0;
-    const double v = std::strtod(t.c_str(), &end);
-    if (t.empty() || *end != '\0' || errno != 0 || !std::isfinite(v)) {
-      fail(get(map, path, key), path + "." + std::string(key), "expected a number, found '" + t + "'");
+    double v = 0.0;
+    if (t.integer) {
+      v = static_cast<double>(std::strtoll(p, &end, 10));
+    } else if (t.dtype == "float32") {
+      v = static_cast<double>(std::strtof(p, &end));
+    } else {
+      v = std::strtod(p, &end);
     }
-    return v;
+    if (end == p || (*end != ' ' && *end != '\0') || errno != 0 || !std::isfinite(v)) {
+      config_fail(values.location, values_field,
+                  "value " + std::to_string(t.values.size()) + " is not a finite " + t.dtype + " ('" +
+                      std::string(p, std::strcspn(p, " ")) + "')");
+    }
+    t.values.push_back(v);
+    p = end;
   }
+  if (t.values.size() != count) {
+    config_fail(values.location, values_field,
+                "holds " + std::to_string(t.values.size()) + " values; the shape has " + std::to_string(count));
+  }
+  return t;
+}
 
-  static Tensor tensor(const YamlNode& map, const std::string& path, const std::string& hdf5_path) {
-    only_keys(map, path, {"dtype", "shape", "values"});
-    Tensor t;
-    t.path = hdf5_path;
-    t.dtype = text(map, path, "dtype");
-    if (t.dtype != "float32" && t.dtype != "float64" && t.dtype != "int64") {
-      fail(get(map, path, "dtype"), path + ".dtype", "'" + t.dtype + "'; expected float32, float64 or int64");
-    }
-    t.integer = t.dtype == "int64";
-    const YamlNode& shape = list(map, path, "shape");
-    std::uint64_t count = 1;
-    for (std::size_t k = 0; k < shape.items.size(); ++k) {
-      const YamlNode& e = shape.items[k];
-      const std::string where = path + ".shape[" + std::to_string(k) + "]";
-      char* end = nullptr;
-      errno = 0;
-      const long long extent = e.kind == YamlNode::Kind::kScalar ? std::strtoll(e.scalar.c_str(), &end, 10) : -1;
-      if (e.kind != YamlNode::Kind::kScalar || e.scalar.empty() || *end != '\0' || errno != 0 || extent < 0 ||
-          extent > (1LL << 26)) {
-        fail(e, where, "expected an extent from 0 to 2^26");
+Graph read_graph(const YamlNode& node, const std::string& path, const std::string& hdf5_path, std::uint32_t depth) {
+  if (depth > 8) config_fail(node.location, path, "NIRGraph nodes nest deeper than 8");
+  ConfigMap map(node, path, "a NIR graph {nodes, edges}");
+  const YamlNode& nodes = required_list(map, "nodes", "a list of nodes");
+  const YamlNode& edges = required_list(map, "edges", "a list of [source, target] pairs");
+  map.reject_unknown();
+  Graph g;
+  g.path = hdf5_path;
+  for (std::size_t i = 0; i < nodes.items.size(); ++i) {
+    ConfigMap entry(nodes.items[i], path + ".nodes[" + std::to_string(i) + "]", "a NIR node {name, type, ...}");
+    nir::Node node;
+    node.name = entry.text("name");
+    node.type = entry.text("type");
+    node.path = hdf5_path + "/nodes/" + node.name;
+    if (node.type == "NIRGraph") {
+      const YamlNode& nested = entry.require("graph", "a NIR graph {nodes, edges}");
+      entry.reject_unknown();
+      node.graph = std::make_shared<Graph>(read_graph(nested, entry.field("graph"), node.path, depth + 1));
+    } else {
+      const YamlNode& fields = entry.require("fields", "a map of field: {dtype, shape, values}");
+      if (entry.get("padding_mode") != nullptr) node.padding_mode = entry.text("padding_mode");
+      entry.reject_unknown();
+      if (fields.kind != YamlNode::Kind::kMap) {
+        config_fail(fields.location, entry.field("fields"),
+                    std::string("expected a map of field: {dtype, shape, values}, found ") + YamlNode::kind_name(fields.kind));
       }
-      count *= static_cast<std::uint64_t>(extent);
-      if (count > (1ULL << 26)) fail(e, path + ".shape", "holds more than 2^26 elements");
-      t.shape.push_back(extent);
-    }
-    const std::string& values = text(map, path, "values");
-    const char* p = values.c_str();
-    while (true) {
-      while (*p == ' ') ++p;
-      if (*p == '\0') break;
-      if (t.values.size() == count) {
-        fail(get(map, path, "values"), path + ".values", "holds more than the shape's " + std::to_string(count) + " values");
+      for (const auto& [key, value] : fields.entries) {
+        node.fields.emplace(key, read_tensor(value, entry.field("fields") + "." + key, node.path + "/" + key));
       }
-      char* end = nullptr;
-      errno = 0;
-      double v = 0.0;
-      if (t.integer) {
-        v = static_cast<double>(std::strtoll(p, &end, 10));
-      } else if (t.dtype == "float32") {
-        v = static_cast<double>(std::strtof(p, &end));
-      } else {
-        v = std::strtod(p, &end);
-      }
-      if (end == p || (*end != ' ' && *end != '\0') || errno != 0 || !std::isfinite(v)) {
-        fail(get(map, path, "values"), path + ".values",
-             "value " + std::to_string(t.values.size()) + " is not a finite " + t.dtype + " ('" +
-                 std::string(p, std::strcspn(p, " ")) + "')");
-      }
-      t.values.push_back(v);
-      p = end;
     }
-    if (t.values.size() != count) {
-      fail(get(map, path, "values"), path + ".values",
-           "holds " + std::to_string(t.values.size()) + " values; the shape has " + std::to_string(count));
-    }
-    return t;
+    g.nodes.push_back(std::move(node));
   }
-
-  static Graph graph(const YamlNode& map, const std::string& path, const std::string& hdf5_path, std::uint32_t depth) {
-    if (depth > 8) fail(map, path, "NIRGraph nodes nest deeper than 8");
-    only_keys(map, path, {"nodes", "edges"});
-    Graph g;
-    g.path = hdf5_path;
-    const YamlNode& nodes = list(map, path, "nodes");
-    for (std::size_t i = 0; i < nodes.items.size(); ++i) {
-      const YamlNode& n = nodes.items[i];
-      const std::string where = path + ".nodes[" + std::to_string(i) + "]";
-      nir::Node node;
-      node.name = text(n, where, "name");
-      node.type = text(n, where, "type");
-      node.path = hdf5_path + "/nodes/" + node.name;
-      if (node.type == "NIRGraph") {
-        only_keys(n, where, {"name", "type", "graph"});
-        node.graph = std::make_shared<Graph>(graph(get(n, where, "graph"), where + ".graph", node.path, depth + 1));
-      } else {
-        only_keys(n, where, {"name", "type", "fields", "padding_mode"});
-        const YamlNode& fields = get(n, where, "fields");
-        if (fields.kind != YamlNode::Kind::kMap) {
-          fail(fields, where + ".fields", "expected a map of field: {dtype, shape, values}");
-        }
-        for (const auto& [key, value] : fields.entries) {
-          node.fields.emplace(key, tensor(value, where + ".fields." + key, node.path + "/" + key));
-        }
-        if (n.find("padding_mode") != nullptr) node.padding_mode = text(n, where, "padding_mode");
-      }
-      g.nodes.push_back(std::move(node));
+  for (std::size_t e = 0; e < edges.items.size(); ++e) {
+    const YamlNode& pair = edges.items[e];
+    if (pair.kind != YamlNode::Kind::kSequence || pair.items.size() != 2 || pair.items[0].kind != YamlNode::Kind::kScalar ||
+        pair.items[1].kind != YamlNode::Kind::kScalar) {
+      config_fail(pair.location, path + ".edges[" + std::to_string(e) + "]", "expected [source, target]");
     }
-    const YamlNode& edges = list(map, path, "edges");
-    for (std::size_t e = 0; e < edges.items.size(); ++e) {
-      const YamlNode& pair = edges.items[e];
-      const std::string where = path + ".edges[" + std::to_string(e) + "]";
-      if (pair.kind != YamlNode::Kind::kSequence || pair.items.size() != 2 || pair.items[0].kind != YamlNode::Kind::kScalar ||
-          pair.items[1].kind != YamlNode::Kind::kScalar) {
-        fail(pair, where, "expected [source, target]");
-      }
-      g.edges.emplace_back(pair.items[0].scalar, pair.items[1].scalar);
-    }
-    return g;
+    g.edges.emplace_back(pair.items[0].scalar, pair.items[1].scalar);
   }
-};
+  return g;
+}
 
 // Parameter vectors of one group compared neuron by neuron (a circuit's one value stands for every neuron).
 bool same_values(const std::vector<double>& a, const std::vector<double>& b, std::size_t n) {
@@ -217,24 +200,20 @@ std::string seconds(double dt) {
 std::optional<Provenance> read_provenance(const circuit::Circuit& circuit) {
   const YamlNode* section = circuit.document.root.find("nir");
   if (section == nullptr) return std::nullopt;
-  using R = SectionReader;
-  R::only_keys(*section, "nir", {"version", "dt", "reset", "current", "integration", "graph"});
+  ConfigMap map(*section, "nir", "the nir section");
   Provenance out;
-  out.options.dt = R::number(*section, "nir", "dt");
-  if (!(out.options.dt > 0.0)) R::fail(R::get(*section, "nir", "dt"), "nir.dt", "must be > 0");
-  const auto reset = NirNeuron::parse_reset(R::text(*section, "nir", "reset"));
-  const auto current = NirNeuron::parse_current(R::text(*section, "nir", "current"));
-  const auto integration = NirNeuron::parse_integration(R::text(*section, "nir", "integration"));
-  if (!reset) R::fail(R::get(*section, "nir", "reset"), "nir.reset", "expected value or subtract");
-  if (!current) R::fail(R::get(*section, "nir", "current"), "nir.current", "expected previous or updated");
-  if (!integration) R::fail(R::get(*section, "nir", "integration"), "nir.integration", "expected euler or exact");
-  out.options.reset = *reset;
-  out.options.current = *current;
-  out.options.integration = *integration;
+  const YamlNode& dt = map.require("dt", "a finite number");
+  out.options.dt = runtime::scalar_number(dt, map.field("dt"));
+  if (!(out.options.dt > 0.0)) config_fail(dt.location, map.field("dt"), "must be > 0");
+  out.options.reset = required_choice(map, "reset", "value or subtract", NirNeuron::parse_reset);
+  out.options.current = required_choice(map, "current", "previous or updated", NirNeuron::parse_current);
+  out.options.integration = required_choice(map, "integration", "euler or exact", NirNeuron::parse_integration);
   NirFile recorded;
   recorded.file = section->location.to_string() + " (the nir section)";
-  if (section->find("version") != nullptr) recorded.version = R::text(*section, "nir", "version");
-  recorded.graph = R::graph(R::get(*section, "nir", "graph"), "nir.graph", "/node", 0);
+  if (map.get("version") != nullptr) recorded.version = map.text("version");
+  const YamlNode& graph = map.require("graph", "a NIR graph {nodes, edges}");
+  map.reject_unknown();
+  recorded.graph = read_graph(graph, map.field("graph"), "/node", 0);
   // The same checks as a file read from disk: node types, their fields, integer fields, edge names.
   out.file = parse_nir(Hdf5File{recorded.file, export_graph(recorded)});
   return out;

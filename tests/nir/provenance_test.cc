@@ -173,24 +173,43 @@ TEST(NirToCircuitToNir, AnotherDtIsRefusedSayingWhyTheRecordedGraphWasNotWritten
   }
 }
 
-TEST(NirToCircuitToNir, RejectsASectionWhoseValuesDoNotFillTheShape) {
-  const std::string from = "weight: {dtype: float32, shape: [1, 1], values: \"1\"}";
+// The error that reading the t1_lif.nir circuit's section gives once convert() has replaced `from` with `to`.
+std::string section_error(const std::string& from, const std::string& to) {
   try {
-    const RoundTrip trip = convert("t1_lif.nir", {}, 1e-4, from, "weight: {dtype: float32, shape: [1, 2], values: \"1\"}");
-    ADD_FAILURE() << "the section was read";
+    const RoundTrip trip = convert("t1_lif.nir", {}, 1e-4, from, to);
   } catch (const ConfigError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("field 'nir.graph.nodes[0].fields.weight.values': holds 1 values; the shape has 2"));
+    return e.what();
   }
+  return "the section was read";
+}
+
+TEST(NirToCircuitToNir, RejectsASectionWhoseValuesDoNotFillTheShape) {
+  EXPECT_EQ(section_error("weight: {dtype: float32, shape: [1, 1], values: \"1\"}",
+                          "weight: {dtype: float32, shape: [1, 2], values: \"1\"}"),
+            "t1_lif.nir.yaml:31:59: field 'nir.graph.nodes[0].fields.weight.values': holds 1 values; the shape has 2");
 }
 
 TEST(NirToCircuitToNir, RejectsASectionWithAFieldItsNodeTypeLacks) {
-  try {
-    const RoundTrip trip = convert("t1_lif.nir", {}, 1e-4, "fields:\n          bias:",
-                                   "fields:\n          tau: {dtype: float64, shape: [1], values: \"1\"}\n          bias:");
-    ADD_FAILURE() << "the section was read";
-  } catch (const ConfigError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("HDF5 path '/node/nodes/0/tau': unexpected dataset; a Affine node has weight, bias"));
-  }
+  EXPECT_EQ(section_error("fields:\n          bias:",
+                          "fields:\n          tau: {dtype: float64, shape: [1], values: \"1\"}\n          bias:"),
+            "t1_lif.nir.yaml:19:3 (the nir section): HDF5 path '/node/nodes/0/tau': unexpected dataset; a Affine node "
+            "has weight, bias");
+}
+
+TEST(NirToCircuitToNir, RejectsAnUnknownSectionKeyAtTheKeyListingTheKnownOnes) {
+  EXPECT_EQ(section_error("  integration: euler\n", "  integration: euler\n  intgration: exact\n"),
+            "t1_lif.nir.yaml:24:3: field 'nir.intgration': unknown key 'intgration'; expected one of: dt, reset, current, "
+            "integration, version, graph");
+}
+
+TEST(NirToCircuitToNir, RejectsAMistypedOptionOrExtentAtItsValue) {
+  EXPECT_EQ(section_error("  reset: value\n", "  reset: zero\n"),
+            "t1_lif.nir.yaml:21:10: field 'nir.reset': expected value or subtract, got 'zero'");
+  EXPECT_EQ(section_error("shape: [1, 1]", "shape: [1, -1]"),
+            "t1_lif.nir.yaml:31:47: field 'nir.graph.nodes[0].fields.weight.shape[1]': expected an integer in [0, 67108864], "
+            "got '-1'");
+  EXPECT_EQ(section_error("  dt: ", "  dt: [1]\n  old_dt: "),
+            "t1_lif.nir.yaml:20:7: field 'nir.dt': expected a finite number, found a list");
 }
 
 }  // namespace
