@@ -7,6 +7,7 @@
 
 #include "runtime/atomic_file.h"
 #include "runtime/bounded_file.h"
+#include "runtime/config_tree.h"
 
 namespace ganglion::runtime {
 namespace {
@@ -21,15 +22,13 @@ std::optional<RunFolderOwner> run_folder_owner(const std::filesystem::path& dir)
   const std::filesystem::path file = dir / kOwnerFile;
   std::error_code error;
   if (!std::filesystem::exists(std::filesystem::symlink_status(file, error))) return std::nullopt;
-  const nlohmann::json j = read_bounded_json(file, kRunConfigFileBound);
-  try {
-    if (j.at("format").get<std::string>() != kOwnerFormat) {
-      throw ConfigError(file.string(), "format", "is not '" + std::string(kOwnerFormat) + "'");
-    }
-    return RunFolderOwner{j.at("program").get<std::string>(), j.value("command", std::string())};
-  } catch (const nlohmann::json::exception& e) {
-    throw ConfigError(file.string() + ": " + json_error_text(e));
+  const ConfigNode tree = read_json_file(file, kRunConfigFileBound);
+  ConfigMap map(tree, "", "a run folder's owner {format, program, command}");
+  const ConfigNode& format = map.scalar_node("format", std::string("'") + kOwnerFormat + "'");
+  if (format.scalar != kOwnerFormat) {
+    config_fail(format.location, "format", "is '" + format.scalar + "', not '" + kOwnerFormat + "'");
   }
+  return RunFolderOwner{map.text("program"), map.text("command", "")};
 }
 
 void check_run_folder_owner(const std::filesystem::path& dir, const std::string& program) {

@@ -17,8 +17,9 @@
 //   is not a folder throws RunFolderInUse too. An empty folder is used as it is.
 //   check_run_folder_owner(dir, program) is for a resume: it throws RunFolderInUse "DIR: the folder is
 //   ganglion-run's (circuit), not a ganglion-hexapod run folder" when made_by.json names another program, or
-//   when made_by.json is unreadable or malformed (naming the file and what is wrong). The file is read with
-//   read_bounded_file (kRunConfigFileBound).
+//   when made_by.json is unreadable or malformed: a ConfigError at FILE:LINE:COL naming the field
+//   ("made_by.json:3:14: field 'program': expected a string, found a list"). The file is read with
+//   read_json_file (runtime/config_tree.h) within kRunConfigFileBound.
 #pragma once
 
 #include <filesystem>

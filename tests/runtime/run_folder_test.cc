@@ -97,14 +97,36 @@ TEST_F(RunFolder, AMalformedOwnerFileIsNamedAndNothingIsRemoved) {
   std::ofstream(dir_ / kOwnerFile) << "{\"format\": \"ganglion-run-folder/1\"}";
   std::ofstream(dir_ / "ticks.csv") << "tick\n";
   EXPECT_EQ(open_error(ExistingFolder::kReplace, {"ganglion-hexapod", "learn"}),
-            "--out " + dir_.string() + ": " + (dir_ / kOwnerFile).string() + ": key 'program' not found");
+            "--out " + dir_.string() + ": " + (dir_ / kOwnerFile).string() +
+                ":1:1: field 'program': is required (a string)");
   EXPECT_TRUE(fs::exists(dir_ / "ticks.csv"));
   std::ofstream(dir_ / kOwnerFile) << "{\"format\": \"something-else/2\", \"program\": \"x\"}";
   try {
     check_run_folder_owner(dir_, "ganglion-hexapod");
     FAIL() << "a foreign format was accepted";
   } catch (const ConfigError& e) {
-    EXPECT_EQ(std::string(e.what()), (dir_ / kOwnerFile).string() + ": field 'format': is not 'ganglion-run-folder/1'");
+    EXPECT_EQ(std::string(e.what()),
+              (dir_ / kOwnerFile).string() + ":1:12: field 'format': is 'something-else/2', not 'ganglion-run-folder/1'");
+  }
+}
+
+TEST_F(RunFolder, AMistypedOrCutShortOwnerFileIsNamedWithItsLineAndField) {
+  fs::create_directories(dir_);
+  std::ofstream(dir_ / kOwnerFile) << "{\n  \"format\": \"ganglion-run-folder/1\",\n  \"program\": [\"ganglion-run\"]\n}\n";
+  try {
+    check_run_folder_owner(dir_, "ganglion-run");
+    FAIL() << "a list as the program was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()), (dir_ / kOwnerFile).string() + ":3:14: field 'program': expected a string, found a list");
+  }
+  std::ofstream(dir_ / kOwnerFile) << "{\n  \"format\": \"ganglion-run-folder/1\",\n  \"program\": \"ganglion-run\"\n";
+  try {
+    check_run_folder_owner(dir_, "ganglion-run");
+    FAIL() << "a file cut short was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()), (dir_ / kOwnerFile).string() +
+                                         ":4:1: field '(document)': syntax error while parsing object - unexpected "
+                                         "end of input; expected '}'");
   }
 }
 
