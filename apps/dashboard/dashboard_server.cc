@@ -25,6 +25,7 @@
 #include <boost/beast/websocket.hpp>
 #include <nlohmann/json.hpp>
 
+#include "runtime/config_tree.h"
 #include "runtime/data_directory.h"
 #include "runtime/types.h"
 
@@ -246,12 +247,14 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
     if (request[http::field::authorization] != "Bearer " + state_.options.token) {
       return response(http::status::unauthorized, version, keep_alive, error_json("a control request needs the token"));
     }
-    const nlohmann::json body = nlohmann::json::parse(request.body(), nullptr, false);
-    if (!body.is_object() || !body.contains("action") || !body["action"].is_string()) {
-      return response(http::status::bad_request, version, keep_alive, error_json("expected {\"action\": \"...\"}"));
+    std::string action;
+    try {
+      action = control_action(request.body());
+    } catch (const ConfigError& e) {
+      return response(http::status::bad_request, version, keep_alive, error_json(e.what()));
     }
     try {
-      return response(http::status::ok, version, keep_alive, state_.control(body["action"].get<std::string>()));
+      return response(http::status::ok, version, keep_alive, state_.control(action));
     } catch (const ConfigError& e) {
       return response(http::status::conflict, version, keep_alive, error_json(e.what()));
     }
@@ -408,6 +411,14 @@ void DashboardServer::publish_image(std::function<std::string()> make) {
 
 std::size_t DashboardServer::clients() const { return state_->clients.load(); }
 std::uint64_t DashboardServer::dropped() const { return state_->dropped.load(); }
+
+std::string control_action(std::string_view body) {
+  const runtime::ConfigNode tree = runtime::parse_json(body, kControlBodyName);
+  runtime::ConfigMap request(tree, "", "a control request {\"action\": \"...\"}");
+  const runtime::ConfigNode& action = request.scalar_node("action", "a string");
+  if (!action.quoted) runtime::config_fail(action.location, "action", "expected a string, got " + action.scalar);
+  return action.scalar;
+}
 
 std::string make_token() {
   std::random_device device;

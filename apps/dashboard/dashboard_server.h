@@ -27,7 +27,8 @@
 //                       ("http://" + Host); otherwise 403. At most max_clients at once (503 beyond). A client's
 //                       message over max_message bytes closes it; other client messages are read and dropped.
 //     POST /api/control  {"action": "..."} with "Authorization: Bearer TOKEN": 401 without the token, 400 on
-//                       anything but a JSON object with a string "action", else the control handler's answer
+//                       anything but a JSON object with a string "action" (the error names where, as
+//                       control_action does), else the control handler's answer
 //                       (200 with its JSON; a ConfigError from it is 409 with the message). Without a
 //                       handler the page is read-only: 403.
 //   Limits: at most max_connections sockets (more are closed at accept; when accepting fails, say for want of
@@ -46,6 +47,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 
 namespace ganglion::apps::dashboard {
 
@@ -106,6 +108,12 @@ DashboardOptions dashboard_options(const std::string& listen, const std::filesys
 // Writes the token to `file`, created afresh with mode 0600 before anything is written, so no other user
 // ever reads it; ConfigError naming the file when it cannot.
 void write_token_file(const std::filesystem::path& file, const std::string& token);
+
+// The action of a POST /api/control body, {"action": "..."}, read as a located JSON tree (runtime/config_tree.h):
+// ConfigError "request body:1:12: field 'action': expected a string, got 3" when the body is not JSON, not an
+// object, or lacks a string "action". Other keys are ignored.
+inline constexpr const char* kControlBodyName = "request body";
+std::string control_action(std::string_view body);
 
 // The controls every run has, for a ControlHandler: "pause" and "resume" set `paused` (the run reads it at
 // its tick boundaries), "stop" clears it and sends the program SIGTERM, the stop that kill gives, answering

@@ -120,6 +120,13 @@ TEST(DashboardServer, ControlNeedsTheTokenAndAnActionAndSaysWhatTheRunAnswered) 
   EXPECT_EQ(actions, (std::vector<std::string>{"pause"}));
 }
 
+TEST(DashboardServer, AMistypedControlActionIsRefusedNamingItsLineColumnAndField) {
+  DashboardServer server(test_options(), [](const std::string&) { return std::string(R"({"result": "ok"})"); });
+  EXPECT_EQ(exchange(server.port(), http::verb::post, "/api/control", "{\n  \"action\": 3\n}", "Bearer secret-token"),
+            (std::pair<int, std::string>{400, R"({"error":"request body:2:13: field 'action': expected a string, got 3"})"}));
+  EXPECT_EQ(control_action(R"({"action": "pause", "from": "the page"})"), "pause");
+}
+
 TEST(DashboardServer, WithoutAControlHandlerThePageIsReadOnly) {
   DashboardServer server(test_options());
   EXPECT_EQ(exchange(server.port(), http::verb::post, "/api/control", R"({"action": "stop"})", "Bearer secret-token").first,
