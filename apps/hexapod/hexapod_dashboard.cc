@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <ostream>
 #include <sstream>
@@ -13,6 +14,7 @@
 #include "apps/hexapod/hexapod_run_folder.h"
 #include "kernels/hexapod_cpg.h"
 #include "runtime/bounded_file.h"
+#include "runtime/config_tree.h"
 #include "runtime/energy_report.h"
 #include "runtime/stop_signals.h"
 
@@ -223,21 +225,56 @@ json folder_weights(const fs::path& dir) {
 
 }  // namespace
 
+ReplayHeader read_replay_header(const fs::path& dir) {
+  const runtime::ConfigNode config_tree = runtime::read_json_file(dir / "config.json", runtime::kRunConfigFileBound);
+  runtime::ConfigMap config(config_tree, "", "a run configuration");
+  ReplayHeader header;
+  header.shown.body = config.text("body", "?");
+  header.shown.seed = static_cast<std::uint64_t>(config.integer("seed", 0, 0, std::numeric_limits<std::int64_t>::max()));
+  header.shown.ticks = config.integer("ticks", 0, 0, std::numeric_limits<Tick>::max());
+  header.rule = config.text("rule", "?");
+  double gyro_threshold = 0.5;  // report units
+  if (config.has_value("reward")) {
+    runtime::ConfigMap reward(*config.get("reward"), config.field("reward"), "the reward parameters");
+    gyro_threshold = reward.number("gyro_threshold", gyro_threshold);
+  }
+  header.threshold_deg = gyro_threshold / devices::kReportUnitsPerDegree;
+  if (fs::exists(dir / "calibration.json")) {
+    const runtime::ConfigNode calibration_tree =
+        runtime::read_json_file(dir / "calibration.json", runtime::kRunConfigFileBound);
+    runtime::ConfigMap calibration(calibration_tree, "", "a body calibration");
+    header.threshold_deg = calibration.number("threshold_deg", header.threshold_deg);
+  }
+  return header;
+}
+
+std::map<std::string, std::optional<double>> read_energy_totals(const fs::path& energy_file) {
+  const runtime::ConfigNode tree = runtime::read_json_file(energy_file, runtime::kRunConfigFileBound);
+  runtime::ConfigMap report(tree, "", "an energy report");
+  runtime::ConfigMap run(report.require("run", "the run's energy"), report.field("run"), "the run's energy");
+  const std::string profiles_field = run.field("profiles");
+  const runtime::ConfigNode& profiles = run.require("profiles", "a list of profiles");
+  if (profiles.kind != runtime::ConfigNode::Kind::kSequence) {
+    runtime::config_fail(profiles.location, profiles_field,
+                         std::string("expected a list of profiles, found ") + runtime::ConfigNode::kind_name(profiles.kind));
+  }
+  std::map<std::string, std::optional<double>> totals;
+  for (std::size_t i = 0; i < profiles.items.size(); ++i) {
+    runtime::ConfigMap profile(profiles.items[i], profiles_field + "[" + std::to_string(i) + "]", "a profile's energy");
+    const std::string name = profile.text("profile", "?");
+    totals[name] = profile.has_value("total_joules") ? std::optional(profile.number("total_joules")) : std::nullopt;
+  }
+  return totals;
+}
+
 int serve_run_folder(const fs::path& dir, const std::string& listen, const fs::path& data_dir, std::ostream& out) {
-  const json config_file = read_json(dir / "config.json");
-  HexapodRunConfig shown;
-  shown.body = config_file.value("body", "?");
-  shown.seed = config_file.value("seed", std::uint64_t{0});
-  shown.ticks = config_file.value("ticks", Tick{0});
-  double threshold = config_file.contains("reward") ? config_file["reward"].value("gyro_threshold", 0.5) / devices::kReportUnitsPerDegree
-                                                  : 0.5 / devices::kReportUnitsPerDegree;
-  if (fs::exists(dir / "calibration.json")) threshold = read_json(dir / "calibration.json").value("threshold_deg", threshold);
+  const ReplayHeader header = read_replay_header(dir);
   dashboard::DashboardOptions options = dashboard::dashboard_options(listen, data_dir, "");
   options.history_bytes = 64 << 20;  // a whole run folder
   const std::string address = options.address;
   dashboard::DashboardServer server(options);
-  json hello = hello_json("ganglion-hexapod serve", shown, dir, threshold, {}, false, true, false);
-  hello["rule"] = config_file.value("rule", "?");
+  json hello = hello_json("ganglion-hexapod serve", header.shown, dir, header.threshold_deg, {}, false, true, false);
+  hello["rule"] = header.rule;
   server.set_hello(hello.dump());
   out << "dashboard: " << dashboard::page_url(address, server.port()) << " (replay of " << dir.string()
       << ", read-only); SIGINT or SIGTERM ends it\n"
@@ -247,16 +284,14 @@ int serve_run_folder(const fs::path& dir, const std::string& listen, const fs::p
   runtime::install_stop_signals();
   for (;;) {
     std::vector<HexapodDashboard::Row> rows = reader.read();
-    const json state = fs::exists(dir / "status.json") ? read_json(dir / "status.json") : json::object();
     if (!rows.empty()) {
+      const std::string state_name = fs::exists(dir / "status.json") ? read_run_state(dir / "status.json") : "unknown";
       json energy = json::object();
-      if (state.value("state", "") == "finished" && fs::exists(dir / "energy.json")) {
-        const json report = read_json(dir / "energy.json");  // named: the loop walks into it
-        for (const auto& p : report.at("run").at("profiles")) {
-          energy[p.value("profile", "?")] = p.value("total_joules", 0.0);
+      if (state_name == "finished" && fs::exists(dir / "energy.json")) {
+        for (const auto& [profile, joules] : read_energy_totals(dir / "energy.json")) {
+          energy[profile] = joules ? json(*joules) : json(nullptr);
         }
       }
-      const std::string state_name = state.value("state", "unknown");
       const json weights = folder_weights(dir);
       for (std::size_t first = 0; first < rows.size(); first += 2000) {  // batches of a bounded size
         std::vector<HexapodDashboard::Row> batch(rows.begin() + static_cast<std::ptrdiff_t>(first),

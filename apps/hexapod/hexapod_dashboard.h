@@ -23,12 +23,20 @@
 //       run folder: its ticks.csv and spikes.csv as the history (a slider walks it), the weights of its last
 //       checkpoint, its energy.json when it has finished; a folder that is still being written is re-read
 //       every second. Runs until SIGINT or SIGTERM; returns the exit code.
+//   The folder's JSON files are read as located trees (runtime/config_tree.h) within kRunConfigFileBound, so a
+//   damaged or mistyped one is a ConfigError at FILE:LINE:COL naming the field; keys not shown are not read.
+//   read_replay_header(dir)  config.json's body, seed, ticks and rule ("?", 0, 0, "?" when absent), and the
+//       gyro threshold in degrees: calibration.json's threshold_deg when the folder has one, else config.json's
+//       reward.gyro_threshold (report units, 0.5 when absent) over devices::kReportUnitsPerDegree.
+//   read_energy_totals(file)  energy.json's run.profiles[]: each profile's name and total_joules (nullopt when
+//       absent or null, as the report writes a total that is not finite).
 #pragma once
 
 #include <atomic>
 #include <chrono>
 #include <filesystem>
 #include <iosfwd>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -75,6 +83,14 @@ class HexapodDashboard {
   std::shared_ptr<CameraView> camera_;  // null: a body without a camera
   std::unique_ptr<dashboard::DashboardServer> server_;
 };
+
+struct ReplayHeader {
+  HexapodRunConfig shown;  // body, seed and ticks as recorded; the rest default
+  std::string rule;
+  double threshold_deg = 0.0;
+};
+ReplayHeader read_replay_header(const std::filesystem::path& dir);
+std::map<std::string, std::optional<double>> read_energy_totals(const std::filesystem::path& energy_file);
 
 int serve_run_folder(const std::filesystem::path& dir, const std::string& listen, const std::filesystem::path& data_dir,
                      std::ostream& out);

@@ -8,6 +8,7 @@
 #include "kernels/hexapod_cpg.h"
 #include "runtime/atomic_file.h"
 #include "runtime/bounded_file.h"
+#include "runtime/config_tree.h"
 #include "runtime/energy_report.h"
 #include "runtime/stop_signals.h"
 
@@ -16,6 +17,17 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 json read_json(const fs::path& file) { return runtime::read_bounded_json(file, runtime::kRunConfigFileBound); }
+
+std::string read_run_state(const fs::path& status_file) {
+  const runtime::ConfigNode tree = runtime::read_json_file(status_file, runtime::kRunConfigFileBound);
+  runtime::ConfigMap status(tree, "", "a run status");
+  const runtime::ConfigNode& state = status.scalar_node("state", "running, stopped or finished");
+  if (state.scalar != "running" && state.scalar != "stopped" && state.scalar != "finished") {
+    runtime::config_fail(state.location, status.field("state"),
+                         "expected running, stopped or finished, got '" + state.scalar + "'");
+  }
+  return state.scalar;
+}
 
 void write_json(const fs::path& file, const json& j) { runtime::write_file_atomically(file, j.dump(2) + "\n"); }
 

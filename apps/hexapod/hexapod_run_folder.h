@@ -6,6 +6,8 @@
 //                       written atomically, pretty-printed.
 //   status_json(state, tick, ticks, reward)  status.json: "state" running | stopped | finished, `tick` the
 //                       last whole tick saved, `ticks` the run's length.
+//   read_run_state(file)  status.json's "state", read as a located tree (runtime/config_tree.h): a damaged file,
+//                       or a state that is not one of the three, is a ConfigError at FILE:LINE:COL naming it.
 //   energy_json(counts, profiles)  the energy report of `counts` priced with each profile.
 //   new_run_id(config, calibration)  a digest of the configuration and of what the body measured when it was
 //                       calibrated: no time and no path, so the same command gives the same folder.
@@ -50,6 +52,7 @@ namespace ganglion::apps::hexapod {
 
 nlohmann::json read_json(const std::filesystem::path& file);
 void write_json(const std::filesystem::path& file, const nlohmann::json& j);
+std::string read_run_state(const std::filesystem::path& status_file);
 nlohmann::json status_json(const std::string& state, Tick tick, Tick ticks, double cumulative_reward);
 nlohmann::json energy_json(const runtime::Counts& counts, const std::vector<runtime::EnergyProfile>& profiles);
 std::string new_run_id(const nlohmann::json& config_file, const nlohmann::json& calibration);

@@ -7,6 +7,7 @@ add_executable(ganglion_apps_tests
   hexapod_checkpoint_test.cc
   hexapod_circuit_test.cc
   hexapod_mujoco_test.cc
+  hexapod_replay_files_test.cc
   hexapod_signal_test.cc
   hexapod_test.cc
   resume_fuzz_seeds_test.cc
