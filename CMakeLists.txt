@@ -32,7 +32,26 @@ find_package(Boost 1.74 REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)  # linked only by the targets that include it
 find_package(nlohmann_json 3.11 REQUIRED)
 
+# MPI across processes (docs/scaling.md): on where Debian's Open MPI (libopenmpi-dev) is found. A cross build
+# does not look: the host's mpicc would name the host's libraries.
+if(NOT CMAKE_CROSSCOMPILING)
+  enable_language(C)  # FindMPI's C component checks mpi.h with the C compiler
+  find_package(MPI COMPONENTS C QUIET)
+endif()
+if(MPI_C_FOUND)
+  set(ganglion_mpi_default ON)
+else()
+  set(ganglion_mpi_default OFF)
+endif()
+option(GANGLION_WITH_MPI "Simulate one network on several processes with MPI (mpirun, srun)" ${ganglion_mpi_default})
+if(GANGLION_WITH_MPI)
+  find_package(MPI COMPONENTS C REQUIRED)
+else()
+  ganglion_left_out("MPI across processes (GANGLION_WITH_MPI off, or no libopenmpi-dev)")
+endif()
+
 add_subdirectory(runtime)
+add_subdirectory(runtime/mpi)
 foreach(dir kernels devices apps)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})

@@ -31,6 +31,7 @@ required_packages=(
   libgpiod-dev
   libopencv-core-dev libopencv-imgproc-dev libopencv-videoio-dev libopencv-imgcodecs-dev
   libhdf5-dev
+  libopenmpi-dev openmpi-bin
   python3 python3-numpy python3-matplotlib python3-brian python3-h5py
   python3-dev pybind11-dev python3-pybind11 python3-pytest
   help2man

@@ -89,6 +89,20 @@ Simulator::Simulator(Network& network, SimulatorOptions options)
       finish_barrier_(static_cast<std::ptrdiff_t>(std::max(1u, options.threads))) {
   if (options.threads < 1) throw ConfigError("simulator", "threads", "must be at least 1");
   GANGLION_CHECK(network.built(), "a Simulator needs a Network made by NetworkBuilder::build()");
+  end_core_ = static_cast<CoreId>(cores_);
+  if (options.ranks != nullptr && options.ranks->ranks() > 1) {
+    ranks_ = options.ranks;
+    const auto ranks = static_cast<std::size_t>(ranks_->ranks());
+    for (std::size_t r = 0; r <= ranks; ++r) rank_first_core_.push_back(static_cast<CoreId>(cores_ * r / ranks));
+    first_core_ = rank_first_core_[static_cast<std::size_t>(ranks_->rank())];
+    end_core_ = rank_first_core_[static_cast<std::size_t>(ranks_->rank()) + 1];
+    for (const auto& p : network_.projections()) {
+      if (p.rule != nullptr) {
+        throw ConfigError("projection '" + p.spec.name + "'", "rule",
+                          "learning is not distributed across MPI ranks yet; run this network in one process");
+      }
+    }
+  }
   for (const auto& p : network_.projections()) {
     plastic_.push_back(p.rule != nullptr);
     every_row_.push_back(p.rule != nullptr && p.rule->may_learn_every_row());
@@ -98,10 +112,18 @@ Simulator::Simulator(Network& network, SimulatorOptions options)
   for (CoreId c = 0; c < cores_; ++c) {
     const Core& core = network_.cores()[c];
     CoreState& state = core_state_[c];
+    state.segment_activity.assign(core.segments.size(), GroupActivity{});
+    // Outboxes that this rank fills or reads: from its cores, or to them (filled by the exchange).
+    for (CoreId to = 0; to < cores_; ++to) {
+      if (!local(c) && !local(to)) continue;
+      outbox(0, c, to).reserve(core.routes_to_core[to]);
+      outbox(1, c, to).reserve(core.routes_to_core[to]);
+    }
+    // Another rank's core keeps only its ledger and activity here, gathered at the end of each run.
+    if (!local(c)) continue;
     state.accumulators.assign(slots_ * core.local_count * core.receptors, 0.0f);
     state.spiked.reserve(core.local_count);
     state.spiked_flag.assign(core.local_count, 0);
-    state.segment_activity.assign(core.segments.size(), GroupActivity{});
     std::size_t plastic_rows = 0;
     for (const Core::ProjectionRows& rows : core.projection_rows) {
       if (plastic_[rows.projection]) plastic_rows += rows.end_row - rows.first_row;
@@ -121,12 +143,9 @@ Simulator::Simulator(Network& network, SimulatorOptions options)
                                            [&](const Core::ProjectionRows& rows) { return every_row_[rows.projection]; });
       state.learn_rows.reserve(core.rows());
     }
-    for (CoreId to = 0; to < cores_; ++to) {
-      outbox(0, c, to).reserve(core.routes_to_core[to]);
-      outbox(1, c, to).reserve(core.routes_to_core[to]);
-    }
   }
   spikes_.reserve(network_.neuron_count());
+  if (ranks_ != nullptr) plan_exchange();
   for (unsigned t = 1; t < options.threads; ++t) workers_.emplace_back([this, t] { worker_loop(t); });
 }
 
@@ -152,6 +171,7 @@ void Simulator::inject(NeuronId neuron, float value, std::uint32_t receptor) {
   if (receptor >= core.receptors) {
     throw ConfigError("simulator", "receptor", "receptor " + std::to_string(receptor) + " out of range");
   }
+  if (!local(c)) return;  // another rank's core: its owner runs the same hooks and injects it
   const std::size_t slot = static_cast<std::size_t>(tick_ % static_cast<Tick>(slots_));
   const std::uint32_t local = neuron - core.first_global;
   core_state_[c].accumulators[(slot * core.local_count + local) * core.receptors + receptor] += value;
@@ -188,6 +208,10 @@ SpikeMonitor& Simulator::add_spike_monitor(GroupId group, Tick begin, Tick end) 
 
 StateProbe& Simulator::add_state_probe(GroupId group, std::string field, std::vector<std::uint32_t> neurons) {
   GANGLION_CHECK(!running_, "probes are added between runs, not from a hook");
+  if (ranks_ != nullptr) {
+    throw ConfigError("state probe of group '" + network_.group(group).name() + "'", "ranks",
+                      "state probes are not distributed across MPI ranks yet; run this circuit in one process");
+  }
   state_probes_.push_back(std::make_unique<StateProbe>(network_.group(group), std::move(field), std::move(neurons)));
   return *state_probes_.back();
 }
@@ -400,24 +424,179 @@ void Simulator::route(CoreId c) {
 
 void Simulator::section(unsigned thread) {
   const unsigned threads = this->threads();
+  const CoreId first = first_core_ + thread;
   if (learn_pending_) {
-    for (CoreId c = thread; c < cores_; c += threads) learn(c);
+    for (CoreId c = first; c < end_core_; c += threads) learn(c);
   }
-  for (CoreId c = thread; c < cores_; c += threads) deliver(c);
-  for (CoreId c = thread; c < cores_; c += threads) update(c);
+  for (CoreId c = first; c < end_core_; c += threads) deliver(c);
+  for (CoreId c = first; c < end_core_; c += threads) update(c);
   // Routing comes after all of this thread's updates, in two passes, so the cache misses on the
   // spiking neurons' routes overlap instead of following one another. A core's outboxes get the same
   // messages in the same order as if it routed right after its update.
-  for (CoreId c = thread; c < cores_; c += threads) prefetch_routes(c);
-  for (CoreId c = thread; c < cores_; c += threads) route(c);
+  for (CoreId c = first; c < end_core_; c += threads) prefetch_routes(c);
+  for (CoreId c = first; c < end_core_; c += threads) route(c);
+}
+
+// ---- ranks ----------------------------------------------------------------------------------------
+
+namespace {
+
+void put_bytes(std::byte*& at, const void* data, std::size_t size) {
+  if (size > 0) std::memcpy(at, data, size);
+  at += size;
+}
+void put_u32(std::byte*& at, std::uint32_t value) { put_bytes(at, &value, sizeof value); }
+std::uint32_t take_u32(const std::byte*& at) {
+  std::uint32_t value = 0;
+  std::memcpy(&value, at, sizeof value);
+  at += sizeof value;
+  return value;
+}
+
+}  // namespace
+
+void Simulator::plan_exchange() {
+  const auto ranks = static_cast<std::size_t>(ranks_->ranks());
+  const auto me = static_cast<std::size_t>(ranks_->rank());
+  // Room for the largest block each way: every neuron of the sender's cores spiking, and every route
+  // between the two blocks carrying a message.
+  const auto block_bound = [&](std::size_t from_rank, std::size_t to_rank) {
+    std::uint64_t bytes = 2 * sizeof(std::uint32_t);
+    for (CoreId c = rank_first_core_[from_rank]; c < rank_first_core_[from_rank + 1]; ++c) {
+      const Core& core = network_.cores()[c];
+      bytes += sizeof(std::uint32_t) * std::uint64_t{core.local_count};
+      for (CoreId to = rank_first_core_[to_rank]; to < rank_first_core_[to_rank + 1]; ++to) {
+        bytes += sizeof(std::uint32_t) + sizeof(RowMessage) * std::uint64_t{core.routes_to_core[to]};
+      }
+    }
+    return bytes;
+  };
+  send_counts_.assign(ranks, 0);
+  send_offsets_.assign(ranks, 0);
+  receive_counts_.assign(ranks, 0);
+  receive_offsets_.assign(ranks, 0);
+  std::uint64_t send_total = 0;
+  std::uint64_t receive_total = 0;
+  constexpr std::uint64_t kMost = std::numeric_limits<int>::max();
+  for (std::size_t q = 0; q < ranks; ++q) {
+    if (q == me) continue;
+    send_offsets_[q] = static_cast<int>(std::min(send_total, kMost));
+    receive_offsets_[q] = static_cast<int>(std::min(receive_total, kMost));
+    send_total += block_bound(me, q);
+    receive_total += block_bound(q, me);
+  }
+  if (send_total > kMost || receive_total > kMost) {
+    throw ConfigError("simulator", "ranks",
+                      "rank " + std::to_string(me) + "'s exchange would need " +
+                          std::to_string(std::max(send_total, receive_total)) +
+                          " bytes a tick at most, more than one MPI call moves (2 GiB): use more ranks");
+  }
+  send_buffer_.resize(send_total);
+  receive_buffer_.resize(receive_total);
+}
+
+void Simulator::exchange_with_ranks() {
+  const auto ranks = static_cast<std::size_t>(ranks_->ranks());
+  const auto me = static_cast<std::size_t>(ranks_->rank());
+  const unsigned parity = static_cast<unsigned>(tick_ & 1);
+  std::uint32_t local_spikes = 0;
+  for (CoreId c = first_core_; c < end_core_; ++c) local_spikes += static_cast<std::uint32_t>(core_state_[c].spiked.size());
+  for (std::size_t q = 0; q < ranks; ++q) {
+    if (q == me) continue;
+    std::byte* const begin = send_buffer_.data() + send_offsets_[q];
+    std::byte* at = begin;
+    put_u32(at, stop_requested_ ? 1 : 0);
+    put_u32(at, local_spikes);
+    for (CoreId c = first_core_; c < end_core_; ++c) {
+      const NeuronId first_global = network_.cores()[c].first_global;
+      for (std::uint32_t local : core_state_[c].spiked) put_u32(at, first_global + local);
+    }
+    for (CoreId c = first_core_; c < end_core_; ++c) {
+      for (CoreId to = rank_first_core_[q]; to < rank_first_core_[q + 1]; ++to) {
+        const std::vector<RowMessage>& box = outbox(parity, c, to);
+        put_u32(at, static_cast<std::uint32_t>(box.size()));
+        put_bytes(at, box.data(), box.size() * sizeof(RowMessage));
+      }
+    }
+    send_counts_[q] = static_cast<int>(at - begin);
+  }
+  for (CoreId c = first_core_; c < end_core_; ++c) {
+    for (CoreId to = 0; to < cores_; ++to) {
+      if (!local(to)) outbox(parity, c, to).clear();
+    }
+  }
+  ranks_->exchange(send_buffer_.data(), send_counts_, send_offsets_, receive_buffer_.data(), receive_counts_,
+                   receive_offsets_);
+  // Blocks in rank order hold ascending core ranges, so spikes(t) comes out ascending, as in one process.
+  stop_agreed_ = stop_requested_;
+  spikes_.clear();
+  for (std::size_t q = 0; q < ranks; ++q) {
+    if (q == me) {
+      for (CoreId c = first_core_; c < end_core_; ++c) {
+        const NeuronId first_global = network_.cores()[c].first_global;
+        for (std::uint32_t local : core_state_[c].spiked) spikes_.push_back(first_global + local);
+      }
+      continue;
+    }
+    const std::byte* at = receive_buffer_.data() + receive_offsets_[q];
+    const std::byte* const end = at + receive_counts_[q];
+    stop_agreed_ = take_u32(at) != 0 || stop_agreed_;
+    const std::uint32_t spikes = take_u32(at);
+    GANGLION_CHECK(spikes_.size() + spikes <= network_.neuron_count(), "a rank sent more spikes than there are neurons");
+    for (std::uint32_t i = 0; i < spikes; ++i) spikes_.push_back(take_u32(at));
+    for (CoreId c = rank_first_core_[q]; c < rank_first_core_[q + 1]; ++c) {
+      for (CoreId to = first_core_; to < end_core_; ++to) {
+        const std::uint32_t messages = take_u32(at);
+        std::vector<RowMessage>& box = outbox(parity, c, to);
+        // deliver(t) emptied it; reserved to the routes between the two cores, so this never allocates.
+        GANGLION_CHECK(box.empty() && messages <= box.capacity(), "a rank sent more messages than routes lead to a core");
+        box.resize(messages);
+        std::memcpy(box.data(), at, messages * sizeof(RowMessage));
+        at += messages * sizeof(RowMessage);
+      }
+    }
+    GANGLION_CHECK(at == end, "a rank's exchange block does not match its layout");
+  }
+}
+
+void Simulator::gather_core_results() {
+  std::vector<std::uint64_t> values;
+  const auto each_value = [&](auto&& visit) {
+    for (CoreId c = 0; c < cores_; ++c) {
+      CoreState& state = core_state_[c];
+#define GANGLION_COUNT_VISIT(field, kind) visit(c, state.counts.field);
+      GANGLION_ENERGY_COUNTS(GANGLION_COUNT_VISIT)
+#undef GANGLION_COUNT_VISIT
+      visit(c, state.warnings.non_finite_state);
+      visit(c, state.warnings.clipped_weights);
+      visit(c, state.warnings.saturated_updates);
+      for (GroupActivity& activity : state.segment_activity) {
+        visit(c, activity.spikes);
+        visit(c, activity.updates_active);
+        visit(c, activity.updates_inactive);
+      }
+    }
+  };
+  // Each core's values from its owner: the other ranks add zeros.
+  each_value([&](CoreId c, std::uint64_t& value) { values.push_back(local(c) ? value : 0); });
+  ranks_->sum(values);
+  std::size_t i = 0;
+  each_value([&](CoreId c, std::uint64_t& value) {
+    if (!local(c)) value = values[i];
+    ++i;
+  });
 }
 
 void Simulator::io_phase() noexcept {
   try {
-    spikes_.clear();
-    for (CoreId c = 0; c < cores_; ++c) {
-      const Core& core = network_.cores()[c];
-      for (std::uint32_t local : core_state_[c].spiked) spikes_.push_back(core.first_global + local);
+    if (ranks_ != nullptr) {
+      exchange_with_ranks();
+    } else {
+      spikes_.clear();
+      for (CoreId c = 0; c < cores_; ++c) {
+        const Core& core = network_.cores()[c];
+        for (std::uint32_t local : core_state_[c].spiked) spikes_.push_back(core.first_global + local);
+      }
     }
     ++barriers_;
     learn_pending_ = true;
@@ -436,7 +615,14 @@ void Simulator::io_phase() noexcept {
     ++run_ticks_;
     if (!keep_going) result_.stopped_by_source = true;
     if (phase.stop_) result_.stopped_by_hook = true;
-    done_ = !keep_going || phase.stop_ || tick_ >= run_end_;
+    const bool stop_here = !keep_going || phase.stop_;
+    if (ranks_ != nullptr) {
+      // Every rank must leave the loop after the same tick: a stop waits for the next exchange.
+      stop_requested_ = stop_requested_ || stop_here;
+      done_ = stop_agreed_ || tick_ >= run_end_;
+    } else {
+      done_ = stop_here || tick_ >= run_end_;
+    }
   } catch (...) {
     error_ = std::current_exception();
     done_ = true;
@@ -459,6 +645,13 @@ RunResult Simulator::run(Tick ticks, TickSource& source) {
   GANGLION_CHECK(!running_, "Simulator::run() called during a run (from a hook)");
   GANGLION_CHECK(!damaged_, "Simulator::run() after a refused checkpoint left the state partly overwritten");
   if (ticks <= 0) return {};
+  if (ranks_ != nullptr && ingress_.source_count() > 0) {
+    throw ConfigError("simulator", "ingress",
+                      std::to_string(ingress_.source_count()) +
+                          " event source(s) feed this rank alone; event input is not distributed across MPI ranks yet");
+  }
+  stop_requested_ = false;
+  stop_agreed_ = false;
   running_ = true;
   source_ = &source;
   run_end_ = tick_ + ticks;
@@ -482,6 +675,7 @@ RunResult Simulator::run(Tick ticks, TickSource& source) {
   source_ = nullptr;
   running_ = false;
   if (error_) std::rethrow_exception(error_);
+  if (ranks_ != nullptr) gather_core_results();
   result_.ticks_run = run_ticks_;
   return result_;
 }
@@ -494,7 +688,7 @@ RunResult Simulator::run(Tick ticks) {
 void Simulator::finish() {
   GANGLION_CHECK(!running_, "Simulator::finish() called during a run (from a hook)");
   if (!learn_pending_) return;
-  for (CoreId c = 0; c < cores_; ++c) learn(c);
+  for (CoreId c = first_core_; c < end_core_; ++c) learn(c);
   for (auto& s : core_state_) s.arrived_rows.clear();
   learn_pending_ = false;
 }
@@ -566,6 +760,7 @@ std::uint64_t structure_hash(const Network& net) {
 void Simulator::save_checkpoint(const std::filesystem::path& path, std::span<const std::byte> user,
                                 const RunIdentity& identity) const {
   GANGLION_CHECK(!damaged_, "Simulator::save_checkpoint() after a refused checkpoint left the state partly overwritten");
+  if (ranks_ != nullptr) throw ConfigError(path.string(), "ranks", "checkpoints are not distributed across MPI ranks yet");
   CheckpointWriter out;
   out.u64(structure_hash(network_));
   out.u64(identity.seed);
@@ -635,6 +830,7 @@ void refuse_identity(const CheckpointReader& in, const RunIdentity& stored, cons
 std::vector<std::byte> Simulator::load_checkpoint_image(std::vector<std::byte> image, const std::string& name,
                                                         const CheckpointExpectation& expected) {
   GANGLION_CHECK(!running_, "Simulator::load_checkpoint() called during a run (from a hook)");
+  if (ranks_ != nullptr) throw ConfigError(name, "ranks", "checkpoints are not distributed across MPI ranks yet");
   CheckpointReader in(std::move(image), name);
   if (in.u64() != structure_hash(network_)) {
     in.fail("it was saved from a different network (structure hash differs)");

@@ -39,6 +39,24 @@
 // monitors, probes and the ingress. Hooks run in the io phase on one thread and may call
 // set_modulator, inject and the read-only accessors.
 //
+// Ranks. With SimulatorOptions::ranks (runtime/rank_exchange.h, a job of P processes started by mpirun or
+// srun), every rank holds the whole Network, built from the same seed, and simulates only its block of
+// cores: rank r runs cores [C·r/P, C·(r+1)/P), in id order, so the blocks of ranks 0..P−1 cover the cores
+// in ascending order. Routing still fills every outbox of the rank's cores; the completion step then does
+// one exchange: each rank sends every other rank the messages from its cores to theirs (per source core
+// and destination core, in routing order), its spikes(t) and whether it wants to stop, into buffers sized
+// at construction (no allocation per tick). The received messages go into the outboxes of the remote
+// source cores, so deliver reads every source core's messages in the same order as one process does, and
+// spikes(t) is the whole network's on every rank: results are bit-identical to one process at any ranks ×
+// threads, and hooks, spike monitors and weight monitors see the same on every rank. At the end of each
+// run() the ranks sum their cores' ledgers, warnings and group activity (integer counts), so counts(),
+// core_counts(), numerical_warnings() and group_activity() give the one-process values on every rank.
+// A stop that a hook, the tick source or a signal asks for on one rank reaches the others with the next
+// tick's exchange: every rank stops after the same tick, one tick after the request. Not distributed yet,
+// and refused with a ConfigError: learning rules, state probes, checkpoints, and ingress sources (their
+// events would reach one rank only). inject() into another rank's core is ignored there (every rank runs
+// the same hooks, and the owner injects it).
+//
 // Misuse aborts (runtime/check.h): a Simulator over a Network that NetworkBuilder::build() did not
 // make, and, from a hook during a run, run(), finish(), load_checkpoint() or adding a hook, monitor or
 // probe. Wrong values (an unknown modulator or neuron, a bad checkpoint file) are ConfigErrors.
@@ -61,6 +79,7 @@
 #include "runtime/ingress.h"
 #include "runtime/network.h"
 #include "runtime/numerical_warnings.h"
+#include "runtime/rank_exchange.h"
 #include "runtime/recording.h"
 #include "runtime/tick_source.h"
 
@@ -81,6 +100,7 @@ struct GroupActivity {
 struct SimulatorOptions {
   unsigned threads = 1;
   std::size_t ingress_reserve = 4096;
+  RankExchange* ranks = nullptr;  // the job's ranks, or null (or a job of one) for this process alone
 };
 
 // What io hooks see and may do. Valid only during the hook call.
@@ -143,6 +163,9 @@ class Simulator {
   Ingress& ingress() { return ingress_; }
   boost::asio::io_context& io_context() { return io_; }
   unsigned threads() const { return static_cast<unsigned>(workers_.size() + 1); }
+  // The cores this rank simulates: [first, end); all of them in one process.
+  CoreId first_local_core() const { return first_core_; }
+  CoreId end_local_core() const { return end_core_; }
 
   // The next tick to run.
   Tick tick() const { return tick_; }
@@ -225,6 +248,10 @@ class Simulator {
   void prefetch_routes(CoreId core) const;
   void route(CoreId core);
   void io_phase() noexcept;
+  bool local(CoreId core) const { return core >= first_core_ && core < end_core_; }
+  void plan_exchange();
+  void exchange_with_ranks();
+  void gather_core_results();
   void worker_loop(unsigned thread);
   std::vector<RowMessage>& outbox(unsigned parity, CoreId from, CoreId to) {
     return outboxes_[(parity * cores_ + from) * cores_ + to];
@@ -250,6 +277,19 @@ class Simulator {
   std::vector<std::unique_ptr<SpikeMonitor>> spike_monitors_;
   std::vector<std::unique_ptr<StateProbe>> state_probes_;
   std::vector<std::unique_ptr<WeightMonitor>> weight_monitors_;
+
+  // Ranks: null in one process. The rank block layout (to rank q, and from it): a u32 stop flag, a u32
+  // spike count and the spikes (global ids), then for each source core of the sender and each destination
+  // core of the receiver, in id order, a u32 message count and the messages (16 B each).
+  RankExchange* ranks_ = nullptr;
+  CoreId first_core_ = 0;
+  CoreId end_core_ = 0;
+  std::vector<CoreId> rank_first_core_;  // per rank, and one past the last
+  std::vector<std::byte> send_buffer_;
+  std::vector<std::byte> receive_buffer_;
+  std::vector<int> send_counts_, send_offsets_, receive_counts_, receive_offsets_;
+  bool stop_requested_ = false;  // this rank asked to stop; the next exchange tells the others
+  bool stop_agreed_ = false;     // some rank asked at the tick before
 
   Tick tick_ = 0;
   bool learn_pending_ = false;

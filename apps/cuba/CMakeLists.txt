@@ -1,6 +1,6 @@
 # ganglion-cuba — runs the CUBA benchmark network and prints its counts, timing and energy report.
 add_executable(ganglion_cuba main.cc)
-target_link_libraries(ganglion_cuba PRIVATE ganglion::kernels ganglion::runtime ganglion_warnings)
+target_link_libraries(ganglion_cuba PRIVATE ganglion::kernels ganglion::runtime ganglion::mpi ganglion_warnings)
 target_compile_definitions(ganglion_cuba PRIVATE GANGLION_VERSION="${PROJECT_VERSION}")
 set_target_properties(ganglion_cuba PROPERTIES
   OUTPUT_NAME ganglion-cuba

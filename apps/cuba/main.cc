@@ -30,6 +30,7 @@
 #include "runtime/energy_profile.h"
 #include "runtime/energy_report.h"
 #include "runtime/integer_flag.h"
+#include "runtime/mpi/mpi_session.h"
 #include "runtime/simulator.h"
 #include "runtime/stop_signals.h"
 
@@ -161,7 +162,7 @@ double process_cpu_seconds() {
   return static_cast<double>(now.tv_sec) + 1e-9 * static_cast<double>(now.tv_nsec);
 }
 
-int run(const Options& options) {
+int run(const Options& options, const ganglion::mpi::Session& mpi) {
   // Profiles first: a bad name is a usage error and should not cost a run.
   std::vector<runtime::EnergyProfile> profiles;
   for (const auto& name : options.energy_profiles) {
@@ -181,7 +182,7 @@ int run(const Options& options) {
   }
   runtime::Network network = kernels::build_cuba_network(network_options);
   const unsigned threads = options.threads != 0 ? options.threads : runtime::auto_thread_count(network);
-  runtime::Simulator simulator(network, {.threads = threads});
+  runtime::Simulator simulator(network, {.threads = threads, .ranks = mpi.exchange()});
 
   const auto ticks = static_cast<ganglion::Tick>(std::llround(options.seconds / kTickSeconds));
   std::vector<std::pair<ganglion::Tick, ganglion::NeuronId>> spikes;
@@ -222,7 +223,7 @@ int run(const Options& options) {
   std::fputs(runtime::format_energy_report(counts, reports).c_str(), stdout);
   std::fflush(stdout);
 
-  if (!options.spikes_file.empty()) write_spikes(options.spikes_file, spikes);
+  if (!options.spikes_file.empty() && mpi.is_root()) write_spikes(options.spikes_file, spikes);
   if (const int stop = runtime::stop_signal(); stop != 0) {
     std::cerr << "ganglion-cuba: " << runtime::signal_name(stop) << ": stopped after " << ticks_run << " of " << ticks
               << " ticks; the report above covers them\n";
@@ -233,7 +234,7 @@ int run(const Options& options) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int cuba_main(int argc, char** argv, const ganglion::mpi::Session& mpi) {
   runtime::install_stop_signals();
   Options options;
   try {
@@ -251,7 +252,7 @@ int main(int argc, char** argv) {
     return 0;
   }
   try {
-    return run(options);
+    return run(options, mpi);
   } catch (const UsageError& e) {
     std::cerr << "ganglion-cuba: " << e.what() << "\n";
     return 2;
@@ -262,4 +263,9 @@ int main(int argc, char** argv) {
     std::cerr << "ganglion-cuba: " << e.what() << "\n";
     return 1;
   }
+}
+
+int main(int argc, char** argv) {
+  ganglion::mpi::Session mpi(argc, argv, "ganglion-cuba");
+  return mpi.finish(cuba_main(argc, argv, mpi));
 }

@@ -2,7 +2,7 @@
 add_executable(ganglion_run main.cc run_dashboard.cc)
 # GCC 12's false positive inside Boost.Asio's epoll reactor, as for apps/dashboard.
 set_source_files_properties(run_dashboard.cc PROPERTIES COMPILE_OPTIONS -Wno-null-dereference)
-target_link_libraries(ganglion_run PRIVATE ganglion::circuit ganglion::kernels ganglion::runtime ganglion::dashboard
+target_link_libraries(ganglion_run PRIVATE ganglion::circuit ganglion::kernels ganglion::runtime ganglion::mpi ganglion::dashboard
   nlohmann_json::nlohmann_json ganglion_warnings)
 target_compile_definitions(ganglion_run PRIVATE GANGLION_VERSION="${PROJECT_VERSION}")
 # MODEL.nir runs through ganglion::nir when the build has it (kernels/nir needs HDF5).

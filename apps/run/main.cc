@@ -29,6 +29,7 @@
 #include "runtime/energy_profile.h"
 #include "runtime/energy_report.h"
 #include "runtime/integer_flag.h"
+#include "runtime/mpi/mpi_session.h"
 #include "runtime/plugin_api.h"
 #include "runtime/run_folder.h"
 #include "runtime/simulator.h"
@@ -191,12 +192,16 @@ void write_json(const fs::path& path, const nlohmann::json& json) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int run_main(int argc, char** argv, const mpi::Session& mpi) {
   runtime::install_stop_signals();
   const std::vector<std::string> args(argv + 1, argv + argc);
   const bool nir = std::any_of(args.begin(), args.end(), [](const std::string& a) {
     return a.size() > 4 && a[0] != '-' && a.compare(a.size() - 4, 4, ".nir") == 0;
   });
+  if (nir && mpi.ranks() > 1) {
+    std::cerr << "ganglion-run: NIR graphs are not distributed across MPI ranks yet; run them in one process\n";
+    return kExitUsage;
+  }
   if (nir) {
 #if GANGLION_HAVE_NIR
     return nir::run_nir_command(args, std::cout, std::cerr);
@@ -251,7 +256,7 @@ int main(int argc, char** argv) {
   }
 
   try {
-    runtime::open_run_folder(o.out, o.force ? runtime::ExistingFolder::kReplace : runtime::ExistingFolder::kRefuse,
+    if (mpi.is_root()) runtime::open_run_folder(o.out, o.force ? runtime::ExistingFolder::kReplace : runtime::ExistingFolder::kRefuse,
                              false, {"ganglion-run", "circuit"});
   } catch (const runtime::RunFolderInUse& e) {
     std::cerr << "ganglion-run: " << e.what() << '\n';
@@ -259,12 +264,12 @@ int main(int argc, char** argv) {
   }
   try {
     const unsigned threads = o.threads != 0 ? o.threads : runtime::auto_thread_count(*circuit.network);
-    runtime::Simulator simulator(*circuit.network, runtime::SimulatorOptions{threads});
+    runtime::Simulator simulator(*circuit.network, runtime::SimulatorOptions{.threads = threads, .ranks = mpi.exchange()});
     circuit::CircuitSession session(circuit, simulator);
     const runtime::SynapticOperationObserver observer(simulator);
     runtime::stop_at_tick_boundary(simulator);  // SIGINT/SIGTERM: the ticks run so far are written, as below
     std::unique_ptr<apps::run::CircuitDashboard> dashboard;
-    if (o.serve) {
+    if (o.serve && mpi.is_root()) {
       try {
         dashboard = std::make_unique<apps::run::CircuitDashboard>(*o.serve, circuit, profiles, o.ticks, o.out,
                                                                   fs::path{}, std::cout);
@@ -291,6 +296,7 @@ int main(int argc, char** argv) {
       result = simulator.run(o.ticks);
     }
     simulator.finish();
+    if (!mpi.is_root()) return kExitOk;  // rank 0 writes what the run made
     if (dashboard) dashboard->flush(simulator, runtime::stop_signal() != 0 ? "stopped" : "finished");
     const runtime::Counts counts = simulator.counts();
     std::vector<runtime::EnergyReport> reports;
@@ -338,4 +344,9 @@ int main(int argc, char** argv) {
     return kExitRunFailed;
   }
   return kExitOk;
+}
+
+int main(int argc, char** argv) {
+  mpi::Session mpi(argc, argv, "ganglion-run");
+  return mpi.finish(run_main(argc, argv, mpi));
 }

@@ -1,0 +1,135 @@
+#include "runtime/mpi/mpi_session.h"
+
+#include <mpi.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+#include <span>
+#include <streambuf>
+#include <utility>
+
+namespace ganglion::mpi {
+
+namespace {
+
+// Started by a launcher that gives this process a rank (Open MPI's mpirun, or srun through PMIx or PMI-2).
+bool launched_as_rank() {
+  return std::getenv("OMPI_COMM_WORLD_SIZE") != nullptr || std::getenv("PMIX_RANK") != nullptr ||
+         std::getenv("PMI_RANK") != nullptr;
+}
+
+// The rank exchange of runtime/rank_exchange.h on a communicator of the job's ranks: the byte counts
+// first (MPI_Alltoall, one int a pair of ranks), then the blocks (MPI_Alltoallv). MPI's default error
+// handler ends the job on a failure.
+class MpiExchange final : public runtime::RankExchange {
+ public:
+  MpiExchange() {
+    MPI_Comm_dup(MPI_COMM_WORLD, &comm_);
+    MPI_Comm_rank(comm_, &rank_);
+    MPI_Comm_size(comm_, &ranks_);
+  }
+  ~MpiExchange() override { MPI_Comm_free(&comm_); }
+  int rank() const override { return rank_; }
+  int ranks() const override { return ranks_; }
+  void exchange(const std::byte* send, std::span<const int> send_counts, std::span<const int> send_offsets,
+                std::byte* receive, std::span<int> receive_counts, std::span<const int> receive_offsets) override {
+    MPI_Alltoall(send_counts.data(), 1, MPI_INT, receive_counts.data(), 1, MPI_INT, comm_);
+    MPI_Alltoallv(send, send_counts.data(), send_offsets.data(), MPI_BYTE, receive, receive_counts.data(),
+                  receive_offsets.data(), MPI_BYTE, comm_);
+  }
+  void sum(std::span<std::uint64_t> values) override {
+    MPI_Allreduce(MPI_IN_PLACE, values.data(), static_cast<int>(values.size()), MPI_UINT64_T, MPI_SUM, comm_);
+  }
+
+ private:
+  MPI_Comm comm_ = MPI_COMM_NULL;
+  int rank_ = 0;
+  int ranks_ = 1;
+};
+
+// Writes through to `out` a whole line at a time, each starting with `prefix`, so the lines of ranks that
+// share one terminal do not interleave mid-line. A line without its end is written when the buffer goes.
+class PrefixedLines final : public std::streambuf {
+ public:
+  PrefixedLines(std::streambuf* out, std::string prefix) : out_(out), prefix_(std::move(prefix)) {}
+  ~PrefixedLines() override {
+    if (!line_.empty()) write_line();
+    out_->pubsync();
+  }
+
+ protected:
+  int_type overflow(int_type ch) override {
+    if (traits_type::eq_int_type(ch, traits_type::eof())) return traits_type::not_eof(ch);
+    line_ += traits_type::to_char_type(ch);
+    if (line_.back() == '\n') write_line();
+    return ch;
+  }
+  std::streamsize xsputn(const char* text, std::streamsize count) override {
+    for (std::streamsize i = 0; i < count; ++i) overflow(traits_type::to_int_type(text[i]));
+    return count;
+  }
+  int sync() override { return out_->pubsync(); }
+
+ private:
+  void write_line() {
+    const std::string text = prefix_ + line_;
+    out_->sputn(text.data(), static_cast<std::streamsize>(text.size()));
+    line_.clear();
+  }
+  std::streambuf* out_;
+  std::string prefix_;
+  std::string line_;
+};
+
+}  // namespace
+
+struct Session::Streams {
+  Streams(int rank) : error_lines(std::cerr.rdbuf(), "rank " + std::to_string(rank) + ": ") {
+    original_error = std::cerr.rdbuf(&error_lines);
+  }
+  ~Streams() { std::cerr.rdbuf(original_error); }
+  PrefixedLines error_lines;
+  std::streambuf* original_error = nullptr;
+};
+
+Session::Session(int& argc, char**& argv, std::string program) : program_(std::move(program)) {
+  if (!launched_as_rank()) return;
+  int provided = MPI_THREAD_SINGLE;
+  MPI_Init_thread(&argc, &argv, MPI_THREAD_SERIALIZED, &provided);
+  auto exchange = std::make_unique<MpiExchange>();
+  rank_ = exchange->rank();
+  ranks_ = exchange->ranks();
+  if (provided < MPI_THREAD_SERIALIZED && rank_ == 0) {
+    std::cerr << program_ << ": this MPI library calls from one thread only; run with --threads 1\n";
+  }
+  if (ranks_ > 1) {
+    exchange_ = std::move(exchange);
+    streams_ = std::make_unique<Streams>(rank_);
+    if (rank_ != 0 && std::freopen("/dev/null", "w", stdout) == nullptr) {
+      std::cerr << program_ << ": cannot send this rank's standard output to /dev/null\n";
+    }
+  }
+}
+
+Session::~Session() {
+  if (!launched_as_rank()) return;
+  std::fflush(stdout);
+  streams_.reset();
+  exchange_.reset();
+  int finalized = 0;
+  MPI_Finalized(&finalized);
+  if (!finalized) MPI_Finalize();
+}
+
+int Session::finish(int code) {
+  if (code == 0 || ranks_ < 2) return code;
+  std::fflush(stdout);
+  std::cerr << program_ << ": rank " << rank_ << " of " << ranks_ << " failed (exit status " << code
+            << ", the cause is above); ending the job\n";
+  std::cerr.flush();
+  MPI_Abort(MPI_COMM_WORLD, code);
+  return code;
+}
+
+}  // namespace ganglion::mpi
