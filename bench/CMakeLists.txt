@@ -24,3 +24,5 @@ endif()
 set_target_properties(ganglion_bench PROPERTIES
   OUTPUT_NAME ganglion-bench
   RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+# The MPI benchmark program (docs/benchmarks.md, "MPI ranks"); without MPI it times one process only.
+add_subdirectory(mpi)
