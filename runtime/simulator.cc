@@ -453,6 +453,11 @@ std::uint32_t take_u32(const std::byte*& at) {
   return value;
 }
 
+// Per core: the ledger's counts and the three numerical warnings; then three counts per segment.
+#define GANGLION_COUNT_ONE(field, kind) +1
+constexpr std::size_t kCountsPerCore = 0 GANGLION_ENERGY_COUNTS(GANGLION_COUNT_ONE) + 3;
+#undef GANGLION_COUNT_ONE
+
 }  // namespace
 
 void Simulator::plan_exchange() {
@@ -493,6 +498,9 @@ void Simulator::plan_exchange() {
   }
   send_buffer_.resize(send_total);
   receive_buffer_.resize(receive_total);
+  std::size_t gathered = 0;
+  for (const CoreState& state : core_state_) gathered += kCountsPerCore + 3 * state.segment_activity.size();
+  gathered_.reserve(gathered);
 }
 
 void Simulator::exchange_with_ranks() {
@@ -560,7 +568,8 @@ void Simulator::exchange_with_ranks() {
 }
 
 void Simulator::gather_core_results() {
-  std::vector<std::uint64_t> values;
+  std::vector<std::uint64_t>& values = gathered_;  // reserved by plan_exchange(): a run's end allocates nothing
+  values.clear();
   const auto each_value = [&](auto&& visit) {
     for (CoreId c = 0; c < cores_; ++c) {
       CoreState& state = core_state_[c];

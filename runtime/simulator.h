@@ -288,6 +288,7 @@ class Simulator {
   std::vector<std::byte> send_buffer_;
   std::vector<std::byte> receive_buffer_;
   std::vector<int> send_counts_, send_offsets_, receive_counts_, receive_offsets_;
+  std::vector<std::uint64_t> gathered_;  // the cores' counts, warnings and activity, summed over ranks per run
   bool stop_requested_ = false;  // this rank asked to stop; the next exchange tells the others
   bool stop_agreed_ = false;     // some rank asked at the tick before
 

@@ -6,6 +6,11 @@
 #include <cstdlib>
 #include <new>
 
+#include <barrier>
+#include <thread>
+#include <vector>
+
+#include "local_ranks_support.h"
 #include "runtime/simulator.h"
 #include "test_networks_support.h"
 
@@ -50,6 +55,34 @@ TEST(Allocation, NoHeapAllocationPerTickOrPerEventInSteadyState) {
   EXPECT_EQ(allocations.load(), 0u);
   EXPECT_EQ(events_seen, 2u * 700u);
   EXPECT_GT(sim.counts().synaptic_operations, 0u);
+}
+
+// Across ranks the exchange packs into buffers sized at construction, and a run's end sums the ledgers in a
+// buffer reserved then too: two ranks (threads here) with two threads each allocate nothing over whole runs.
+TEST(Allocation, NoHeapAllocationPerTickOrPerRunAcrossRanks) {
+  testing::LocalJob job(2);
+  std::barrier<> lined_up(2);
+  std::vector<std::uint64_t> spikes(2, 0);
+  std::vector<std::thread> ranks;
+  for (int r = 0; r < 2; ++r) {
+    ranks.emplace_back([&, r] {
+      runtime::Network net = testing::make_static_network();
+      runtime::Simulator sim(net, {.threads = 2, .ranks = &job.rank(r)});
+      sim.add_output_hook([&spikes, r](runtime::IoPhase& io) { spikes[static_cast<std::size_t>(r)] += io.spikes().size(); });
+      sim.run(100);  // warm-up
+      lined_up.arrive_and_wait();
+      if (r == 0) counting = true;
+      lined_up.arrive_and_wait();
+      sim.run(200);
+      sim.run(100);
+      lined_up.arrive_and_wait();
+      if (r == 0) counting = false;
+    });
+  }
+  for (auto& rank : ranks) rank.join();
+  EXPECT_EQ(allocations.load(), 0u);
+  EXPECT_GT(spikes[0], 100u);
+  EXPECT_EQ(spikes[0], spikes[1]);
 }
 
 }  // namespace
