@@ -9,6 +9,8 @@
 #include <streambuf>
 #include <utility>
 
+#include "runtime/stop_signals.h"
+
 namespace ganglion::mpi {
 
 namespace {
@@ -123,7 +125,9 @@ Session::~Session() {
 }
 
 int Session::finish(int code) {
-  if (code == 0 || ranks_ < 2) return code;
+  // A stop by SIGINT or SIGTERM is agreed in the exchange: every rank stopped after the same tick and none
+  // waits for another, so the ranks finalise as after a full run and mpirun passes the status on.
+  if (code == 0 || ranks_ < 2 || runtime::stop_signal() != 0) return code;
   std::fflush(stdout);
   std::cerr << program_ << ": rank " << rank_ << " of " << ranks_ << " failed (exit status " << code
             << ", the cause is above); ending the job\n";

@@ -11,7 +11,9 @@
 // to /dev/null, and every line a rank writes to std::cerr starts with "rank R: ", so a failure says where
 // it happened. finish(code) is main's return: a code other than 0 on any rank prints
 //   rank R: PROGRAM: rank R of P failed (exit status C, the cause is above); ending the job
-// and ends the whole job with MPI_Abort, so the other ranks do not wait forever in the next exchange.
+// and ends the whole job with MPI_Abort, so the other ranks do not wait forever in the next exchange. The
+// exception is a stop by SIGINT or SIGTERM (runtime/stop_signals.h): the ranks agree on it in the exchange
+// and stop after the same tick, so each returns its code and finalises.
 #pragma once
 
 #include <memory>
