@@ -111,6 +111,9 @@ endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/apps/CMakeLists.txt)
   add_subdirectory(apps)
 endif()
+if(GANGLION_WITH_MPI AND TARGET ganglion_cuba AND TARGET ganglion_run)
+  add_subdirectory(mpi)
+endif()
 if(TARGET ganglion_energy_bench)
   ganglion_test_suite(energy
     SOURCES

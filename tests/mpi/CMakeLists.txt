@@ -1,0 +1,31 @@
+# MPI across processes (docs/scaling.md): ganglion-cuba and a circuit through ganglion-run under mpirun give
+# what one process gives, byte for byte, and a failing rank ends the job. Label mpi; all under 60 s together.
+find_program(GANGLION_MPIRUN NAMES mpirun mpiexec)
+if(NOT GANGLION_MPIRUN)
+  return()
+endif()
+set(mpi_circuit ${PROJECT_SOURCE_DIR}/tests/data/circuits/mpi_cuba_cores.yaml)
+foreach(shape "2;1" "2;2" "3;1")
+  list(GET shape 0 ranks)
+  list(GET shape 1 threads)
+  set(name ${ranks}_ranks_x_${threads}_threads)
+  add_test(NAME mpi.cuba_matches_one_process_at_${name}
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/matches_one_process.sh ${GANGLION_MPIRUN} ${ranks} ${threads}
+                   ${CMAKE_CURRENT_BINARY_DIR}/cuba_${name} cuba $<TARGET_FILE:ganglion_cuba>)
+  add_test(NAME mpi.circuit_matches_one_process_at_${name}
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/matches_one_process.sh ${GANGLION_MPIRUN} ${ranks} ${threads}
+                   ${CMAKE_CURRENT_BINARY_DIR}/circuit_${name} run $<TARGET_FILE:ganglion_run> ${mpi_circuit})
+  set_tests_properties(mpi.cuba_matches_one_process_at_${name} mpi.circuit_matches_one_process_at_${name}
+    PROPERTIES LABELS mpi TIMEOUT 30)
+endforeach()
+add_test(NAME mpi.rank_failure_ends_the_job_naming_the_rank
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/rank_failure_ends_the_job.sh ${GANGLION_MPIRUN}
+                 $<TARGET_FILE:ganglion_run> ${mpi_circuit} ${CMAKE_CURRENT_BINARY_DIR}/rank_failure)
+set_tests_properties(mpi.rank_failure_ends_the_job_naming_the_rank PROPERTIES LABELS mpi TIMEOUT 40)
+# What is not distributed yet is refused on every rank with the reason, not run with other results.
+add_test(NAME mpi.state_recorder_is_refused_across_ranks
+         COMMAND sh -c "rm -rf '${CMAKE_CURRENT_BINARY_DIR}/refused' && ${GANGLION_MPIRUN} -np 2 --oversubscribe --allow-run-as-root \
+'$<TARGET_FILE:ganglion_run>' '${PROJECT_SOURCE_DIR}/examples/circuits/loihi_chain.yaml' --ticks 10 --threads 1 \
+--out '${CMAKE_CURRENT_BINARY_DIR}/refused' 2>&1; echo \"exit=$?\"")
+set_tests_properties(mpi.state_recorder_is_refused_across_ranks PROPERTIES LABELS mpi TIMEOUT 30
+  PASS_REGULAR_EXPRESSION "rank [01]: ganglion-run: state probe of group 'chain': field 'ranks': state probes are not distributed across MPI ranks yet; run this circuit in one process\n.*exit=3\n")
