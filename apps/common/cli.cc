@@ -79,6 +79,25 @@ CLI::Option* add_number(CLI::App& app, const std::string& name, double& target, 
   return app.add_option(name, target, help)->transform(number_in(min, max, min_open))->type_name("X");
 }
 
+CLI::Validator threads_or_auto() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        if (text == "auto") {
+          text = "0";
+          return {};
+        }
+        const auto value = runtime::parse_integer_flag<unsigned>(text, 1, runtime::kMaxThreads);
+        if (!value) return "expected auto or an integer in [1, " + std::to_string(runtime::kMaxThreads) + "], got '" + text + "'";
+        text = std::to_string(*value);
+        return {};
+      },
+      "", "");
+}
+
+CLI::Option* add_threads(CLI::App& app, unsigned& threads, const std::string& help) {
+  return app.add_option("--threads", threads, help)->transform(threads_or_auto())->type_name("T|auto");
+}
+
 std::optional<int> parse_command_line(CLI::App& app, const std::vector<std::string>& args, std::ostream& out,
                                       std::ostream& err) {
   std::vector<std::string> reversed(args.rbegin(), args.rend());  // CLI11 takes its arguments last first

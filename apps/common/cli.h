@@ -11,6 +11,8 @@
 //       (which reads "010" as octal) never sees anything else: there is no narrowing after the check.
 //     - add_number(app, "--alpha", alpha, "...") refuses non-finite and malformed numbers; the (lo, hi] form
 //       refuses values outside its range.
+//     - add_threads(app, threads, "...") is `--threads T|auto`: T in [1, runtime::kMaxThreads], or auto, read
+//       as 0 (the program then picks runtime::auto_thread_count).
 //   A refusal reads "PROGRAM: --refractory: expected an integer in [0, 2147483647], got '4294967297'" and
 //   names the command's help; it is exit code 2 (kExitUsage) in every program.
 //   UsageError is the one exception for usage errors found after parsing (flags that exclude each other,
@@ -65,6 +67,10 @@ CLI::Option* add_integer(CLI::App& app, const std::string& name, T& target, T mi
 CLI::Option* add_number(CLI::App& app, const std::string& name, double& target, const std::string& help);
 CLI::Option* add_number(CLI::App& app, const std::string& name, double& target, double min, double max,
                         bool min_open, const std::string& help);
+
+// `--threads T|auto` into `threads`: 0 for auto, else T in [1, runtime::kMaxThreads].
+CLI::Validator threads_or_auto();
+CLI::Option* add_threads(CLI::App& app, unsigned& threads, const std::string& help);
 
 // Parses `args` (without the program name) into `app`. std::nullopt: go on and run. Otherwise the exit code the
 // program returns at once: 0 after printing --help (the selected command's) or --version to `out`, kExitUsage

@@ -97,6 +97,28 @@ TEST(CliNumberFlag, TheCheckedValueReachesTheTargetBitForBit) {
   EXPECT_EQ(lr, 0.1);
 }
 
+TEST(CliThreadsFlag, AutoReadsAsZeroAndACountPastTheBoundIsRefused) {
+  CLI::App app("test", "prog");
+  unsigned threads = 7;
+  add_threads(app, threads, "worker threads");
+  EXPECT_EQ(parse(app, {"--threads", "auto"}).exit, std::nullopt);
+  EXPECT_EQ(threads, 0u);
+  CLI::App two("test", "prog");
+  add_threads(two, threads, "worker threads");
+  EXPECT_EQ(parse(two, {"--threads", "256"}).exit, std::nullopt);
+  EXPECT_EQ(threads, 256u);
+  for (const char* text : {"100000", "0", "4294967297", "Auto", "2.0"}) {
+    CLI::App bad("test", "prog");
+    threads = 7;
+    add_threads(bad, threads, "worker threads");
+    const Parsed p = parse(bad, {"--threads", text});
+    EXPECT_EQ(p.exit, kExitUsage) << text;
+    EXPECT_EQ(p.err, "prog: --threads: expected auto or an integer in [1, 256], got '" + std::string(text) +
+                         "' (see prog --help)\n");
+    EXPECT_EQ(threads, 7u) << text;
+  }
+}
+
 TEST(CliHelp, EachCommandHasItsOwnHelpOnStdoutWithExitZero) {
   CLI::App app("the program", "prog");
   app.require_subcommand(1);
