@@ -24,6 +24,7 @@ list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(GanglionWarnings)
 include(GanglionEmulator)
 include(GanglionManPages)   # ganglion_man_page(): section 1 pages made from --help by help2man
+include(GanglionProgramTests)  # ganglion_exit_test(): a program's exit code and what it prints
 include(GNUInstallDirs)
 include(GanglionData)      # ganglion_shipped_data(): data found at run time, in the build tree as installed
 

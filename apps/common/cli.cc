@@ -24,7 +24,13 @@ std::string round_trip(double value) {
   return error == std::errc{} ? std::string(buffer, ptr) : std::string();
 }
 
+// A bound as people write it: whole numbers below 10^15 in digits ("100000000", not "1e+08").
 std::string shortest(double value) {
+  if (value == std::floor(value) && std::fabs(value) < 1e15) {
+    char buffer[32];
+    const auto [ptr, error] = std::to_chars(buffer, buffer + sizeof buffer, value, std::chars_format::fixed);
+    if (error == std::errc{}) return std::string(buffer, ptr);
+  }
   const std::string text = round_trip(value);
   return text.empty() ? std::to_string(value) : text;
 }

@@ -83,6 +83,10 @@ TEST(CliNumberFlag, ARangeRefusalNamesTheRangeAndAnOpenLowerBound) {
   const Parsed p = parse(app, {"--seconds", "0"});
   EXPECT_EQ(p.exit, kExitUsage);
   EXPECT_EQ(p.err, "prog: --seconds: expected a number in (0, 86400], got '0' (see prog --help)\n");
+  CLI::App large("test", "prog");
+  add_number(large, "--seconds", seconds, 0, 1e8, true, "s");
+  EXPECT_EQ(parse(large, {"--seconds", "-1"}).err,
+            "prog: --seconds: expected a number in (0, 100000000], got '-1' (see prog --help)\n");  // not 1e+08
   CLI::App ok("test", "prog");
   add_number(ok, "--seconds", seconds, 0, 86400, true, "s");
   EXPECT_EQ(parse(ok, {"--seconds", "86400"}).exit, std::nullopt);
