@@ -1,6 +1,6 @@
 # ganglion-cuba — runs the CUBA benchmark network and prints its counts, timing and energy report.
 add_executable(ganglion_cuba main.cc)
-target_link_libraries(ganglion_cuba PRIVATE ganglion::kernels ganglion::runtime ganglion_warnings)
+target_link_libraries(ganglion_cuba PRIVATE ganglion::cli ganglion::kernels ganglion::runtime ganglion_warnings)
 target_compile_definitions(ganglion_cuba PRIVATE GANGLION_VERSION="${PROJECT_VERSION}")
 set_target_properties(ganglion_cuba PROPERTIES
   OUTPUT_NAME ganglion-cuba
@@ -13,23 +13,24 @@ if(GANGLION_BUILD_TESTS)
   set_tests_properties(ganglion_cuba.runs_50_ms PROPERTIES
     LABELS apps
     PASS_REGULAR_EXPRESSION "spikes: [0-9]+\nmean_rate_hz: [0-9.]+\nsynaptic_operations: [0-9]+\nsimulation_seconds: ")
-  add_test(NAME ganglion_cuba.rejects_unknown_flag COMMAND ganglion_cuba --second 1)
-  set_tests_properties(ganglion_cuba.rejects_unknown_flag PROPERTIES
-    LABELS apps
-    PASS_REGULAR_EXPRESSION "unknown flag '--second'")
-  add_test(NAME ganglion_cuba.rejects_bad_seconds COMMAND ganglion_cuba --seconds -1)
-  set_tests_properties(ganglion_cuba.rejects_bad_seconds PROPERTIES
-    LABELS apps
-    PASS_REGULAR_EXPRESSION "--seconds")
-  add_test(NAME ganglion_cuba.rejects_threads_past_the_bound COMMAND ganglion_cuba --threads 100000)
-  set_tests_properties(ganglion_cuba.rejects_threads_past_the_bound PROPERTIES
-    LABELS apps
-    PASS_REGULAR_EXPRESSION "--threads: expected an integer in \\[1, 256\\], got '100000'")
-  # Exit status 2 on a usage error (PASS_REGULAR_EXPRESSION alone ignores the status).
-  # A cross build runs the program through its emulator (qemu), which the script cannot find by itself.
-  string(JOIN " " cuba_emulator ${CMAKE_CROSSCOMPILING_EMULATOR})
-  add_test(NAME ganglion_cuba.usage_error_exits_2
-           COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:ganglion_cuba> -DEXPECTED=2 "-DEMULATOR=${cuba_emulator}"
-                   -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
-  set_tests_properties(ganglion_cuba.usage_error_exits_2 PROPERTIES LABELS apps)
+  # Usage errors: exit 2, the one refusal form (apps/common/cli.h) on stderr; --help: exit 0 on stdout.
+  ganglion_exit_test(ganglion_cuba.rejects_unknown_flag ganglion_cuba 2 stderr
+    [[^ganglion-cuba: unexpected arguments '--second' '1' \(see ganglion-cuba --help\)]] --second 1)
+  ganglion_exit_test(ganglion_cuba.rejects_seconds_outside_the_range ganglion_cuba 2 stderr
+    [[^ganglion-cuba: --seconds: expected a number in \(0, 100000000\], got '-1' \(see ganglion-cuba --help\)]]
+    --seconds -1)
+  ganglion_exit_test(ganglion_cuba.rejects_threads_that_are_not_a_count ganglion_cuba 2 stderr
+    [[^ganglion-cuba: --threads: expected auto or an integer in \[1, 256\], got 'zero' \(see ganglion-cuba --help\)]]
+    --threads zero)
+  ganglion_exit_test(ganglion_cuba.rejects_threads_past_the_bound ganglion_cuba 2 stderr
+    [[^ganglion-cuba: --threads: expected auto or an integer in \[1, 256\], got '100000' \(see ganglion-cuba --help\)]]
+    --threads 100000)
+  ganglion_exit_test(ganglion_cuba.rejects_a_seed_that_does_not_fit_64_bits ganglion_cuba 2 stderr
+    [[^ganglion-cuba: --seed: expected an integer in \[0, 18446744073709551615\], got '99999999999999999999' \(see ganglion-cuba --help\)]]
+    --seed 99999999999999999999)
+  ganglion_exit_test(ganglion_cuba.rejects_an_unknown_energy_profile ganglion_cuba 2 stderr
+    [[^ganglion-cuba: --energy: .*nosuchchip.* \(see ganglion-cuba --help\)]] --energy nosuchchip)
+  ganglion_exit_test(ganglion_cuba.help_is_exit_0_on_stdout ganglion_cuba 0 stdout
+    "^Runs the CUBA benchmark network .*\nUsage: ganglion-cuba \\[OPTIONS\\]\n.*--seconds S .*--threads T\\|auto .*Exit status: 0 success, 1 run or file error, 2 bad flags or values\\."
+    --help)
 endif()

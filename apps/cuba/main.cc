@@ -1,7 +1,7 @@
 // ganglion-cuba — runs the CUBA benchmark network (Brette et al. 2007, benchmark 2; Brian2's
 // examples/CUBA.py) and prints what it counted.
 //
-//   ganglion-cuba [--seconds S] [--threads N] [--seed K] [--spikes FILE] [--energy PROFILE]...
+//   ganglion-cuba [--seconds S] [--threads T|auto] [--seed K] [--core-size C] [--spikes FILE] [--energy PROFILE]...
 //
 // Output, one `key: value` a line: spikes, mean_rate_hz, synaptic_operations, simulation_seconds
 // (wall-clock of Simulator::run alone: no network build, no file writing), then
@@ -9,8 +9,8 @@
 // bytes_per_synapse, ticks, threads, seed, then the energy report for each --energy profile (loihi
 // when none is given). --spikes writes CSV, header "tick,neuron", one row a spike, neuron = global
 // id (0..3199 excitatory, 3200..3999 inhibitory), after the run.
-// Exit status: 0 done; 1 the run or a file failed; 2 bad flags or values (the message names the flag).
-#include <charconv>
+// Exit status: 0 done; 1 the run or a file failed; 2 bad flags or values (the message names the flag, in
+// apps/common/cli.h's form).
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -22,51 +22,24 @@
 #include <limits>
 #include <new>
 #include <string>
-#include <string_view>
 #include <utility>
 #include <vector>
 
+#include "apps/common/cli.h"
 #include "kernels/cuba_network.h"
 #include "runtime/energy_profile.h"
 #include "runtime/energy_report.h"
-#include "runtime/integer_flag.h"
 #include "runtime/simulator.h"
 #include "runtime/stop_signals.h"
 
 namespace {
 
+namespace cli = ganglion::cli;
 namespace kernels = ganglion::kernels;
 namespace runtime = ganglion::runtime;
 
 constexpr double kTickSeconds = 1e-4;  // dt = 0.1 ms
-
-constexpr std::string_view kUsage =
-    "usage: ganglion-cuba [--seconds S] [--threads N|auto] [--seed K] [--core-size C] [--spikes FILE]\n"
-    "                     [--energy PROFILE]...\n"
-    "\n"
-    "Runs the CUBA benchmark network (Brette et al. 2007, benchmark 2): 4000 current-based LIF neurons,\n"
-    "3200 excitatory and 800 inhibitory, connection probability 0.02, dt 0.1 ms.\n"
-    "\n"
-    "  --seconds S       model time to simulate, in seconds (default 1)\n"
-    "  --threads N|auto  worker threads (default auto: one per 50 000 neurons, at most one per core of\n"
-    "                    the network and of the machine); spikes are identical at any N\n"
-    "  --seed K          network seed: initial membrane potentials and connectivity (default 1)\n"
-    "  --core-size C     neurons per core (default 800: 5 cores within Loihi's 1024 compartments);\n"
-    "                    0 puts the whole network on one core, without Loihi's limits\n"
-    "  --spikes FILE     write spikes as CSV: header tick,neuron; neuron is the global id 0..3999\n"
-    "  --energy PROFILE  price the counts with an energy profile (a name such as loihi, truenorth,\n"
-    "                    spinnaker, spinnaker2, paper, or a .json file); may repeat; default loihi\n"
-    "  --help            print this help and exit\n"
-    "  --version         print the version and exit\n"
-    "\n"
-    "Prints one 'key: value' a line: spikes, mean_rate_hz, synaptic_operations, simulation_seconds\n"
-    "(the run alone), then the network's size, then the energy report.\n"
-    "Exit status: 0 success, 1 run or file error, 2 bad flags or values.\n";
-
-class UsageError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
+constexpr double kMaxSeconds = 1e8;    // 10^12 ticks
 
 struct Options {
   double seconds = 1.0;
@@ -75,67 +48,43 @@ struct Options {
   std::uint32_t core_size = 800;  // neurons per core; 0 = one core without limits
   std::string spikes_file;
   std::vector<std::string> energy_profiles;
-  bool help = false;
-  bool version = false;
 };
 
-template <class T>
-T parse_integer(std::string_view flag, std::string_view text, T min, T max) {
-  if (const auto value = runtime::parse_integer_flag<T>(text, min, max)) return *value;
-  throw UsageError(runtime::integer_flag_message(flag, text, min, max));
+CLI::Validator not_empty(std::string what) {
+  return CLI::Validator(
+      [what](std::string& text) -> std::string { return text.empty() ? "expected " + what + ", got ''" : std::string(); },
+      "", "");
 }
 
-double parse_seconds(std::string_view flag, std::string_view text) {
-  double value = 0.0;
-  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
-  if (error != std::errc{} || end != text.data() + text.size() || !std::isfinite(value) || value <= 0.0) {
-    throw UsageError(std::string(flag) + ": expected a positive number of seconds, got '" + std::string(text) + "'");
-  }
-  if (value / kTickSeconds > 1e12) throw UsageError(std::string(flag) + ": " + std::string(text) + " s is too long");
-  return value;
-}
-
-Options parse_options(int argc, char** argv) {
-  Options options;
-  for (int i = 1; i < argc; ++i) {
-    std::string_view flag = argv[i];
-    std::string_view value;
-    bool inline_value = false;
-    if (const auto eq = flag.find('='); flag.starts_with("--") && eq != std::string_view::npos) {
-      value = flag.substr(eq + 1);
-      flag = flag.substr(0, eq);
-      inline_value = true;
-    }
-    const auto take = [&]() -> std::string_view {
-      if (inline_value) return value;
-      if (i + 1 >= argc) throw UsageError(std::string(flag) + ": needs a value");
-      return argv[++i];
-    };
-    if (flag == "--help" || flag == "-h") {
-      options.help = true;
-    } else if (flag == "--version") {
-      options.version = true;
-    } else if (flag == "--seconds") {
-      options.seconds = parse_seconds(flag, take());
-    } else if (flag == "--threads") {
-      const std::string_view text = take();
-      options.threads = text == "auto" ? 0 : parse_integer<unsigned>(flag, text, 1, runtime::kMaxThreads);
-    } else if (flag == "--seed") {
-      options.seed = parse_integer<std::uint64_t>(flag, take(), 0, std::numeric_limits<std::uint64_t>::max());
-    } else if (flag == "--core-size") {
-      options.core_size = parse_integer<std::uint32_t>(flag, take(), 0, std::numeric_limits<std::uint32_t>::max());
-    } else if (flag == "--spikes") {
-      options.spikes_file = std::string(take());
-      if (options.spikes_file.empty()) throw UsageError("--spikes: needs a file name");
-    } else if (flag == "--energy") {
-      options.energy_profiles.emplace_back(take());
-      if (options.energy_profiles.back().empty()) throw UsageError("--energy: needs a profile name or file");
-    } else {
-      throw UsageError("unknown flag '" + std::string(flag) + "' (see --help)");
-    }
-  }
-  if (options.energy_profiles.empty()) options.energy_profiles.emplace_back("loihi");
-  return options;
+void add_options(CLI::App& app, Options& options) {
+  app.set_version_flag("--version", std::string("ganglion-cuba ") + GANGLION_VERSION);
+  cli::add_number(app, "--seconds", options.seconds, 0.0, kMaxSeconds, true,
+                  "model time to simulate, in seconds, in (0, 100000000] (default 1)")
+      ->type_name("S");
+  cli::add_threads(app, options.threads,
+                   "worker threads (default auto: one per 50 000 neurons, at most one per core of the network and of "
+                   "the machine); spikes are identical at any count");
+  cli::add_integer<std::uint64_t>(app, "--seed", options.seed, 0, std::numeric_limits<std::uint64_t>::max(),
+                                  "network seed: initial membrane potentials and connectivity (default 1)")
+      ->type_name("K");
+  cli::add_integer<std::uint32_t>(app, "--core-size", options.core_size, 0, std::numeric_limits<std::uint32_t>::max(),
+                                  "neurons per core (default 800: 5 cores within Loihi's 1024 compartments); 0 puts "
+                                  "the whole network on one core, without Loihi's limits")
+      ->type_name("C");
+  app.add_option("--spikes", options.spikes_file,
+                 "write spikes as CSV: header tick,neuron; neuron is the global id 0..3999")
+      ->check(not_empty("a file name"))
+      ->type_name("FILE");
+  app.add_option("--energy", options.energy_profiles,
+                 "price the counts with an energy profile (a name such as loihi, truenorth, spinnaker, spinnaker2, "
+                 "paper, or a .json file); may repeat; default loihi")
+      ->allow_extra_args(false)
+      ->check(not_empty("a profile name or file"))
+      ->type_name("PROFILE");
+  app.footer(
+      "Prints one 'key: value' a line: spikes, mean_rate_hz, synaptic_operations, simulation_seconds (the run "
+      "alone), then the network's size, then the energy report.\n"
+      "Exit status: 0 success, 1 run or file error, 2 bad flags or values.");
 }
 
 void write_spikes(const std::string& file, const std::vector<std::pair<ganglion::Tick, ganglion::NeuronId>>& spikes) {
@@ -161,16 +110,7 @@ double process_cpu_seconds() {
   return static_cast<double>(now.tv_sec) + 1e-9 * static_cast<double>(now.tv_nsec);
 }
 
-int run(const Options& options) {
-  // Profiles first: a bad name is a usage error and should not cost a run.
-  std::vector<runtime::EnergyProfile> profiles;
-  for (const auto& name : options.energy_profiles) {
-    try {
-      profiles.push_back(runtime::find_energy_profile(name));
-    } catch (const ganglion::ConfigError& e) {
-      throw UsageError(std::string("--energy: ") + e.what());
-    }
-  }
+int run(const Options& options, const std::vector<runtime::EnergyProfile>& profiles) {
 
   kernels::CubaNetworkOptions network_options;
   network_options.seed = options.seed;
@@ -236,25 +176,24 @@ int run(const Options& options) {
 int main(int argc, char** argv) {
   runtime::install_stop_signals();
   Options options;
+  CLI::App app(
+      "Runs the CUBA benchmark network (Brette et al. 2007, benchmark 2): 4000 current-based LIF neurons, 3200 "
+      "excitatory and 800 inhibitory, connection probability 0.02, dt 0.1 ms.",
+      "ganglion-cuba");
+  add_options(app, options);
+  if (const auto exit = cli::parse_command_line(app, cli::arguments(argc, argv), std::cout, std::cerr)) return *exit;
+  if (options.energy_profiles.empty()) options.energy_profiles.emplace_back("loihi");
+  // Profiles first: a bad name is a usage error and should not cost a run.
+  std::vector<runtime::EnergyProfile> profiles;
+  for (const auto& name : options.energy_profiles) {
+    try {
+      profiles.push_back(runtime::find_energy_profile(name));
+    } catch (const ganglion::ConfigError& e) {
+      return cli::report_usage_error(app, std::string("--energy: ") + e.what(), std::cerr);
+    }
+  }
   try {
-    options = parse_options(argc, argv);
-  } catch (const UsageError& e) {
-    std::cerr << "ganglion-cuba: " << e.what() << "\n";
-    return 2;
-  }
-  if (options.help) {
-    std::cout << kUsage;
-    return 0;
-  }
-  if (options.version) {
-    std::cout << "ganglion-cuba " << GANGLION_VERSION << "\n";
-    return 0;
-  }
-  try {
-    return run(options);
-  } catch (const UsageError& e) {
-    std::cerr << "ganglion-cuba: " << e.what() << "\n";
-    return 2;
+    return run(options, profiles);
   } catch (const std::bad_alloc&) {
     std::cerr << "ganglion-cuba: out of memory (the network does not fit)\n";
     return 1;
