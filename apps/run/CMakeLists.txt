@@ -2,11 +2,12 @@
 add_executable(ganglion_run main.cc run_dashboard.cc)
 # GCC 12's false positive inside Boost.Asio's epoll reactor, as for apps/dashboard.
 set_source_files_properties(run_dashboard.cc PROPERTIES COMPILE_OPTIONS -Wno-null-dereference)
-target_link_libraries(ganglion_run PRIVATE ganglion::circuit ganglion::kernels ganglion::runtime ganglion::dashboard
-  nlohmann_json::nlohmann_json ganglion_warnings)
+target_link_libraries(ganglion_run PRIVATE ganglion::cli ganglion::circuit ganglion::kernels ganglion::runtime
+  ganglion::dashboard nlohmann_json::nlohmann_json ganglion_warnings)
 target_compile_definitions(ganglion_run PRIVATE GANGLION_VERSION="${PROJECT_VERSION}")
 # MODEL.nir runs through ganglion::nir when the build has it (kernels/nir needs HDF5).
 if(TARGET ganglion::nir)
+  target_sources(ganglion_run PRIVATE nir_command.cc)
   target_link_libraries(ganglion_run PRIVATE ganglion::nir)
   target_compile_definitions(ganglion_run PRIVATE GANGLION_HAVE_NIR=1)
 endif()
@@ -39,8 +40,37 @@ if(GANGLION_BUILD_TESTS)
            COMMAND ${GANGLION_PYTHON3} ${PROJECT_SOURCE_DIR}/tests/plot/ganglion_plot_test.py ${run_command}
                    ${CMAKE_CURRENT_SOURCE_DIR}/ganglion-plot ${CMAKE_CURRENT_BINARY_DIR}/plot_test)
   set_tests_properties(ganglion_plot.draws_run_folders PROPERTIES LABELS apps ENVIRONMENT MPLBACKEND=Agg)
-  add_test(NAME ganglion_run.rejects_unknown_flag COMMAND ganglion_run x.yaml --tick 3)
-  set_tests_properties(ganglion_run.rejects_unknown_flag PROPERTIES LABELS apps WILL_FAIL ON)
+  # Usage errors: exit 2, the one refusal form (apps/common/cli.h) on stderr; --help: exit 0 on stdout.
+  ganglion_exit_test(ganglion_run.rejects_unknown_flag ganglion_run 2 stderr
+    [[^ganglion-run: unexpected arguments '--tick' '3' \(see ganglion-run --help\)]] x.yaml --ticks 3 --out x --tick 3)
+  ganglion_exit_test(ganglion_run.rejects_ticks_that_do_not_fit_64_bits ganglion_run 2 stderr
+    [[^ganglion-run: --ticks: expected an integer in \[1, 1099511627776\], got '99999999999999999999' \(see ganglion-run --help\)]]
+    x.yaml --ticks 99999999999999999999 --out x)
+  ganglion_exit_test(ganglion_run.rejects_threads_past_the_bound ganglion_run 2 stderr
+    [[^ganglion-run: --threads: expected auto or an integer in \[1, 256\], got '100000' \(see ganglion-run --help\)]]
+    x.yaml --ticks 3 --out x --threads 100000)
+  ganglion_exit_test(ganglion_run.rejects_a_period_without_a_unit ganglion_run 2 stderr
+    [[^ganglion-run: --realtime: expected a positive period with a unit \(ns, us, ms, s\) of at most 1 hour, e\.g\. 10ms, got '10' \(see ganglion-run --help\)]]
+    x.yaml --ticks 3 --out x --realtime 10)
+  ganglion_exit_test(ganglion_run.requires_the_run_folder ganglion_run 2 stderr
+    [[^ganglion-run: --out is required \(see ganglion-run --help\)]] x.yaml --ticks 3)
+  ganglion_exit_test(ganglion_run.help_is_exit_0_on_stdout ganglion_run 0 stdout
+    "^Runs a ganglion circuit file .*\nUsage: ganglion-run \\[OPTIONS\\] CIRCUIT\n.*--ticks N REQUIRED .*--threads T\\|auto .*--set NAME=VALUE .*exit codes: 0 ok, 1 run failed, 2 usage error, 3 circuit/plug-in/profile rejected"
+    --help)
+  if(TARGET ganglion::nir)
+    ganglion_exit_test(ganglion_run.nir_rejects_ticks_past_the_bound ganglion_run 2 stderr
+      [[^ganglion-run: --ticks: expected an integer in \[1, 4294967296\], got '99999999999999999999' \(see ganglion-run --help\)]]
+      m.nir --dt 1e-4 --ticks 99999999999999999999 --out x)
+    ganglion_exit_test(ganglion_run.nir_rejects_threads_past_the_bound ganglion_run 2 stderr
+      [[^ganglion-run: --threads: expected auto or an integer in \[1, 256\], got '100000' \(see ganglion-run --help\)]]
+      m.nir --dt 1e-4 --ticks 3 --out x --threads 100000)
+    ganglion_exit_test(ganglion_run.nir_refuses_the_updated_order_with_exact_integration ganglion_run 2 stderr
+      [[^ganglion-run: --current updated is an Euler order; --integration exact moves the current and v together \(see ganglion-run --help\)]]
+      m.nir --dt 1e-4 --ticks 3 --out x --current updated --integration exact)
+    ganglion_exit_test(ganglion_run.nir_help_is_exit_0_on_stdout ganglion_run 0 stdout
+      "^Runs a NIR graph file .*\nUsage: ganglion-run \\[OPTIONS\\] MODEL\\.nir\n.*--dt SECONDS REQUIRED .*--input \\[NAME=\\]FILE .*exit codes: 0 ok, 1 run failed, 2 usage error, 3 model/input/profile rejected"
+      m.nir --help)
+  endif()
   add_test(NAME ganglion_run.plugin_model
            COMMAND ganglion_run ${PROJECT_SOURCE_DIR}/tests/data/circuits/izhikevich_rs.yaml --ticks 100
                    --out ${CMAKE_CURRENT_BINARY_DIR}/runs/izhikevich --force

@@ -1,8 +1,8 @@
 // ganglion-run — runs a circuit file (docs/circuits.md) and reports its energy.
-// A model file ending in .nir is a NIR graph instead: kernels/nir/run_nir.h has its flags (docs/nir.md).
+// A model file ending in .nir is a NIR graph instead: apps/run/nir_command.h has its flags (docs/nir.md).
 //
-//   ganglion-run CIRCUIT --ticks N --out DIR [--seed S] [--threads T] [--realtime PERIOD]
-//                [--plugin PATH]... [--set NAME=VALUE]... [--serve [ADDR:]PORT] [--quiet]
+//   ganglion-run CIRCUIT --ticks N --out DIR [--seed S] [--threads T|auto] [--realtime PERIOD]
+//                [--plugin PATH]... [--set NAME=VALUE]... [--force] [--serve [ADDR:]PORT] [--quiet]
 //
 // Writes into DIR: what the circuit's recorders name, actuators.csv when it binds actuators,
 // final_weights.csv when it has plastic connections (kernels/circuit/session.h), energy.json
@@ -10,18 +10,23 @@
 // resolved circuit and the run's flags), and with --serve the dashboard's control token, dashboard_token
 // (apps/run/run_dashboard.h).
 // Prints the energy report. Exit codes: 0 success; 1 the run failed (I/O, a runtime error);
-// 2 usage error (flags); 3 the circuit, a plug-in or an energy profile was rejected.
+// 2 usage error (flags, printed as apps/common/cli.h does, or a busy --out folder); 3 the circuit, a plug-in
+// or an energy profile was rejected.
 #include <algorithm>
+#include <charconv>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <new>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
+#include "apps/common/cli.h"
 #include "apps/run/run_dashboard.h"
 #include "kernels/builtin_registry.h"
 #include "kernels/circuit/circuit.h"
@@ -37,7 +42,7 @@
 #include "runtime/workload_metrics.h"
 #if GANGLION_HAVE_NIR
 #include "kernels/nir/circuit_graph.h"
-#include "kernels/nir/run_nir.h"
+#include "apps/run/nir_command.h"
 #endif
 
 namespace {
@@ -47,37 +52,8 @@ using namespace ganglion;
 
 constexpr int kExitOk = 0;
 constexpr int kExitRunFailed = 1;
-constexpr int kExitUsage = 2;
 constexpr int kExitRejected = 3;
-
-constexpr const char* kUsage = R"(usage: ganglion-run CIRCUIT --ticks N --out DIR [options]
-
-Runs a ganglion circuit file (format ganglion-circuit/1, see docs/circuits.md).
-
-required:
-  CIRCUIT              the circuit file (YAML)
-  --ticks N            ticks to run (N >= 1)
-  --out DIR            run folder; created if missing, refused (exit 2) if it holds anything.
-                       Nothing is written outside it.
-options:
-  --seed S             network seed (overrides the circuit's network.seed)
-  --threads T|auto     worker threads (default auto: one per 50 000 neurons, at most one per core of the
-                       network and of the machine; results are identical at any count)
-  --realtime PERIOD    pace ticks in real time, e.g. 10ms, 500us, 1s (default: free-running)
-  --plugin PATH        load a plug-in shared library first (repeatable)
-  --set NAME=VALUE     override a circuit parameter from its params block (repeatable)
-  --force              empty an existing --out folder first (a fresh start)
-  --serve [ADDR:]PORT  the live dashboard on http://ADDR:PORT/ (loopback unless ADDR is given; port 0 picks
-                       a free one): rasters of the recorded groups and the energy ledger; pause, resume and
-                       stop with the token in DIR/dashboard_token (docs/dashboard.md)
-  --quiet              do not print the energy report
-  --help, --version
-exit codes: 0 ok, 1 run failed, 2 usage error, 3 circuit/plug-in/profile rejected
-)";
-
-struct UsageError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
+using cli::kExitUsage;
 
 struct Options {
   fs::path circuit;
@@ -93,94 +69,117 @@ struct Options {
   std::optional<std::string> serve;  // --serve [ADDR:]PORT
 };
 
-std::uint64_t parse_unsigned(const std::string& flag, const std::string& text, std::uint64_t min, std::uint64_t max) {
-  if (const auto value = runtime::parse_integer_flag<std::uint64_t>(text, min, max)) return *value;
-  throw UsageError(runtime::integer_flag_message(flag, text, min, max));
-}
+constexpr double kMaxPeriodNs = 3.6e12;  // an hour a tick
 
-std::chrono::nanoseconds parse_period(const std::string& text) {
+// "10ms": a positive number (std::from_chars) with a unit, ns, us, ms or s, at most an hour.
+std::optional<std::chrono::nanoseconds> read_period(const std::string& text) {
   struct Unit {
     const char* suffix;
     double ns;
   };
   for (const Unit unit : {Unit{"ns", 1.0}, Unit{"us", 1e3}, Unit{"ms", 1e6}, Unit{"s", 1e9}}) {
-    const std::string suffix = unit.suffix;
-    if (text.size() > suffix.size() && text.compare(text.size() - suffix.size(), suffix.size(), suffix) == 0) {
-      const std::string number = text.substr(0, text.size() - suffix.size());
-      std::size_t used = 0;
-      double value = 0.0;
-      try {
-        value = std::stod(number, &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used == number.size() && used > 0 && value > 0.0 && value * unit.ns <= 3.6e12) {
-        return std::chrono::nanoseconds(static_cast<std::int64_t>(value * unit.ns));
-      }
-      break;
-    }
+    const std::string_view suffix = unit.suffix;
+    if (!text.ends_with(suffix) || text.size() == suffix.size()) continue;
+    const char* end = text.data() + text.size() - suffix.size();
+    double value = 0.0;
+    const auto [ptr, error] = std::from_chars(text.data(), end, value);
+    if (error != std::errc{} || ptr != end || !(value > 0.0) || value * unit.ns > kMaxPeriodNs) return std::nullopt;
+    return std::chrono::nanoseconds(static_cast<std::int64_t>(value * unit.ns));
   }
-  throw UsageError("--realtime expects a positive period with a unit (ns, us, ms, s), e.g. 10ms; got '" + text + "'");
+  return std::nullopt;
 }
 
-std::optional<Options> parse(int argc, char** argv) {
-  Options o;
-  bool have_ticks = false;
-  std::vector<std::string> args(argv + 1, argv + argc);
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    auto value = [&]() -> const std::string& {
-      if (i + 1 >= args.size()) throw UsageError(a + " needs a value");
-      return args[++i];
-    };
-    if (a == "--help" || a == "-h") {
-      std::cout << kUsage;
-      return std::nullopt;
-    } else if (a == "--version") {
-      std::cout << "ganglion-run " << GANGLION_VERSION << " (plug-in API " << runtime::kPluginApiVersion << ")\n";
-      return std::nullopt;
-    } else if (a == "--ticks") {
-      o.ticks = static_cast<std::int64_t>(parse_unsigned(a, value(), 1, 1ULL << 40));
-      have_ticks = true;
-    } else if (a == "--seed") {
-      o.seed = parse_unsigned(a, value(), 0, static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max()));
-    } else if (a == "--threads") {
-      const std::string text = value();
-      o.threads = text == "auto" ? 0 : static_cast<unsigned>(parse_unsigned(a, text, 1, 256));
-    } else if (a == "--out") {
-      o.out = value();
-    } else if (a == "--realtime") {
-      o.realtime = parse_period(value());
-    } else if (a == "--plugin") {
-      o.plugins.emplace_back(value());
-    } else if (a == "--set") {
-      const std::string& kv = value();
-      const auto eq = kv.find('=');
-      if (eq == std::string::npos || eq == 0) throw UsageError("--set expects NAME=VALUE, got '" + kv + "'");
-      o.overrides.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
-    } else if (a == "--quiet") {
-      o.quiet = true;
-    } else if (a == "--force") {
-      o.force = true;
-    } else if (a == "--serve") {
-      o.serve = value();
-      try {
-        apps::dashboard::parse_listen_address(*o.serve);
-      } catch (const ConfigError& e) {
-        throw UsageError(e.what());
-      }
-    } else if (!a.empty() && a[0] == '-') {
-      throw UsageError("unknown flag '" + a + "' (see --help)");
-    } else if (o.circuit.empty()) {
-      o.circuit = a;
-    } else {
-      throw UsageError("more than one circuit file given: '" + o.circuit.string() + "' and '" + a + "'");
-    }
+// --realtime PERIOD, rewritten to its whole nanoseconds.
+CLI::Validator period() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        const auto value = read_period(text);
+        if (!value || value->count() == 0) {
+          return "expected a positive period with a unit (ns, us, ms, s) of at most 1 hour, e.g. 10ms, got '" + text +
+                 "'";
+        }
+        text = std::to_string(value->count());
+        return {};
+      },
+      "", "");
+}
+
+// --set NAME=VALUE: a name before the first '='.
+CLI::Validator name_equals_value() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        const auto eq = text.find('=');
+        if (eq == std::string::npos || eq == 0) return "expected NAME=VALUE, got '" + text + "'";
+        return {};
+      },
+      "", "");
+}
+
+// The flags of a circuit run (the file's header has them); std::nullopt: go on and run, else the exit code.
+std::optional<int> parse(const std::vector<std::string>& args, Options& o) {
+  CLI::App app("Runs a ganglion circuit file (format ganglion-circuit/1, see docs/circuits.md). A MODEL.nir in "
+               "place of the circuit runs a NIR graph instead: ganglion-run MODEL.nir --help has its flags "
+               "(docs/nir.md).",
+               "ganglion-run");
+  app.set_version_flag("--version", std::string("ganglion-run ") + GANGLION_VERSION + " (plug-in API " +
+                                        std::to_string(runtime::kPluginApiVersion) + ")");
+  std::uint64_t seed = 0;
+  std::int64_t realtime_ns = 0;
+  std::vector<std::string> plugins, overrides;
+  std::string serve;
+  app.add_option("CIRCUIT", o.circuit, "the circuit file (YAML)")->required()->type_name("");
+  cli::add_integer<std::int64_t>(app, "--ticks", o.ticks, 1, runtime::kMaxTicks, "ticks to run, in [1, 2^40]")
+      ->required();
+  app.add_option("--out", o.out,
+                 "run folder; created if missing, refused (exit 2) if it holds anything. Nothing is written outside it.")
+      ->required()
+      ->type_name("DIR");
+  CLI::Option* seed_flag =
+      cli::add_integer<std::uint64_t>(app, "--seed", seed, 0, std::numeric_limits<std::int64_t>::max(),
+                                      "network seed, in [0, 2^63 - 1] (overrides the circuit's network.seed)")
+          ->type_name("S");
+  cli::add_threads(app, o.threads,
+                   "worker threads (default auto: one per 50 000 neurons, at most one per core of the network and of "
+                   "the machine; results are identical at any count)");
+  CLI::Option* realtime_flag =
+      app.add_option("--realtime", realtime_ns,
+                     "pace ticks in real time, e.g. 10ms, 500us, 1s; at most 1 hour (default: free-running)")
+          ->transform(period())
+          ->type_name("PERIOD");
+  app.add_option("--plugin", plugins, "load a plug-in shared library first (repeatable)")
+      ->allow_extra_args(false)
+      ->type_name("PATH");
+  app.add_option("--set", overrides, "override a circuit parameter from its params block (repeatable)")
+      ->allow_extra_args(false)
+      ->check(name_equals_value())
+      ->type_name("NAME=VALUE");
+  app.add_flag("--force", o.force, "empty an existing --out folder first (a fresh start)");
+  CLI::Option* serve_flag =
+      app.add_option("--serve", serve,
+                     "the live dashboard on http://ADDR:PORT/ (loopback unless ADDR is given; port 0 picks a free "
+                     "one): rasters of the recorded groups and the energy ledger; pause, resume and stop with the "
+                     "token in DIR/dashboard_token (docs/dashboard.md)")
+          ->type_name("[ADDR:]PORT");
+  app.add_flag("--quiet", o.quiet, "do not print the energy report");
+  app.footer("exit codes: 0 ok, 1 run failed, 2 usage error, 3 circuit/plug-in/profile rejected");
+  if (const auto exit = cli::parse_command_line(app, args, std::cout, std::cerr)) return exit;
+
+  if (seed_flag->count() > 0) o.seed = seed;
+  if (realtime_flag->count() > 0) o.realtime = std::chrono::nanoseconds(realtime_ns);
+  o.plugins.assign(plugins.begin(), plugins.end());
+  for (const std::string& kv : overrides) {
+    const auto eq = kv.find('=');
+    o.overrides.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
   }
-  if (o.circuit.empty()) throw UsageError("no circuit file given (see --help)");
-  if (!have_ticks) throw UsageError("--ticks N is required");
-  if (o.out.empty()) throw UsageError("--out DIR is required");
-  return o;
+  if (serve_flag->count() > 0) {
+    try {
+      apps::dashboard::parse_listen_address(serve);
+    } catch (const ConfigError& e) {
+      return cli::report_usage_error(app, e.what(), std::cerr);
+    }
+    o.serve = serve;
+  }
+  return std::nullopt;
 }
 
 void write_json(const fs::path& path, const nlohmann::json& json) {
@@ -193,27 +192,20 @@ void write_json(const fs::path& path, const nlohmann::json& json) {
 
 int main(int argc, char** argv) {
   runtime::install_stop_signals();
-  const std::vector<std::string> args(argv + 1, argv + argc);
+  const std::vector<std::string> args = cli::arguments(argc, argv);
   const bool nir = std::any_of(args.begin(), args.end(), [](const std::string& a) {
     return a.size() > 4 && a[0] != '-' && a.compare(a.size() - 4, 4, ".nir") == 0;
   });
   if (nir) {
 #if GANGLION_HAVE_NIR
-    return nir::run_nir_command(args, std::cout, std::cerr);
+    return apps::run::run_nir_command(args, std::cout, std::cerr);
 #else
     std::cerr << "ganglion-run: this build has no NIR support (it needs the HDF5 C library, libhdf5-dev)\n";
     return kExitUsage;
 #endif
   }
-  std::optional<Options> options;
-  try {
-    options = parse(argc, argv);
-  } catch (const UsageError& e) {
-    std::cerr << "ganglion-run: " << e.what() << '\n';
-    return kExitUsage;
-  }
-  if (!options) return kExitOk;
-  const Options& o = *options;
+  Options o;
+  if (const auto exit = parse(args, o)) return *exit;
 
   runtime::Registry registry;
   circuit::Circuit circuit;

@@ -2,11 +2,9 @@
 
 #include <filesystem>
 #include <fstream>
-#include <iostream>
+#include <ostream>
 #include <new>
 #include <nlohmann/json.hpp>
-#include <optional>
-#include <stdexcept>
 
 #include "kernels/builtin_registry.h"
 #include "kernels/nir/importer.h"
@@ -14,7 +12,6 @@
 #include "runtime/atomic_file.h"
 #include "runtime/energy_profile.h"
 #include "runtime/energy_report.h"
-#include "runtime/integer_flag.h"
 #include "runtime/run_folder.h"
 #include "runtime/simulator.h"
 #include "runtime/stop_signals.h"
@@ -27,140 +24,8 @@ namespace fs = std::filesystem;
 
 constexpr int kExitOk = 0;
 constexpr int kExitRunFailed = 1;
-constexpr int kExitUsage = 2;
+constexpr int kExitUsage = 2;  // the --out folder is busy or another program's
 constexpr int kExitRejected = 3;
-
-constexpr const char* kUsage = R"(usage: ganglion-run MODEL.nir --dt SECONDS --ticks N --out DIR [options]
-
-Runs a NIR graph file (HDF5, NIR 0.2 to 1.0.7 and later; see docs/nir.md).
-
-required:
-  MODEL.nir            the graph
-  --dt SECONDS         the time step; NIR files carry none (1e-4 for the NIR paper's graphs)
-  --ticks N            NIR steps to run (N >= 1)
-  --out DIR            run folder; created if missing, refused (exit 2) if it holds anything
-  --force              empty an existing --out folder first (a fresh start)
-options:
-  --input FILE.npy     the array for the graph's only Input node, shape (N, *shape), values 0/1
-  --input NAME=FILE    the array for the Input node NAME (repeatable)
-  --threads T|auto     worker threads (default auto: one per 50 000 neurons, at most one per core of the
-                       network and of the machine; results are identical at any count)
-  --seed S             network seed (default 1)
-  --reset MODE         value (default: v = v_reset, NIR >= 1.0.6) or subtract (v = v - v_threshold)
-  --current ORDER      previous (default: NIR's reference Euler) or updated (snnTorch, Norse, Lava)
-  --integration METHOD euler (default, as NIR's reference) or exact (the ODEs solved over each step,
-                       input held; LI, LIF, CubaLI, CubaLIF; not with --current updated)
-  --energy PROFILE     energy profile name or path (repeatable; default loihi)
-  --quiet              do not print the energy report
-exit codes: 0 ok, 1 run failed, 2 usage error, 3 model/input/profile rejected
-)";
-
-struct UsageError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
-
-struct Options {
-  fs::path model;
-  double dt = 0.0;
-  std::int64_t ticks = 0;
-  fs::path out;
-  std::vector<std::pair<std::string, fs::path>> inputs;  // name ("" = the only Input), file
-  unsigned threads = 0;  // 0: auto (runtime::auto_thread_count)
-  std::uint64_t seed = 1;
-  kernels::NirNeuron::Reset reset = kernels::NirNeuron::Reset::kToValue;
-  kernels::NirNeuron::Current current = kernels::NirNeuron::Current::kPrevious;
-  kernels::NirNeuron::Integration integration = kernels::NirNeuron::Integration::kEuler;
-  std::vector<std::string> energy;
-  bool quiet = false;
-  bool force = false;  // --force: empty an existing --out folder instead of refusing it
-};
-
-std::uint64_t parse_unsigned(const std::string& flag, const std::string& text, std::uint64_t min, std::uint64_t max) {
-  if (const auto value = runtime::parse_integer_flag<std::uint64_t>(text, min, max)) return *value;
-  throw UsageError(runtime::integer_flag_message(flag, text, min, max));
-}
-
-std::optional<Options> parse(const std::vector<std::string>& args, std::ostream& out) {
-  Options o;
-  bool have_ticks = false;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    auto value = [&]() -> const std::string& {
-      if (i + 1 >= args.size()) throw UsageError(a + " needs a value");
-      return args[++i];
-    };
-    if (a == "--help" || a == "-h") {
-      out << kUsage;
-      return std::nullopt;
-    } else if (a == "--dt") {
-      const std::string& text = value();
-      std::size_t used = 0;
-      try {
-        o.dt = std::stod(text, &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used == 0 || used != text.size() || !(o.dt > 0.0) || o.dt > 1e6) {
-        throw UsageError("--dt expects a positive number of seconds, e.g. 1e-4; got '" + text + "'");
-      }
-    } else if (a == "--ticks") {
-      o.ticks = static_cast<std::int64_t>(parse_unsigned(a, value(), 1, 1ULL << 32));
-      have_ticks = true;
-    } else if (a == "--out") {
-      o.out = value();
-    } else if (a == "--input") {
-      const std::string& spec = value();
-      const auto eq = spec.find('=');
-      if (eq == 0) throw UsageError("--input expects FILE.npy or NAME=FILE.npy, got '" + spec + "'");
-      if (eq == std::string::npos) {
-        o.inputs.emplace_back("", spec);
-      } else {
-        o.inputs.emplace_back(spec.substr(0, eq), spec.substr(eq + 1));
-      }
-    } else if (a == "--threads") {
-      const std::string text = value();
-      o.threads = text == "auto" ? 0 : static_cast<unsigned>(parse_unsigned(a, text, 1, 256));
-    } else if (a == "--seed") {
-      o.seed = parse_unsigned(a, value(), 0, static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max()));
-    } else if (a == "--reset") {
-      const std::string& mode = value();
-      const auto reset = kernels::NirNeuron::parse_reset(mode);
-      if (!reset) throw UsageError("--reset expects value or subtract, got '" + mode + "'");
-      o.reset = *reset;
-    } else if (a == "--current") {
-      const std::string& order = value();
-      const auto current = kernels::NirNeuron::parse_current(order);
-      if (!current) throw UsageError("--current expects previous or updated, got '" + order + "'");
-      o.current = *current;
-    } else if (a == "--integration") {
-      const std::string& method = value();
-      const auto integration = kernels::NirNeuron::parse_integration(method);
-      if (!integration) throw UsageError("--integration expects euler or exact, got '" + method + "'");
-      o.integration = *integration;
-    } else if (a == "--energy") {
-      o.energy.push_back(value());
-    } else if (a == "--quiet") {
-      o.quiet = true;
-    } else if (a == "--force") {
-      o.force = true;
-    } else if (!a.empty() && a[0] == '-') {
-      throw UsageError("unknown flag '" + a + "' (see --help)");
-    } else if (o.model.empty()) {
-      o.model = a;
-    } else {
-      throw UsageError("more than one model file given: '" + o.model.string() + "' and '" + a + "'");
-    }
-  }
-  if (o.model.empty()) throw UsageError("no model file given (see --help)");
-  if (!(o.dt > 0.0)) throw UsageError("--dt SECONDS is required: NIR files carry no time step");
-  if (!have_ticks) throw UsageError("--ticks N is required");
-  if (o.out.empty()) throw UsageError("--out DIR is required");
-  if (o.integration == kernels::NirNeuron::Integration::kExact && o.current == kernels::NirNeuron::Current::kUpdated) {
-    throw UsageError("--current updated is an Euler order; --integration exact moves the current and v together");
-  }
-  if (o.energy.empty()) o.energy.push_back("loihi");
-  return o;
-}
 
 std::string shape_text(const std::vector<std::uint64_t>& shape) {
   std::string s = "(";
@@ -169,7 +34,7 @@ std::string shape_text(const std::vector<std::uint64_t>& shape) {
 }
 
 // The arrays for the graph's Input nodes, checked against their shapes.
-std::vector<std::vector<float>> load_inputs(const Options& o, const ImportedGraph& graph) {
+std::vector<std::vector<float>> load_inputs(const NirRunOptions& o, const ImportedGraph& graph) {
   std::vector<std::vector<float>> arrays(graph.inputs.size());
   std::vector<bool> given(graph.inputs.size(), false);
   for (const auto& [name, file] : o.inputs) {
@@ -207,16 +72,8 @@ void write_json(const fs::path& path, const nlohmann::json& json) { runtime::wri
 
 }  // namespace
 
-int run_nir_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
-  std::optional<Options> options;
-  try {
-    options = parse(args, out);
-  } catch (const UsageError& e) {
-    err << "ganglion-run: " << e.what() << '\n';
-    return kExitUsage;
-  }
-  if (!options) return kExitOk;
-  const Options& o = *options;
+int run_nir(const NirRunOptions& o, std::ostream& out, std::ostream& err) {
+  const std::vector<std::string> profile_names = o.energy.empty() ? std::vector<std::string>{"loihi"} : o.energy;
   ImportedGraph graph;
   std::vector<std::vector<float>> inputs;
   std::vector<runtime::EnergyProfile> profiles;
@@ -229,7 +86,7 @@ int run_nir_command(const std::vector<std::string>& args, std::ostream& out, std
     import_options.seed = o.seed;
     graph = import_nir(read_nir(o.model), import_options);
     inputs = load_inputs(o, graph);
-    for (const auto& name : o.energy) profiles.push_back(runtime::find_energy_profile(name));
+    for (const auto& name : profile_names) profiles.push_back(runtime::find_energy_profile(name));
   } catch (const ConfigError& e) {
     err << "ganglion-run: " << e.what() << '\n';
     return kExitRejected;
@@ -290,7 +147,7 @@ int run_nir_command(const std::vector<std::string>& args, std::ostream& out, std
         {"run", {{"steps", o.ticks}, {"latency_ticks", graph.latency}, {"ticks_run", result.ticks_run},
                  {"seed", o.seed}, {"threads", threads},
                  {"threads_requested", o.threads != 0 ? nlohmann::json(o.threads) : nlohmann::json("auto")}}},
-        {"energy_profiles", o.energy},
+        {"energy_profiles", profile_names},
         {"files", files}};
     const int stop = runtime::stop_signal();
     if (stop != 0) config["run"]["stopped_by"] = runtime::signal_name(stop);

@@ -1,4 +1,4 @@
-// `ganglion-run MODEL.nir` (kernels/nir/run_nir.h) writes NeuroBench's metrics (runtime/workload_metrics.h)
+// `ganglion-run MODEL.nir` (nir::run_nir, kernels/nir/run_nir.h) writes NeuroBench's metrics (runtime/workload_metrics.h)
 // into energy.json: on NIR task T1 (one Input → Affine 1×1 → LIF) they are counted by hand.
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -27,9 +27,14 @@ TEST(RunNirMetrics, EnergyJsonHasTheHandCountedNeuroBenchMetricsOfTaskT1) {
   const fs::path out = fs::temp_directory_path() / ("ganglion-run-nir-metrics-" + std::to_string(::getpid()));
   fs::remove_all(out);
   std::ostringstream stdout_text, stderr_text;
-  const int status = run_nir_command({test_file("t1_lif.nir").string(), "--dt", "1e-4", "--ticks", "1000", "--input",
-                                      test_file("t1_input.npy").string(), "--quiet", "--out", out.string()},
-                                     stdout_text, stderr_text);
+  NirRunOptions options;
+  options.model = test_file("t1_lif.nir");
+  options.dt = 1e-4;
+  options.ticks = 1000;
+  options.inputs = {{"", test_file("t1_input.npy")}};
+  options.quiet = true;
+  options.out = out;
+  const int status = run_nir(options, stdout_text, stderr_text);
   ASSERT_EQ(status, 0) << stderr_text.str();
   std::ifstream in(out / "energy.json");
   const nlohmann::json energy = nlohmann::json::parse(in);
