@@ -15,13 +15,18 @@
 //   ganglion-nir convert IN.nir OUT.yaml --dt SECONDS [--reset MODE] [--current ORDER] [--integration METHOD]
 //       imports the graph as ganglion-run does and writes its network as a circuit file
 //       (kernels/nir/circuit_writer.h), with the graph itself in its `nir:` section.
-// Exit codes: 0 ok, 2 usage error, 3 a file was rejected (the message names it and what was expected).
+//   Each command has its own --help (apps/common/cli.h); --dt is in (0, 1000000] seconds.
+// Exit codes: 0 ok, 2 usage error (apps/common/cli.h's form), 3 a file was rejected (the message names it and
+// what was expected).
 #include <algorithm>
 #include <cstdio>
+#include <functional>
 #include <iostream>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include "apps/common/cli.h"
 #include "kernels/builtin_registry.h"
 #include "kernels/circuit/circuit.h"
 #include "kernels/nir/circuit_writer.h"
@@ -36,14 +41,7 @@ namespace {
 using namespace ganglion;
 
 constexpr int kExitOk = 0;
-constexpr int kExitUsage = 2;
 constexpr int kExitRejected = 3;
-
-constexpr const char* kUsage = R"(usage: ganglion-nir show FILE.nir
-       ganglion-nir convert CIRCUIT.yaml OUT.nir --dt SECONDS [--output GROUP]... [--set NAME=VALUE]...
-       ganglion-nir convert IN.nir OUT.yaml --dt SECONDS [--reset MODE] [--current ORDER] [--integration METHOD]
-       ganglion-nir --help | --version
-)";
 
 bool ends_with(const std::string& text, const char* tail) {
   const std::string t(tail);
@@ -91,119 +89,115 @@ void show_graph(const nir::Graph& graph, const std::string& indent) {
   for (const auto& [from, to] : graph.edges) std::cout << indent << "  " << from << " -> " << to << '\n';
 }
 
-int show(const std::vector<std::string>& args) {
-  if (args.size() != 1) {
-    std::cerr << kUsage;
-    return kExitUsage;
-  }
-  const nir::NirFile file = nir::read_nir(args[0]);
+int show(const std::string& path) {
+  const nir::NirFile file = nir::read_nir(path);
   std::cout << file.file << ": NIR version " << (file.version.empty() ? "(none)" : file.version) << '\n';
   show_graph(file.graph, "");
   return kExitOk;
 }
 
-int convert(const std::vector<std::string>& args) {
-  std::vector<std::string> positional, outputs;
-  std::vector<std::pair<std::string, std::string>> overrides;
+struct ConvertOptions {
+  std::string in, out;
   double dt = 0.0;
-  nir::ImportOptions import_options;
-  bool import_flags = false;  // --reset, --current, --integration: for a .nir input only
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    const bool takes_value = a == "--dt" || a == "--output" || a == "--set" || a == "--reset" || a == "--current" ||
-                             a == "--integration";
-    if (takes_value && i + 1 >= args.size()) {
-      std::cerr << "ganglion-nir: " << a << " needs a value\n";
-      return kExitUsage;
-    }
-    if (a == "--dt") {
-      std::size_t used = 0;
-      try {
-        dt = std::stod(args[++i], &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used == 0 || used != args[i].size() || !(dt > 0.0)) {
-        std::cerr << "ganglion-nir: --dt expects a positive number of seconds, got '" << args[i] << "'\n";
-        return kExitUsage;
-      }
-    } else if (a == "--output") {
-      outputs.push_back(args[++i]);
-    } else if (a == "--set") {
-      const std::string& kv = args[++i];
-      const auto eq = kv.find('=');
-      if (eq == std::string::npos || eq == 0) {
-        std::cerr << "ganglion-nir: --set expects NAME=VALUE, got '" << kv << "'\n";
-        return kExitUsage;
-      }
-      overrides.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
-    } else if (a == "--reset" || a == "--current" || a == "--integration") {
-      const std::string& word = args[++i];
-      bool known = false;
-      if (a == "--reset") {
-        const auto reset = kernels::NirNeuron::parse_reset(word);
-        if ((known = reset.has_value())) import_options.reset = *reset;
-      } else if (a == "--current") {
-        const auto current = kernels::NirNeuron::parse_current(word);
-        if ((known = current.has_value())) import_options.current = *current;
-      } else {
-        const auto integration = kernels::NirNeuron::parse_integration(word);
-        if ((known = integration.has_value())) import_options.integration = *integration;
-      }
-      if (!known) {
-        std::cerr << "ganglion-nir: " << a << " does not take '" << word << "' (see docs/nir.md)\n";
-        return kExitUsage;
-      }
-      import_flags = true;
-    } else if (!a.empty() && a[0] == '-') {
-      std::cerr << "ganglion-nir: unknown flag '" << a << "'\n" << kUsage;
-      return kExitUsage;
-    } else {
-      positional.push_back(a);
-    }
-  }
-  if (positional.size() != 2 || !(dt > 0.0)) {
-    std::cerr << kUsage;
-    return kExitUsage;
-  }
-  const bool to_circuit = ends_with(positional[0], ".nir") && (ends_with(positional[1], ".yaml") || ends_with(positional[1], ".yml"));
+  std::vector<std::string> outputs;    // circuit to NIR: groups whose spikes are Output nodes
+  std::vector<std::string> overrides;  // circuit to NIR: NAME=VALUE
+  std::string reset, current, integration;  // NIR to circuit; empty: not given
+};
+
+CLI::Validator one_of(std::function<bool(const std::string&)> known, std::string expected) {
+  return CLI::Validator(
+      [known, expected](std::string& text) -> std::string {
+        return known(text) ? std::string() : "expected " + expected + ", got '" + text + "'";
+      },
+      "", "");
+}
+
+CLI::Validator name_equals_value() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        const auto eq = text.find('=');
+        return eq == std::string::npos || eq == 0 ? "expected NAME=VALUE, got '" + text + "'" : std::string();
+      },
+      "", "");
+}
+
+void add_convert_options(CLI::App& convert, ConvertOptions& o) {
+  convert.add_option("IN", o.in, "CIRCUIT.yaml or IN.nir")->required()->type_name("");
+  convert.add_option("OUT", o.out, "OUT.nir or OUT.yaml")->required()->type_name("");
+  cli::add_number(convert, "--dt", o.dt, 0.0, 1e6, true, "the circuit's tick in seconds (the graph's step), in (0, 1000000]")
+      ->required()
+      ->type_name("SECONDS");
+  convert.add_option("--output", o.outputs, "circuit to NIR: a group whose spikes are an Output node (repeatable)")
+      ->allow_extra_args(false)
+      ->type_name("GROUP");
+  convert.add_option("--set", o.overrides, "circuit to NIR: a circuit parameter (repeatable)")
+      ->allow_extra_args(false)
+      ->check(name_equals_value())
+      ->type_name("NAME=VALUE");
+  convert
+      .add_option("--reset", o.reset, "NIR to circuit: value (default) or subtract, as ganglion-run's")
+      ->check(one_of([](const std::string& w) { return kernels::NirNeuron::parse_reset(w).has_value(); },
+                     "value or subtract"))
+      ->type_name("MODE");
+  convert.add_option("--current", o.current, "NIR to circuit: previous (default) or updated")
+      ->check(one_of([](const std::string& w) { return kernels::NirNeuron::parse_current(w).has_value(); },
+                     "previous or updated"))
+      ->type_name("ORDER");
+  convert.add_option("--integration", o.integration, "NIR to circuit: euler (default) or exact")
+      ->check(one_of([](const std::string& w) { return kernels::NirNeuron::parse_integration(w).has_value(); },
+                     "euler or exact"))
+      ->type_name("METHOD");
+}
+
+// Circuit to NIR or NIR to circuit, by the files' extensions; cli::UsageError for flags that do not apply.
+int convert(const ConvertOptions& o) {
+  const bool import_flags = !o.reset.empty() || !o.current.empty() || !o.integration.empty();
+  const bool to_circuit = ends_with(o.in, ".nir") && (ends_with(o.out, ".yaml") || ends_with(o.out, ".yml"));
   if (to_circuit) {
-    if (!outputs.empty() || !overrides.empty()) {
-      std::cerr << "ganglion-nir: --output and --set apply to converting a circuit, not a NIR file\n";
-      return kExitUsage;
+    if (!o.outputs.empty() || !o.overrides.empty()) {
+      throw cli::UsageError("--output and --set apply to converting a circuit, not a NIR file");
     }
-    import_options.dt = dt;
-    const nir::NirFile file = nir::read_nir(positional[0]);
+    nir::ImportOptions import_options;
+    import_options.dt = o.dt;
+    if (!o.reset.empty()) import_options.reset = *kernels::NirNeuron::parse_reset(o.reset);
+    if (!o.current.empty()) import_options.current = *kernels::NirNeuron::parse_current(o.current);
+    if (!o.integration.empty()) import_options.integration = *kernels::NirNeuron::parse_integration(o.integration);
+    const nir::NirFile file = nir::read_nir(o.in);
     const nir::ImportedGraph graph = nir::import_nir(file, import_options);
-    runtime::write_file_atomically(positional[1], nir::circuit_text(file, graph, import_options, positional[0]));
-    std::cout << "wrote " << positional[1] << ": " << graph.groups.size() << " groups, " << graph.network->projections().size()
+    runtime::write_file_atomically(o.out, nir::circuit_text(file, graph, import_options, o.in));
+    std::cout << "wrote " << o.out << ": " << graph.groups.size() << " groups, " << graph.network->projections().size()
               << " connections, " << graph.biases.size() << " biased group(s), " << graph.outputs.size()
               << " recorder(s), and the graph itself in its nir: section\n";
     return kExitOk;
   }
-  if (!ends_with(positional[1], ".nir")) {
-    std::cerr << "ganglion-nir: convert writes CIRCUIT.yaml as OUT.nir, or IN.nir as OUT.yaml; got '" << positional[0]
-              << "' -> '" << positional[1] << "'\n";
-    return kExitUsage;
+  if (!ends_with(o.out, ".nir")) {
+    throw cli::UsageError("convert writes CIRCUIT.yaml as OUT.nir, or IN.nir as OUT.yaml; got '" + o.in + "' -> '" +
+                          o.out + "'");
   }
   if (import_flags) {
-    std::cerr << "ganglion-nir: --reset, --current and --integration apply to converting a NIR file (a circuit's groups carry their own)\n";
-    return kExitUsage;
+    throw cli::UsageError(
+        "--reset, --current and --integration apply to converting a NIR file (a circuit's groups carry their own)");
+  }
+  std::vector<std::pair<std::string, std::string>> overrides;
+  for (const std::string& kv : o.overrides) {
+    const auto eq = kv.find('=');
+    overrides.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
   }
   runtime::Registry registry;
   kernels::register_builtin_kernels(registry);
   circuit::CircuitOptions options;
   options.document.overrides = overrides;
-  const circuit::Circuit circuit = circuit::load_circuit(positional[0], registry, options);
-  const nir::CircuitExport exported = nir::export_circuit(circuit, nir::ExportOptions{dt, outputs});
+  const circuit::Circuit circuit = circuit::load_circuit(o.in, registry, options);
+  const nir::CircuitExport exported = nir::export_circuit(circuit, nir::ExportOptions{o.dt, o.outputs});
   if (!exported.note.empty()) std::cerr << "ganglion-nir: note: " << exported.note << '\n';
-  nir::write_hdf5_tree(positional[1], exported.tree);
+  nir::write_hdf5_tree(o.out, exported.tree);
   if (exported.recorded_graph) {
-    std::cout << "wrote " << positional[1] << ": the NIR graph the circuit was converted from (its nir: section), "
+    std::cout << "wrote " << o.out << ": the NIR graph the circuit was converted from (its nir: section), "
               << "which the circuit still builds\n";
   } else {
-    std::cout << "wrote " << positional[1] << ": " << circuit.network->group_count() << " groups, "
-              << circuit.network->projections().size() << " projections, " << exported.outputs.size() << " Output node(s)\n";
+    std::cout << "wrote " << o.out << ": " << circuit.network->group_count() << " groups, "
+              << circuit.network->projections().size() << " projections, " << exported.outputs.size()
+              << " Output node(s)\n";
   }
   return kExitOk;
 }
@@ -211,43 +205,35 @@ int convert(const std::vector<std::string>& args) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const std::vector<std::string> args(argv + 1, argv + argc);
-  if (args.empty() || args[0] == "--help" || args[0] == "-h") {
-    std::cout << kUsage;
-    return args.empty() ? kExitUsage : kExitOk;
-  }
-  if (args[0] == "--version") {
-    std::cout << "ganglion-nir " << GANGLION_VERSION << "\n";
-    return kExitOk;
-  }
-  const std::vector<std::string> rest(args.begin() + 1, args.end());
-  // COMMAND --help: that command's own usage.
-  if ((args[0] == "show" || args[0] == "convert") && !rest.empty() && (rest[0] == "--help" || rest[0] == "-h")) {
-    if (args[0] == "show") {
-      std::cout << "usage: ganglion-nir show FILE.nir\n\nthe graph's nodes and edges; "
-                   "exit 3 when it is not a graph ganglion can run (docs/nir.md)\n";
-    } else {
-      std::cout << "usage: ganglion-nir convert CIRCUIT.yaml OUT.nir --dt SECONDS [--output GROUP]... [--set NAME=VALUE]...\n"
-                   "       ganglion-nir convert IN.nir OUT.yaml --dt SECONDS [--reset MODE] [--current ORDER] [--integration METHOD]\n\n"
-                   "writes a circuit of NIR neurons as a NIR graph, or a NIR graph as a circuit file, by the\n"
-                   "files' extensions (docs/nir.md); a circuit converted from a NIR graph that still builds it\n"
-                   "is written back as that graph, node for node and dataset for dataset\n"
-                   "  --dt SECONDS        the circuit's tick in seconds (the graph's step)\n"
-                   "  --output GROUP      circuit to NIR: a group whose spikes are an Output node (repeatable)\n"
-                   "  --set NAME=VALUE    circuit to NIR: a circuit parameter (repeatable)\n"
-                   "  --reset MODE        NIR to circuit: value (default) or subtract, as ganglion-run's\n"
-                   "  --current ORDER     NIR to circuit: previous (default) or updated\n"
-                   "  --integration METHOD  NIR to circuit: euler (default) or exact\n";
-    }
-    return kExitOk;
-  }
+  CLI::App app("Looks at NIR graph files and writes them from circuits, and circuits from them (docs/nir.md).",
+               "ganglion-nir");
+  app.set_version_flag("--version", std::string("ganglion-nir ") + GANGLION_VERSION);
+  app.require_subcommand(1);
+  const std::string exit_codes =
+      "Exit codes: 0 ok, 2 usage error, 3 a file was rejected (the message names it and what was expected).";
+  app.footer("Each command has its own help: ganglion-nir show --help, ganglion-nir convert --help.\n" + exit_codes);
+  std::string show_file;
+  CLI::App* show_command = app.add_subcommand(
+      "show", "prints the graph's NIR version, every node (nested graphs indented) with its type and each field's "
+              "dtype, shape and values (min, max, mean of larger arrays), and the edges; exit 3 when it is not a "
+              "graph ganglion can run");
+  show_command->footer(exit_codes);
+  show_command->add_option("FILE.nir", show_file, "the graph")->required()->type_name("");
+  ConvertOptions convert_options;
+  CLI::App* convert_command = app.add_subcommand(
+      "convert", "writes a circuit of NIR neurons as a NIR graph (CIRCUIT.yaml OUT.nir), or a NIR graph as a circuit "
+                 "file (IN.nir OUT.yaml), by the files' extensions; a circuit converted from a NIR graph that still "
+                 "builds it is written back as that graph, node for node and dataset for dataset");
+  convert_command->footer(exit_codes);
+  add_convert_options(*convert_command, convert_options);
+  if (const auto exit = cli::parse_command_line(app, cli::arguments(argc, argv), std::cout, std::cerr)) return *exit;
   try {
-    if (args[0] == "show") return show(rest);
-    if (args[0] == "convert") return convert(rest);
+    if (show_command->parsed()) return show(show_file);
+    return convert(convert_options);
+  } catch (const cli::UsageError& e) {
+    return cli::report_usage_error(app, e.what(), std::cerr);
   } catch (const ConfigError& e) {
     std::cerr << "ganglion-nir: " << e.what() << '\n';
     return kExitRejected;
   }
-  std::cerr << "ganglion-nir: unknown command '" << args[0] << "'\n" << kUsage;
-  return kExitUsage;
 }
