@@ -7,7 +7,9 @@ add_library(ganglion_energy_bench
   host_meter.cc
   workloads.cc)
 add_library(ganglion::energy_bench ALIAS ganglion_energy_bench)
-target_link_libraries(ganglion_energy_bench PUBLIC ganglion::kernels ganglion::runtime PRIVATE ganglion_warnings)
+# energy_options.cc prints the version for --version.
+set_source_files_properties(energy_options.cc PROPERTIES COMPILE_DEFINITIONS GANGLION_VERSION="${PROJECT_VERSION}")
+target_link_libraries(ganglion_energy_bench PUBLIC ganglion::cli ganglion::kernels ganglion::runtime PRIVATE ganglion_warnings)
 if(TARGET ganglion_hexapod_app)
   target_link_libraries(ganglion_energy_bench PUBLIC ganglion_hexapod_app)
   target_compile_definitions(ganglion_energy_bench PUBLIC GANGLION_ENERGY_HAVE_HEXAPOD=1)
@@ -40,17 +42,20 @@ if(GANGLION_BUILD_TESTS)
   set_tests_properties(ganglion_energy.random_small PROPERTIES
     LABELS apps
     PASS_REGULAR_EXPRESSION "activation sparsity +0\\.9[0-9]+\n.*per synaptic operation")
-  add_test(NAME ganglion_energy.rejects_unknown_flag COMMAND ganglion_energy --workload random --sise 3)
-  set_tests_properties(ganglion_energy.rejects_unknown_flag PROPERTIES
-    LABELS apps
-    PASS_REGULAR_EXPRESSION "unknown flag '--sise'")
-  # Exit status 2 on a usage error (PASS_REGULAR_EXPRESSION alone ignores the status).
-  # A cross build runs the program through its emulator (qemu); the shell cannot run it directly.
-  string(JOIN " " energy_emulator ${CMAKE_CROSSCOMPILING_EMULATOR})
-  add_test(NAME ganglion_energy.usage_error_exits_2
-           COMMAND sh -c "${energy_emulator} \"$0\" --workload random --size ten; test $? -eq 2"
-                   $<TARGET_FILE:ganglion_energy>)
-  set_tests_properties(ganglion_energy.usage_error_exits_2 PROPERTIES LABELS apps)
+  # Usage errors: exit 2, the one refusal form (apps/common/cli.h) on stderr; --help: exit 0 on stdout.
+  ganglion_exit_test(ganglion_energy.rejects_unknown_flag ganglion_energy 2 stderr
+    [[^ganglion-energy: unexpected arguments '--sise' '3' \(see ganglion-energy --help\)]] --workload random --sise 3)
+  ganglion_exit_test(ganglion_energy.rejects_a_size_that_is_not_a_number ganglion_energy 2 stderr
+    [[^ganglion-energy: --size: expected an integer in \[1, 4194304\], got 'ten' \(see ganglion-energy --help\)]]
+    --workload random --size ten)
+  ganglion_exit_test(ganglion_energy.rejects_ticks_that_do_not_fit_64_bits ganglion_energy 2 stderr
+    [[^ganglion-energy: --ticks: expected an integer in \[1, 1099511627776\], got '99999999999999999999' \(see ganglion-energy --help\)]]
+    --workload random --ticks 99999999999999999999)
+  ganglion_exit_test(ganglion_energy.rejects_an_unknown_profile ganglion_energy 2 stderr
+    [[^ganglion-energy: --profile: .*nosuchchip.* \(see ganglion-energy --help\)]] --workload random --profile nosuchchip)
+  ganglion_exit_test(ganglion_energy.help_is_exit_0_on_stdout ganglion_energy 0 stdout
+    "^Counts every operation .*\nUsage: ganglion-energy \\[OPTIONS\\]\n.*--workload W REQUIRED .*--seeds K .*Exit status: 0 success;"
+    --help)
   # plot_energy.py on real reports: every normalisation drawn, equal work per bar, `paper` only when asked.
   find_program(GANGLION_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
   ganglion_host_command(ganglion_energy energy_command)

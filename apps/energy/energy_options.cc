@@ -1,8 +1,8 @@
+// ganglion/apps/energy/energy_options.cc — see energy_options.h.
 #include "apps/energy/energy_options.h"
 
 #include <charconv>
-#include <cmath>
-#include <cstdint>
+#include <ostream>
 
 #include "runtime/integer_flag.h"
 
@@ -12,138 +12,123 @@ namespace {
 // Neurons of a cuba or random workload: 2^24 needed over 4 GB, so the bound is a quarter of that.
 constexpr std::uint64_t kMaxWorkloadSize = std::uint64_t{1} << 22;
 
-constexpr std::string_view kUsage =
-    "usage: ganglion-energy --workload hexapod|cuba|random|circuit:FILE [--size N] [--seeds K]\n"
-    "                       [--profile NAME|FILE]... [--json OUT] [--ticks T] [--activity A] [--watts W]\n"
-    "                       [--plugin PATH]...\n"
-    "\n"
-    "Counts every operation of a spiking workload and prices the counts with hardware energy profiles.\n"
-    "\n"
-    "  --workload W     hexapod: the CPG learning to walk on the paper body (median over seeds);\n"
-    "                   cuba: the CUBA benchmark (Brette et al. 2007); random: random sparse networks at\n"
-    "                   a fixed activity, 10^3..10^6 neurons unless --size is given; circuit:FILE: a circuit\n"
-    "  --size N         neurons (cuba, random), at most 4194304\n"
-    "  --seeds K        runs with seeds 1..K (K <= 100000); the report is the median run's (default 1)\n"
-    "  --profile P      energy profile name (loihi, truenorth, spinnaker, spinnaker2, paper) or .json file;\n"
-    "                   may repeat; default every shipped profile\n"
-    "  --data-dir DIR   shipped data (DIR/profiles) before $GANGLION_DATA_DIR and <exe>/../share/ganglion\n"
-    "  --json OUT       write the report as JSON to OUT (plot it with apps/energy/plot_energy.py)\n"
-    "  --ticks T        ticks a run (default hexapod 1000, cuba 10000, random 100, circuit 1000)\n"
-    "  --activity A     random: spike probability of a source a tick, in [0, 1] (default 0.01)\n"
-    "  --watts W        host watts for the CPU-time estimate when RAPL cannot be read (default 15)\n"
-    "  --plugin PATH    circuit: load a plug-in library before the file (repeatable); the file's own\n"
-    "                   plugins: are loaded too, relative to it\n"
-    "  --help           print this help and exit\n"
-    "  --version        print the version and exit\n"
-    "\n"
-    "Profile energies are estimates from published figures; host energy is measured with Linux\n"
-    "powercap/RAPL when readable, otherwise CPU seconds x watts, labelled an estimate.\n"
-    "Exit status: 0 success; 1 the run failed, the JSON file could not be written or the workload is\n"
-    "not in this build; 2 bad flags or values, or a profile, circuit file or plug-in that is unreadable or invalid.\n";
-
-template <class T>
-T parse_integer(std::string_view flag, std::string_view text, T min, T max) {
-  if (const auto value = runtime::parse_integer_flag<T>(text, min, max)) return *value;
-  throw UsageError(runtime::integer_flag_message(flag, text, min, max));
+CLI::Validator workload_name() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        if (text == "hexapod" || text == "cuba" || text == "random") return {};
+        if (text == "circuit:") return "circuit: needs a file, as in circuit:FILE";
+        if (text.starts_with("circuit:")) return {};
+        return "expected hexapod, cuba, random or circuit:FILE, got '" + text + "'";
+      },
+      "", "");
 }
 
-double parse_number(std::string_view flag, std::string_view text) {
-  double value = 0.0;
-  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
-  if (text.empty() || error != std::errc{} || end != text.data() + text.size() || !std::isfinite(value)) {
-    throw UsageError(std::string(flag) + ": expected a number, got '" + std::string(text) + "'");
-  }
-  return value;
+CLI::Validator not_empty(std::string what) {
+  return CLI::Validator(
+      [what](std::string& text) -> std::string { return text.empty() ? "expected " + what + ", got ''" : std::string(); },
+      "", "");
+}
+
+// Runs after cli::finite_number(), so the text is a finite number.
+CLI::Validator positive() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        double value = 0.0;
+        std::from_chars(text.data(), text.data() + text.size(), value);
+        return value > 0.0 ? std::string() : "expected a number > 0, got '" + text + "'";
+      },
+      "", "");
 }
 
 }  // namespace
 
-std::string_view energy_usage() { return kUsage; }
+EnergyCommandLine::EnergyCommandLine()
+    : app_("Counts every operation of a spiking workload and prices the counts with hardware energy profiles.",
+           "ganglion-energy") {
+  app_.set_version_flag("--version", std::string("ganglion-energy ") + GANGLION_VERSION);
+  app_.add_option("--workload", workload_,
+                  "hexapod: the CPG learning to walk on the paper body (median over seeds); cuba: the CUBA benchmark "
+                  "(Brette et al. 2007); random: random sparse networks at a fixed activity, 10^3..10^6 neurons "
+                  "unless --size is given; circuit:FILE: a circuit")
+      ->required()
+      ->check(workload_name())
+      ->type_name("W");
+  cli::add_integer<std::uint64_t>(app_, "--size", size_, 1, kMaxWorkloadSize,
+                                  "neurons (cuba, random), in [1, 4194304]");
+  cli::add_integer<std::uint64_t>(app_, "--seeds", options_.workload.seeds, 1, runtime::kMaxSeedsPerSweep,
+                                  "runs with seeds 1..K, K in [1, 100000]; the report is the median run's (default 1)")
+      ->type_name("K");
+  app_.add_option("--profile", options_.profiles,
+                  "energy profile name (loihi, truenorth, spinnaker, spinnaker2, paper) or .json file; may repeat; "
+                  "default every shipped profile")
+      ->allow_extra_args(false)
+      ->check(not_empty("a profile name or file"))
+      ->type_name("P");
+  app_.add_option("--data-dir", options_.data_directory,
+                  "shipped data (DIR/profiles) before $GANGLION_DATA_DIR and <exe>/../share/ganglion")
+      ->check(not_empty("a folder"))
+      ->type_name("DIR");
+  app_.add_option("--json", options_.json_file,
+                  "write the report as JSON to OUT (plot it with apps/energy/plot_energy.py)")
+      ->check(not_empty("a file name"))
+      ->type_name("OUT");
+  cli::add_integer<Tick>(app_, "--ticks", ticks_, 1, runtime::kMaxTicks,
+                         "ticks a run, in [1, 2^40] (default hexapod 1000, cuba 10000, random 100, circuit 1000)")
+      ->type_name("T");
+  cli::add_number(app_, "--activity", options_.workload.activity, 0.0, 1.0, false,
+                  "random: spike probability of a source a tick, in [0, 1] (default 0.01)")
+      ->type_name("A");
+  cli::add_number(app_, "--watts", options_.watts,
+                  "host watts for the CPU-time estimate when RAPL cannot be read, > 0 (default 15)")
+      ->check(positive())
+      ->type_name("W");
+  app_.add_option("--plugin", plugins_,
+                  "circuit: load a plug-in library before the file (repeatable); the file's own plugins: are loaded "
+                  "too, relative to it")
+      ->allow_extra_args(false)
+      ->check(not_empty("a plug-in library path"))
+      ->type_name("PATH");
+  app_.footer(
+      "Profile energies are estimates from published figures; host energy is measured with Linux powercap/RAPL when "
+      "readable, otherwise CPU seconds x watts, labelled an estimate.\n"
+      "Exit status: 0 success; 1 the run failed, the JSON file could not be written or the workload is not in this "
+      "build; 2 bad flags or values, or a profile, circuit file or plug-in that is unreadable or invalid.");
+}
 
-EnergyOptions parse_energy_options(std::span<const std::string_view> args) {
-  EnergyOptions o;
-  bool have_workload = false;
-  bool have_activity = false;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    std::string_view flag = args[i];
-    std::optional<std::string_view> inline_value;
-    if (const auto eq = flag.find('='); flag.rfind("--", 0) == 0 && eq != std::string_view::npos) {
-      inline_value = flag.substr(eq + 1);
-      flag = flag.substr(0, eq);
-    }
-    const auto value = [&]() -> std::string_view {
-      if (inline_value) return *inline_value;
-      if (i + 1 >= args.size()) throw UsageError(std::string(flag) + ": missing value");
-      return args[++i];
-    };
-    if (flag == "--help" || flag == "-h") {
-      o.help = true;
-    } else if (flag == "--version") {
-      o.version = true;
-    } else if (flag == "--workload") {
-      const std::string_view w = value();
-      if (w == "hexapod" || w == "cuba" || w == "random") {
-        o.workload.kind = std::string(w);
-      } else if (w.rfind("circuit:", 0) == 0) {
-        if (w.size() == 8) throw UsageError("--workload: circuit: needs a file, as in circuit:FILE");
-        o.workload.kind = "circuit";
-        o.workload.circuit_file = std::string(w.substr(8));
-      } else {
-        throw UsageError("--workload: expected hexapod, cuba, random or circuit:FILE, got '" + std::string(w) + "'");
-      }
-      have_workload = true;
-    } else if (flag == "--size") {
-      o.workload.size = parse_integer<std::uint64_t>(flag, value(), 1, kMaxWorkloadSize);
-    } else if (flag == "--seeds") {
-      o.workload.seeds = parse_integer<std::uint64_t>(flag, value(), 1, runtime::kMaxSeedsPerSweep);
-    } else if (flag == "--ticks") {
-      o.workload.ticks = parse_integer<Tick>(flag, value(), 1, runtime::kMaxTicks);
-    } else if (flag == "--profile") {
-      const std::string_view p = value();
-      if (p.empty()) throw UsageError("--profile: expected a profile name or file, got ''");
-      o.profiles.emplace_back(p);
-    } else if (flag == "--data-dir") {
-      const std::string_view d = value();
-      if (d.empty()) throw UsageError("--data-dir: expected a folder, got ''");
-      o.data_directory = std::string(d);
-    } else if (flag == "--plugin") {
-      const std::string_view path = value();
-      if (path.empty()) throw UsageError("--plugin: expected a plug-in library path, got ''");
-      o.workload.plugins.emplace_back(std::string(path));
-    } else if (flag == "--json") {
-      const std::string_view f = value();
-      if (f.empty()) throw UsageError("--json: expected a file name, got ''");
-      o.json_file = std::string(f);
-    } else if (flag == "--activity") {
-      have_activity = true;
-      const std::string_view text = value();
-      o.workload.activity = parse_number(flag, text);
-      if (o.workload.activity < 0.0 || o.workload.activity > 1.0) {
-        throw UsageError("--activity: expected a number in [0, 1], got '" + std::string(text) + "'");
-      }
-    } else if (flag == "--watts") {
-      const std::string_view text = value();
-      o.watts = parse_number(flag, text);
-      if (!(o.watts > 0.0)) throw UsageError("--watts: expected a number > 0, got '" + std::string(text) + "'");
-    } else {
-      throw UsageError("unknown flag '" + std::string(flag) + "'");
-    }
-    if (inline_value && (flag == "--help" || flag == "-h" || flag == "--version")) {
-      throw UsageError(std::string(flag) + ": takes no value");
-    }
+std::optional<int> EnergyCommandLine::parse(const std::vector<std::string>& args, std::ostream& out,
+                                            std::ostream& err) {
+  if (const auto exit = cli::parse_command_line(app_, args, out, err)) return exit;
+  if (workload_.starts_with("circuit:")) {
+    options_.workload.kind = "circuit";
+    options_.workload.circuit_file = workload_.substr(8);
+  } else {
+    options_.workload.kind = workload_;
   }
-  if (!have_workload && !o.help && !o.version) throw UsageError("--workload: required (hexapod, cuba, random or circuit:FILE)");
-  if (!o.workload.plugins.empty() && o.workload.kind != "circuit") {
-    throw UsageError("--plugin: only the circuit:FILE workload loads plug-ins");
+  if (app_.count("--size") > 0) options_.workload.size = size_;
+  if (app_.count("--ticks") > 0) options_.workload.ticks = ticks_;
+  options_.workload.plugins.assign(plugins_.begin(), plugins_.end());
+  try {
+    check();
+  } catch (const cli::UsageError& e) {
+    return usage_error(e.what(), err);
   }
-  if (have_activity && have_workload && o.workload.kind != "random") {
-    throw UsageError("--activity: only the random workload has a set activity (the " + o.workload.kind +
-                     " workload's comes from its own network)");
+  return std::nullopt;
+}
+
+void EnergyCommandLine::check() const {
+  const std::string& kind = options_.workload.kind;
+  if (!plugins_.empty() && kind != "circuit") throw cli::UsageError("--plugin: only the circuit:FILE workload loads plug-ins");
+  if (app_.count("--activity") > 0 && kind != "random") {
+    throw cli::UsageError("--activity: only the random workload has a set activity (the " + kind +
+                          " workload's comes from its own network)");
   }
-  if (o.workload.size && o.workload.kind == "hexapod") {
-    throw UsageError("--size: the hexapod workload has a fixed size (8 neurons)");
+  if (options_.workload.size && kind == "hexapod") {
+    throw cli::UsageError("--size: the hexapod workload has a fixed size (8 neurons)");
   }
-  return o;
+}
+
+int EnergyCommandLine::usage_error(const std::string& message, std::ostream& err) const {
+  return cli::report_usage_error(app_, message, err);
 }
 
 }  // namespace ganglion::apps::energy

@@ -7,8 +7,8 @@
 //
 // Output: per workload a table on stdout (apps/energy/energy_bench_report.h); with --json the same as
 // JSON. Exit status: 0 done; 1 the run failed, the JSON file could not be written, or the workload is
-// not in this build; 2 bad flags or values (the message names the flag), or a profile, circuit file or
-// plug-in that cannot be read or is invalid.
+// not in this build; 2 bad flags or values (the message names the flag, apps/energy/energy_options.h), or a
+// profile, circuit file or plug-in that cannot be read or is invalid.
 #include <exception>
 #include <fstream>
 #include <iostream>
@@ -28,33 +28,19 @@ namespace runtime = ganglion::runtime;
 
 int main(int argc, char** argv) {
   runtime::install_stop_signals();
-  energy::EnergyOptions options;
+  energy::EnergyCommandLine command_line;
+  if (const auto exit = command_line.parse(ganglion::cli::arguments(argc, argv), std::cout, std::cerr)) return *exit;
+  const energy::EnergyOptions& options = command_line.options();
+  std::vector<std::string> names = options.profiles;
+  if (names.empty()) names = runtime::shipped_energy_profile_names(options.data_directory);
+  if (names.empty()) return command_line.usage_error("--profile: no shipped profile found; give one with --profile FILE", std::cerr);
   std::vector<runtime::EnergyProfile> profiles;
-  try {
-    const std::vector<std::string_view> args(argv + 1, argv + argc);
-    options = energy::parse_energy_options(args);
-    if (options.help) {
-      std::cout << energy::energy_usage();
-      return 0;
+  for (const auto& name : names) {
+    try {
+      profiles.push_back(runtime::find_energy_profile(name, runtime::energy_profile_search_path(options.data_directory)));
+    } catch (const ganglion::ConfigError& e) {
+      return command_line.usage_error(std::string("--profile: ") + e.what(), std::cerr);
     }
-    if (options.version) {
-      std::cout << "ganglion-energy " << GANGLION_VERSION << "\n";
-      return 0;
-    }
-    std::vector<std::string> names = options.profiles;
-    if (names.empty()) names = runtime::shipped_energy_profile_names(options.data_directory);
-    if (names.empty()) throw energy::UsageError("--profile: no shipped profile found; give one with --profile FILE");
-    for (const auto& name : names) {
-      try {
-        profiles.push_back(
-            runtime::find_energy_profile(name, runtime::energy_profile_search_path(options.data_directory)));
-      } catch (const ganglion::ConfigError& e) {
-        throw energy::UsageError(std::string("--profile: ") + e.what());
-      }
-    }
-  } catch (const energy::UsageError& e) {
-    std::cerr << "ganglion-energy: " << e.what() << "\n" << "run 'ganglion-energy --help' for usage\n";
-    return 2;
   }
 
   std::vector<energy::WorkloadResult> results;
