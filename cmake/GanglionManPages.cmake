@@ -3,7 +3,8 @@
 # (share/man/man1/NAME.1.gz). A cross build runs the program through its emulator (cmake/GanglionEmulator.cmake).
 # Without help2man, or in a sanitizer build (whose programs nobody installs), no page is made.
 #
-#   ganglion_man_page(TARGET NAME "one-line description")
+#   ganglion_man_page(TARGET NAME "one-line description" [HELP2MAN_OPTION]...)   a program with commands
+#       passes --help-option=--help-all, so that its page has every command's flags
 #   ganglion_script_man_page(SCRIPT NAME "one-line description")   a script of the source tree, which
 #       help2man runs for its --help; the version is the project's (scripts have no --version of their own)
 find_program(GANGLION_HELP2MAN help2man)
@@ -36,7 +37,7 @@ endfunction()
 function(ganglion_man_page target name description)
   if(GANGLION_MAN_PAGES)
     ganglion_host_command(${target} command)
-    ganglion_help2man_page(${name} ${description} ${target} "" ${command})
+    ganglion_help2man_page(${name} ${description} ${target} "${ARGN}" ${command})
   endif()
 endfunction()
 

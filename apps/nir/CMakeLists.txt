@@ -7,7 +7,7 @@ target_link_libraries(ganglion_nir_app PRIVATE ganglion::cli ganglion::nir gangl
 target_compile_definitions(ganglion_nir_app PRIVATE GANGLION_VERSION="${PROJECT_VERSION}")
 set_target_properties(ganglion_nir_app PROPERTIES OUTPUT_NAME ganglion-nir RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/apps)
 install(TARGETS ganglion_nir_app RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-ganglion_man_page(ganglion_nir_app ganglion-nir "show NIR graph files and write circuits as NIR graphs")
+ganglion_man_page(ganglion_nir_app ganglion-nir "show NIR graph files and write circuits as NIR graphs" --help-option=--help-all)
 
 if(GANGLION_BUILD_TESTS)
   add_test(NAME ganglion_nir.convert_circuit

@@ -208,22 +208,24 @@ int main(int argc, char** argv) {
   CLI::App app("Looks at NIR graph files and writes them from circuits, and circuits from them (docs/nir.md).",
                "ganglion-nir");
   app.set_version_flag("--version", std::string("ganglion-nir ") + GANGLION_VERSION);
+  app.set_help_all_flag("--help-all", "Print this help message, with every command's flags, and exit");
   app.require_subcommand(1);
   const std::string exit_codes =
       "Exit codes: 0 ok, 2 usage error, 3 a file was rejected (the message names it and what was expected).";
-  app.footer("Each command has its own help: ganglion-nir show --help, ganglion-nir convert --help.\n" + exit_codes);
+  app.footer("Each command has its own help: ganglion-nir show --help, ganglion-nir convert --help; --help-all prints "
+             "them all.\n" + exit_codes);
   std::string show_file;
   CLI::App* show_command = app.add_subcommand(
       "show", "prints the graph's NIR version, every node (nested graphs indented) with its type and each field's "
               "dtype, shape and values (min, max, mean of larger arrays), and the edges; exit 3 when it is not a "
-              "graph ganglion can run");
+              "graph ganglion can run.");
   show_command->footer(exit_codes);
   show_command->add_option("FILE.nir", show_file, "the graph")->required()->type_name("");
   ConvertOptions convert_options;
   CLI::App* convert_command = app.add_subcommand(
       "convert", "writes a circuit of NIR neurons as a NIR graph (CIRCUIT.yaml OUT.nir), or a NIR graph as a circuit "
                  "file (IN.nir OUT.yaml), by the files' extensions; a circuit converted from a NIR graph that still "
-                 "builds it is written back as that graph, node for node and dataset for dataset");
+                 "builds it is written back as that graph, node for node and dataset for dataset.");
   convert_command->footer(exit_codes);
   add_convert_options(*convert_command, convert_options);
   if (const auto exit = cli::parse_command_line(app, cli::arguments(argc, argv), std::cout, std::cerr)) return *exit;
