@@ -9,6 +9,7 @@
 #include "apps/common/cli.h"
 #include "kernels/nir/run_nir.h"
 #include "kernels/nir_neuron.h"
+#include "runtime/plugin_api.h"
 
 namespace ganglion::apps::run {
 namespace {
@@ -46,6 +47,8 @@ int run_nir_command(const std::vector<std::string>& args, std::ostream& out, std
   std::string reset = "value", current = "previous", integration = "euler";
   std::vector<std::string> inputs;
   CLI::App app("Runs a NIR graph file (HDF5, NIR 0.2 to 1.0.7 and later; see docs/nir.md).", "ganglion-run");
+  app.set_version_flag("--version", std::string("ganglion-run ") + GANGLION_VERSION + " (plug-in API " +
+                                        std::to_string(runtime::kPluginApiVersion) + ")");
   app.add_option("MODEL.nir", o.model, "the graph")->required()->type_name("");
   cli::add_number(app, "--dt", o.dt, 0.0, 1e6, true,
                   "the time step in seconds, in (0, 1000000]; NIR files carry none (1e-4 for the NIR paper's graphs)")

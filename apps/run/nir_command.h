@@ -9,7 +9,7 @@
 //   --dt in (0, 1000000] seconds, --ticks in [1, 2^32], --threads in [1, runtime::kMaxThreads] or auto,
 //   --seed in [0, 2^63 - 1] (default 1). A refusal is printed in apps/common/cli.h's form and is exit 2,
 //   as is --current updated with --integration exact (an Euler order, which the exact solution has not).
-//   --help prints the flags to `out` (exit 0). Otherwise the exit code is nir::run_nir's.
+//   --help prints the flags and --version the version to `out` (exit 0). Otherwise the exit code is nir::run_nir's.
 #pragma once
 
 #include <iosfwd>
