@@ -24,7 +24,13 @@ std::string round_trip(double value) {
   return error == std::errc{} ? std::string(buffer, ptr) : std::string();
 }
 
+// A bound as people write it: whole numbers below 10^15 in digits ("100000000", not "1e+08").
 std::string shortest(double value) {
+  if (value == std::floor(value) && std::fabs(value) < 1e15) {
+    char buffer[32];
+    const auto [ptr, error] = std::to_chars(buffer, buffer + sizeof buffer, value, std::chars_format::fixed);
+    if (error == std::errc{}) return std::string(buffer, ptr);
+  }
   const std::string text = round_trip(value);
   return text.empty() ? std::to_string(value) : text;
 }
@@ -77,6 +83,25 @@ CLI::Option* add_number(CLI::App& app, const std::string& name, double& target, 
 CLI::Option* add_number(CLI::App& app, const std::string& name, double& target, double min, double max,
                         bool min_open, const std::string& help) {
   return app.add_option(name, target, help)->transform(number_in(min, max, min_open))->type_name("X");
+}
+
+CLI::Validator threads_or_auto() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        if (text == "auto") {
+          text = "0";
+          return {};
+        }
+        const auto value = runtime::parse_integer_flag<unsigned>(text, 1, runtime::kMaxThreads);
+        if (!value) return "expected auto or an integer in [1, " + std::to_string(runtime::kMaxThreads) + "], got '" + text + "'";
+        text = std::to_string(*value);
+        return {};
+      },
+      "", "");
+}
+
+CLI::Option* add_threads(CLI::App& app, unsigned& threads, const std::string& help) {
+  return app.add_option("--threads", threads, help)->transform(threads_or_auto())->type_name("T|auto");
 }
 
 std::optional<int> parse_command_line(CLI::App& app, const std::vector<std::string>& args, std::ostream& out,

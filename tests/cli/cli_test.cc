@@ -83,6 +83,10 @@ TEST(CliNumberFlag, ARangeRefusalNamesTheRangeAndAnOpenLowerBound) {
   const Parsed p = parse(app, {"--seconds", "0"});
   EXPECT_EQ(p.exit, kExitUsage);
   EXPECT_EQ(p.err, "prog: --seconds: expected a number in (0, 86400], got '0' (see prog --help)\n");
+  CLI::App large("test", "prog");
+  add_number(large, "--seconds", seconds, 0, 1e8, true, "s");
+  EXPECT_EQ(parse(large, {"--seconds", "-1"}).err,
+            "prog: --seconds: expected a number in (0, 100000000], got '-1' (see prog --help)\n");  // not 1e+08
   CLI::App ok("test", "prog");
   add_number(ok, "--seconds", seconds, 0, 86400, true, "s");
   EXPECT_EQ(parse(ok, {"--seconds", "86400"}).exit, std::nullopt);
@@ -95,6 +99,28 @@ TEST(CliNumberFlag, TheCheckedValueReachesTheTargetBitForBit) {
   add_number(app, "--lr", lr, "r");
   EXPECT_EQ(parse(app, {"--lr", "0.1000000000000000055511151231257827"}).exit, std::nullopt);
   EXPECT_EQ(lr, 0.1);
+}
+
+TEST(CliThreadsFlag, AutoReadsAsZeroAndACountPastTheBoundIsRefused) {
+  CLI::App app("test", "prog");
+  unsigned threads = 7;
+  add_threads(app, threads, "worker threads");
+  EXPECT_EQ(parse(app, {"--threads", "auto"}).exit, std::nullopt);
+  EXPECT_EQ(threads, 0u);
+  CLI::App two("test", "prog");
+  add_threads(two, threads, "worker threads");
+  EXPECT_EQ(parse(two, {"--threads", "256"}).exit, std::nullopt);
+  EXPECT_EQ(threads, 256u);
+  for (const char* text : {"100000", "0", "4294967297", "Auto", "2.0"}) {
+    CLI::App bad("test", "prog");
+    threads = 7;
+    add_threads(bad, threads, "worker threads");
+    const Parsed p = parse(bad, {"--threads", text});
+    EXPECT_EQ(p.exit, kExitUsage) << text;
+    EXPECT_EQ(p.err, "prog: --threads: expected auto or an integer in [1, 256], got '" + std::string(text) +
+                         "' (see prog --help)\n");
+    EXPECT_EQ(threads, 7u) << text;
+  }
 }
 
 TEST(CliHelp, EachCommandHasItsOwnHelpOnStdoutWithExitZero) {
