@@ -539,7 +539,7 @@ apps::hexapod::HexapodCommand parse_command(const std::string& subcommand, const
   apps::hexapod::HexapodCommand command = apps::hexapod::parse_hexapod_args(args);
   // What writes or reads run folders, records video or drives hardware stays with ganglion-hexapod.
   const auto refuse = [](bool given, const std::string& what) {
-    if (given) throw apps::hexapod::UsageError(what + " is for ganglion-hexapod; the Python module runs in memory");
+    if (given) throw cli::UsageError(what + " is for ganglion-hexapod; the Python module runs in memory");
   };
   refuse(!command.out.empty(), "--out");
   refuse(!command.resume.empty(), "--resume");
@@ -645,14 +645,14 @@ PYBIND11_MODULE(_ganglion, m) {
   m.attr("__version__") = GANGLION_VERSION;
 
   static py::exception<ConfigError> config_error(m, "ConfigError", PyExc_ValueError);
-  static py::exception<apps::hexapod::UsageError> usage_error(m, "UsageError", PyExc_ValueError);
+  static py::exception<cli::UsageError> usage_error(m, "UsageError", PyExc_ValueError);
   static py::exception<DeviceFault> device_fault(m, "DeviceFault", PyExc_RuntimeError);
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);
     } catch (const ConfigError& e) {
       config_error(e.what());
-    } catch (const apps::hexapod::UsageError& e) {
+    } catch (const cli::UsageError& e) {
       usage_error(e.what());
     } catch (const DeviceFault& e) {
       device_fault(e.what());

@@ -3,7 +3,7 @@
 file(GLOB hexapod_app_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/hexapod_*.cc)
 add_library(ganglion_hexapod_app ${hexapod_app_sources})
 add_library(ganglion::hexapod_app ALIAS ganglion_hexapod_app)
-target_link_libraries(ganglion_hexapod_app PUBLIC ganglion::kernels ganglion::circuit ganglion::devices_sim ganglion::runtime
+target_link_libraries(ganglion_hexapod_app PUBLIC ganglion::kernels ganglion::circuit ganglion::devices_sim ganglion::runtime ganglion::cli
   ganglion::dashboard PRIVATE ganglion_warnings)
 ganglion_shipped_data(plots.py ${CMAKE_CURRENT_SOURCE_DIR}/plots.py PROGRAM)
 target_compile_definitions(ganglion_hexapod_app PRIVATE

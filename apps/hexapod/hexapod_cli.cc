@@ -45,419 +45,388 @@ using nlohmann::json;
 
 namespace {
 
-// ---- flags ------------------------------------------------------------------------------------------
-
-struct FlagSpec {
-  bool takes_value;
-  std::set<std::string> subcommands;
-  const char* value;  // the value's name in the help ("" for a switch)
-  const char* help;   // one line
-};
-
-const std::map<std::string, FlagSpec>& flag_table() {
-  static const std::map<std::string, FlagSpec> table = {
-      {"--body", {true, {"learn", "walk", "sweep", "calibrate"}, "B",
-        "the body: paper, quasistatic, mujoco, mujoco-fast or robot (sweep: a comma list)"}},
-      {"--rule", {true, {"learn", "sweep"}, "R",
-        "the learning rule: literal, paper or improved (sweep: a comma list)"}},
-      {"--seed", {true, {"learn", "walk", "calibrate"}, "N", "the run's seed (1)"}},
-      {"--seeds", {true, {"sweep"}, "N", "how many seeds, from --first-seed"}},
-      {"--first-seed", {true, {"sweep"}, "N", "the first seed (1)"}},
-      {"--threads", {true, {"sweep"}, "N", "runs at once (0: every core)"}},
-      {"--ticks", {true, {"learn", "walk", "sweep"}, "T", "ticks to run (1000)"}},
-      {"--lr", {true, {"learn", "sweep"}, "X", "the learning rate θ (0.1; sweep: a comma list)"}},
-      {"--alpha", {true, {"learn", "walk", "sweep"}, "X", "the neurons' α (1.1)"}},
-      {"--threshold", {true, {"learn", "walk", "sweep"}, "X", "the neurons' threshold (1)"}},
-      {"--refractory", {true, {"learn", "walk", "sweep"}, "N", "the refractory period in ticks (1)"}},
-      {"--weight-low", {true, {"learn", "walk", "sweep"}, "X", "initial weights drawn from U(low, high): low (0)"}},
-      {"--weight-high", {true, {"learn", "walk", "sweep"}, "X", "initial weights drawn from U(low, high): high (1)"}},
-      {"--clip", {true, {"learn", "sweep"}, "C", "weights clipped to [-C, C] (2)"}},
-      {"--window", {true, {"learn", "walk", "sweep"}, "K",
-        "ticks of alternating tripods that count as converged (10)"}},
-      {"--ramp-ticks", {true, {"learn", "walk", "sweep"}, "T1", "ticks over which the visual reward ramps in (200)"}},
-      {"--gyro-threshold", {true, {"learn", "walk", "sweep"}, "G",
-        "the balance threshold in report units (0.5 = 10°; a calibration sets it)"}},
-      {"--progress-target", {true, {"learn", "walk", "sweep"}, "X",
-        "strides a balanced step must advance (0.8 off the paper body; 0: off)"}},
-      {"--free-fall", {true, {"learn", "walk", "sweep"}, "A",
-        "m/s²: a movement whose smallest |accel| is below A dropped (2.94 on MuJoCo and the robot)"}},
-      {"--unsteady", {true, {"learn", "walk", "sweep"}, "F",
-        "a movement whose tilt passes F x the balance threshold lost balance (0.5 on MuJoCo and the robot; 0: off)"}},
-      {"--lost-three-legs", {true, {"learn", "sweep"}, "X",
-        "reward term R_gyro, balance lost with exactly 3 legs (0)"}},
-      {"--unfired-three-legs", {true, {"learn", "sweep"}, "X", "reward term R_unfired, balance lost with 3 legs (0)"}},
-      {"--unfired-tripod", {true, {"learn", "sweep"}, "X",
-        "reward term R_unfired, the idle tripod when a tripod moved (-2)"}},
-      {"--unfired-empty", {true, {"learn", "sweep"}, "X", "reward term R_unfired, no leg moved (0)"}},
-      {"--visual-none", {true, {"learn", "sweep"}, "X", "reward term R_visual when no forward motion was seen (-1)"}},
-      {"--out", {true, {"learn", "walk", "sweep", "calibrate"}, "DIR",
-        "the run folder; must be missing or empty (see --force)"}},
-      {"--checkpoint-every", {true, {"learn"}, "N", "ticks between checkpoints (100)"}},
-      {"--serve", {true, {"learn", "walk", "serve"}, "[ADDR:]PORT",
-        "the live dashboard on ADDR:PORT (127.0.0.1 unless an address is given; serve: 127.0.0.1:8080)"}},
-      {"--runs", {true, {"learn"}, "DIR",
-        "the service's folders: resume the newest unfinished run in DIR, else start a new one there"}},
-      {"--progress-every", {true, {"learn", "walk"}, "N",
-        "a progress line every N ticks, for logs and the journal (0: none)"}},
-      {"--resume", {true, {"learn"}, "DIR", "go on with the run in DIR from its checkpoint"}},
-      {"--weights", {true, {"walk"}, "FILE", "walk with these weights (a weights CSV)"}},
-      {"--gait", {true, {"walk"}, "G",
-        "walk a reference gait instead: tripod, wave, ripple, four or drop (MuJoCo bodies)"}},
-      {"--seconds", {true, {"walk"}, "S", "simulated seconds of a reference gait (10)"}},
-      {"--record", {true, {"learn", "walk"}, "FILE", "the chase camera as an MP4 video (body mujoco)"}},
-      {"--frames", {true, {"learn", "walk"}, "DIR", "the chase camera as PNG frames (body mujoco)"}},
-      {"--config", {true, {"learn", "walk", "calibrate"}, "FILE",
-        "the robot config (else GANGLION_CONFIG, /etc/ganglion/robot.yaml, built-in defaults)"}},
-      {"--fake-fault", {true, {"learn", "walk"}, "SPEC",
-        "with --fake-bus: pca9685|mpu6050:nack|timeout|short-read|stuck@TICK"}},
-      {"--fake-bus", {false, {"learn", "walk", "calibrate"}, "",
-        "SIMULATION: the in-process bus, register models and a fake robot, no hardware"}},
-      {"--adopt-config", {false, {"learn"}, "",
-        "with --resume: go on with a robot config or calibration that changed since"}},
-      {"--raster", {false, {"learn", "walk", "replay"}, "", "print the gait raster even when not on a terminal"}},
-      {"--quiet", {false, {"learn", "walk", "replay", "sweep"}, "", "only the final summary"}},
-      {"--no-calibrate", {false, {"learn", "walk", "sweep"}, "",
-        "skip the self-calibration of a MuJoCo body or the robot"}},
-      {"--randomize", {true, {"learn", "walk", "sweep", "calibrate"}, "F",
-        "a MuJoCo body drawn from the seed: all, none, or mass,friction,servo,imu,camera,floor,battery"}},
-      {"--force", {false, {"learn", "walk", "sweep", "calibrate"}, "",
-        "empty an existing --out folder first (a fresh start)"}},
-      {"--circuit", {true, {"learn", "walk", "sweep"}, "FILE",
-        "run this circuit file in the loop instead of the built-in CPG"}},
-      {"--plugin", {true, {"learn", "walk", "sweep"}, "PATH", "load a plug-in before the circuit (repeatable)"}},
-      {"--set", {true, {"learn", "walk", "sweep"}, "NAME=VALUE", "set a circuit parameter (repeatable)"}},
-      {"--no-plots", {false, {"replay"}, "", "print the run without making its plots"}},
-      {"--data-dir", {true, {"learn", "walk", "replay", "sweep", "serve"}, "DIR",
-        "search energy profiles and plots.py here first"}},
-  };
-  return table;
-}
-
-double parse_number(const std::string& flag, const std::string& text) {
-  double v = 0.0;
-  const char* end = text.data() + text.size();
-  auto [ptr, ec] = std::from_chars(text.data(), end, v);
-  if (ec != std::errc() || ptr != end || !std::isfinite(v)) {
-    throw UsageError("flag " + flag + ": '" + text + "' is not a finite number");
-  }
-  return v;
-}
-
-template <class T>
-T parse_integer(const std::string& flag, const std::string& text, T min, T max) {
-  if (const auto value = runtime::parse_integer_flag<T>(text, min, max)) return *value;
-  throw UsageError("flag " + runtime::integer_flag_message(flag, text, min, max));
-}
+// ---- the command line (CLI11 through apps/common/cli.h) ---------------------------------------------------
 
 constexpr std::int64_t kMaxSeed = std::numeric_limits<std::int64_t>::max();
+// A simulated day at most: the MuJoCo body runs about 100 times faster than real time, so that is about 15
+// minutes of a core, and the recorded trajectory stays within memory.
+constexpr double kMaxWalkSeconds = 86400.0;
 
-std::vector<std::string> split_list(const std::string& flag, const std::string& text) {
-  std::vector<std::string> items;
-  std::size_t start = 0;
-  for (;;) {
-    const auto comma = text.find(',', start);
-    std::string item = text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
-    if (item.empty()) throw UsageError("flag " + flag + ": empty item in list '" + text + "'");
-    items.push_back(item);
-    if (comma == std::string::npos) break;
-    start = comma + 1;
-  }
-  return items;
-}
+// The help's groups of flags.
+constexpr const char* kRunGroup = "Run";
+constexpr const char* kFolderGroup = "Run folder";
+constexpr const char* kModelGroup = "Model (not with --circuit)";
+constexpr const char* kRewardGroup = "Reward";
+constexpr const char* kPhysicsGroup = "Physics and robot-like bodies (docs/hexapod.md)";
+constexpr const char* kCircuitGroup = "Circuit";
+constexpr const char* kOutputGroup = "Output";
+constexpr const char* kRobotGroup = "Robot (--body robot)";
 
-void apply_flag(HexapodCommand& c, const std::string& flag, const std::string& value) {
-  HexapodRunConfig& r = c.run;
-  const bool sweep = c.subcommand == "sweep";
-  try {
-    if (flag == "--body") {
-      if (sweep) {
-        c.sweep.bodies = split_list(flag, value);
-        for (const auto& b : c.sweep.bodies) check_body_name(b);
-      } else {
-        check_body_name(value);
-        r.body = value;
-      }
-    } else if (flag == "--rule") {
-      if (sweep) {
-        c.sweep.rules.clear();
-        for (const auto& name : split_list(flag, value)) c.sweep.rules.push_back(kernels::parse_hexapod_rule(name));
-      } else {
-        r.rule = kernels::parse_hexapod_rule(value);
-      }
-    } else if (flag == "--lr") {
-      if (sweep) {
-        c.sweep.learning_rates.clear();
-        for (const auto& item : split_list(flag, value)) c.sweep.learning_rates.push_back(parse_number(flag, item));
-        for (double lr : c.sweep.learning_rates) {
-          if (lr <= 0) throw UsageError("flag --lr: learning rates must be > 0");
-        }
-      } else {
-        r.rule_params.learning_rate = parse_number(flag, value);
-        if (r.rule_params.learning_rate <= 0) throw UsageError("flag --lr: the learning rate must be > 0");
-      }
-    } else if (flag == "--seed") {
-      r.seed = static_cast<std::uint64_t>(parse_integer<std::int64_t>(flag, value, 0, kMaxSeed));
-    } else if (flag == "--seeds") {
-      c.sweep.seeds = parse_integer<std::uint64_t>(flag, value, 1, runtime::kMaxSeedsPerSweep);
-    } else if (flag == "--first-seed") {
-      c.sweep.first_seed = static_cast<std::uint64_t>(parse_integer<std::int64_t>(flag, value, 0, kMaxSeed));
-    } else if (flag == "--threads") {
-      c.sweep.threads = parse_integer<unsigned>(flag, value, 0, runtime::kMaxThreads);
-    } else if (flag == "--ticks") {
-      r.ticks = parse_integer<Tick>(flag, value, 1, runtime::kMaxTicks);
-    } else if (flag == "--alpha") {
-      r.cpg.neuron.alpha = parse_number(flag, value);
-    } else if (flag == "--threshold") {
-      r.cpg.neuron.threshold = parse_number(flag, value);
-    } else if (flag == "--refractory") {
-      r.cpg.neuron.refractory = parse_integer<std::int32_t>(flag, value, 0, std::numeric_limits<std::int32_t>::max());
-    } else if (flag == "--weight-low") {
-      r.cpg.weight_low = static_cast<float>(parse_number(flag, value));
-    } else if (flag == "--weight-high") {
-      r.cpg.weight_high = static_cast<float>(parse_number(flag, value));
-    } else if (flag == "--clip") {
-      const double clip = parse_number(flag, value);
-      if (clip <= 0) throw UsageError("flag --clip: must be > 0");
-      r.rule_params.weight_min = static_cast<float>(-clip);
-      r.rule_params.weight_max = static_cast<float>(clip);
-    } else if (flag == "--window") {
-      r.window_ticks = parse_integer<std::int64_t>(flag, value, 1, runtime::kMaxTicks);
-    } else if (flag == "--ramp-ticks") {
-      r.reward.ramp_ticks = parse_number(flag, value);
-    } else if (flag == "--free-fall") {
-      r.reward.free_fall_accel = parse_number(flag, value);
-      r.free_fall_given = true;
-    } else if (flag == "--unsteady") {
-      r.reward.unsteady_fraction = parse_number(flag, value);
-      r.unsteady_given = true;
-    } else if (flag == "--progress-target") {
-      r.reward.progress_target = parse_number(flag, value);
-      r.progress_target_given = true;
-    } else if (flag == "--randomize") {
-      r.randomize = parse_randomize(value);
-    } else if (flag == "--gyro-threshold") {
-      r.reward.gyro_threshold = parse_number(flag, value);
-      r.gyro_threshold_given = true;
-    } else if (flag == "--lost-three-legs") {
-      r.reward.lost_three_legs = parse_number(flag, value);
-    } else if (flag == "--unfired-three-legs") {
-      r.reward.unfired_three_legs = parse_number(flag, value);
-    } else if (flag == "--unfired-tripod") {
-      r.reward.unfired_tripod = parse_number(flag, value);
-    } else if (flag == "--unfired-empty") {
-      r.reward.unfired_empty = parse_number(flag, value);
-    } else if (flag == "--visual-none") {
-      r.reward.visual_none = parse_number(flag, value);
-    } else if (flag == "--out") {
-      c.out = value;
-    } else if (flag == "--checkpoint-every") {
-      c.checkpoint_every = parse_integer<Tick>(flag, value, 1, runtime::kMaxTicks);
-    } else if (flag == "--resume") {
-      c.resume = value;
-    } else if (flag == "--serve") {
-      c.serve = value;
-    } else if (flag == "--runs") {
-      c.runs = value;
-    } else if (flag == "--progress-every") {
-      c.progress_every = parse_integer<Tick>(flag, value, 0, runtime::kMaxTicks);
-    } else if (flag == "--weights") {
-      c.weights = value;
-    } else if (flag == "--gait") {
-      const auto names = gait_names();
-      if (std::find(names.begin(), names.end(), value) == names.end()) {
-        throw UsageError("flag --gait: unknown gait '" + value + "' (known: tripod, wave, ripple, four, drop)");
-      }
-      c.gait = value;
-    } else if (flag == "--seconds") {
-      c.seconds = parse_number(flag, value);
-      // A simulated day at most: the MuJoCo body runs about 100 times faster than real time, so that is
-      // about 15 minutes of a core, and the recorded trajectory stays within memory.
-      constexpr double kMaxWalkSeconds = 86400.0;
-      if (c.seconds <= 0 || c.seconds > kMaxWalkSeconds) {
-        throw UsageError("flag --seconds: expected a number in (0, 86400], got '" + value + "'");
-      }
-    } else if (flag == "--record") {
-      c.record = value;
-    } else if (flag == "--frames") {
-      c.frames = value;
-    } else if (flag == "--config") {
-      c.robot_config = value;
-    } else if (flag == "--data-dir") {
-      c.data_directory = value;
-    } else if (flag == "--fake-fault") {
-      c.fake_fault = value;
-    } else if (flag == "--circuit") {
-      r.circuit.file = value;
-    } else if (flag == "--plugin") {
-      r.circuit.plugins.emplace_back(value);
-    } else if (flag == "--set") {
-      const auto eq = value.find('=');
-      if (eq == 0 || eq == std::string::npos) throw UsageError("flag --set: expected NAME=VALUE, got '" + value + "'");
-      r.circuit.overrides.emplace_back(value.substr(0, eq), value.substr(eq + 1));
-    }
-  } catch (const ConfigError& e) {
-    throw UsageError("flag " + flag + ": " + e.what());
-  }
-}
-
-}  // namespace
-
-std::string hexapod_command_usage(const std::string& command) {
-  static const std::map<std::string, std::pair<const char*, const char*>> commands = {
-      {"learn", {"learn [flags]", "learn a tripod gait; a run folder with ticks, spikes, weights, energy and summary"}},
-      {"walk", {"walk --weights FILE [flags] | walk --gait G --body mujoco|mujoco-fast [flags]",
-                "walk with fixed weights (no learning), or a reference gait on a MuJoCo body"}},
-      {"replay", {"replay DIR [flags]", "print a run folder's summary and raster, and make its plots"}},
-      {"status", {"status DIR", "where a learn run stands (its status.json): running, stopped (and why) or finished"}},
-      {"sweep", {"sweep --body B[,B] --seeds N --lr LIST --rule R[,R] --ticks T --out DIR [flags]",
-                 "seeds x learning rates x rules x bodies, on every core; Fig. 7's statistics and plots"}},
-      {"serve", {"serve DIR [--serve [ADDR:]PORT]",
-                 "the dashboard over a finished or running run folder, read-only, with a slider through its ticks"}},
-      {"calibrate", {"calibrate --body mujoco|mujoco-fast|robot [flags]",
-                     "the self-calibration alone: calibration.json in --out, the values on stdout"}},
-  };
-  const auto& [synopsis, what] = commands.at(command);
-  std::string text = std::string("usage: ganglion-hexapod ") + synopsis + "\n\n" + what + " (docs/hexapod.md).\n";
-  std::vector<std::pair<std::string, std::string>> rows;
-  std::size_t width = std::string("--help").size();
-  for (const auto& [flag, spec] : flag_table()) {
-    if (!spec.subcommands.count(command)) continue;
-    std::string name = flag + (spec.takes_value ? std::string(" ") + spec.value : std::string());
-    width = std::max(width, name.size());
-    rows.emplace_back(std::move(name), spec.help);
-  }
-  rows.emplace_back("--help", "this text");
-  text += "\nflags:\n";
-  for (const auto& [name, help] : rows) text += "  " + name + std::string(width + 2 - name.size(), ' ') + help + "\n";
+std::string joined(const std::vector<std::string>& names, const std::string& separator = ", ") {
+  std::string text;
+  for (const std::string& name : names) text += (text.empty() ? "" : separator) + name;
   return text;
 }
 
-std::string hexapod_usage() {
-  return R"(usage: ganglion-hexapod COMMAND [FLAGS]
-
-Learn a tripod gait with the spiking CPG of Lele et al. (docs/hexapod.md).
-
-commands:
-  learn   [--body paper|quasistatic|mujoco|mujoco-fast] [--rule literal|paper|improved] [--seed N]
-          [--ticks T] [--lr X] [--out DIR [--force]] [--checkpoint-every N] [--raster] [--quiet] [--resume DIR]
-          [--runs DIR] (resume the newest unfinished run there, else start one) [--progress-every N]
-  walk    --weights FILE [--body B] [--seed N] [--ticks T] [--out DIR] [--raster] [--quiet]
-  walk    --gait tripod|wave|ripple|four|drop --body mujoco|mujoco-fast [--seconds S (10)] [--seed N] [--out DIR]
-  learn, walk with --body mujoco: [--record FILE.mp4] [--frames DIR]  (chase camera, 30 fps simulated)
-  replay  DIR [--raster] [--quiet] [--no-plots]
-  status  DIR   where a learn run stands (its status.json): running, stopped (and why) or finished
-  serve   DIR [--serve [ADDR:]PORT]   the dashboard over a run folder (docs/dashboard.md); learn and walk
-          take --serve [ADDR:]PORT for a live one
-  sweep   --body B[,B] --seeds N --lr LIST --rule R[,R] --ticks T --out DIR [--threads N] [--first-seed N]
-  calibrate --body mujoco|mujoco-fast [--seed N] [--randomize F] [--out DIR]   the self-calibration alone
-          (learn runs it first unless --no-calibrate): calibration.json in DIR, the values on stdout
-  calibrate --body robot [--config FILE] [--fake-bus] [--out DIR]   the same on the robot (it moves its legs)
-
-circuits (learn, walk, sweep): --circuit FILE runs a circuit file in the loop instead of the built-in CPG
-  (docs/hexapod.md: groups hexapod.input/gyro/cpg, bindings legs and balance_lost); --set NAME=VALUE
-  (repeatable) sets its parameters, --plugin PATH (repeatable) loads a plug-in first; --rule and --lr set
-  its `rule` and `learning_rate` parameters; the model flags below do not apply
-
-model flags (learn, walk, sweep): --alpha X (1.1) --threshold X (1) --refractory N (1) --weight-low X (0)
-  --weight-high X (1) --window K (10) --ramp-ticks T1 (200) --gyro-threshold G (0.5)
-  learn/sweep only: --clip C (2: weights in [-C, C])
-
-physics and robot-like bodies (learn, walk, sweep; docs/hexapod.md "Bodies that behave like a robot"):
-  --no-calibrate           skip the self-calibration of a MuJoCo body or the robot (calibration.json; sets
-                           --gyro-threshold)
-  --progress-target X      strides a balanced step must advance (0.8 off the paper body; 0 = off)
-  --free-fall A            m/s²: a movement whose smallest |accel| is below A dropped (2.94 on MuJoCo; 0 = off)
-  --unsteady F             a movement whose tilt excursion passes F × G_thresh lost balance (0.5 on MuJoCo; 0 = off)
-  --randomize all|F[,F]    a MuJoCo body drawn from the seed: mass, friction, servo, imu, camera, floor, battery
-
-shipped data (docs/hardware.md "Where the programs find their data"):
-  --data-dir DIR           energy profiles and plots.py are searched for here first, then in
-                           $GANGLION_DATA_DIR, then in <exe>/../share/ganglion (the MuJoCo model: the last two)
-
-  --help      this text        --version   the version        COMMAND --help   that command's flags
---out DIR (learn, walk, sweep, calibrate) must be missing or empty; --force empties it first (a fresh start)
-
-exit codes: 0 ok, 1 run failed, 2 usage error or an --out folder in use, 3 replay could not make plots
-)";
+// A number from the canonical text cli::finite_number() leaves behind.
+double canonical_number(const std::string& text) {
+  double value = 0.0;
+  std::from_chars(text.data(), text.data() + text.size(), value);
+  return value;
 }
 
-HexapodCommand parse_hexapod_args(const std::vector<std::string>& args) {
-  HexapodCommand c;
-  if (args.empty()) throw UsageError("no command given (learn, walk, replay, sweep); try --help");
-  const std::string& first = args[0];
-  if (first == "--help" || first == "-h" || first == "help") {
-    c.subcommand = "help";
-    return c;
+// A check that throws ConfigError, as a validator of flag `flag`: its message when it throws, without a
+// leading "FLAG: " (CLI11 puts the flag's name first).
+template <class Check>
+CLI::Validator accepted_by(const std::string& flag, Check check) {
+  return CLI::Validator(
+      [flag, check](std::string& text) -> std::string {
+        try {
+          check(text);
+          return {};
+        } catch (const ConfigError& e) {
+          const std::string message = e.what();
+          return message.rfind(flag + ": ", 0) == 0 ? message.substr(flag.size() + 2) : message;
+        }
+      },
+      "", "");
+}
+
+// A finite number > 0 (--lr, --clip), rewritten as cli::finite_number() does.
+CLI::Validator positive_number() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        std::string value = text;
+        if (!cli::finite_number()(value).empty() || !(canonical_number(value) > 0)) {
+          return "expected a number > 0, got '" + text + "'";
+        }
+        text = value;
+        return {};
+      },
+      "", "");
+}
+
+std::vector<std::string> split_list(const std::string& text) {
+  std::vector<std::string> items;
+  for (std::size_t start = 0;;) {
+    const auto comma = text.find(',', start);
+    items.push_back(text.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
+    if (comma == std::string::npos) return items;
+    start = comma + 1;
   }
-  if (first == "--version") {
-    c.subcommand = "version";
-    return c;
-  }
-  static const std::set<std::string> commands = {"learn", "walk", "replay", "sweep", "status", "calibrate", "serve"};
-  if (!commands.count(first)) {
-    throw UsageError("unknown command '" + first + "' (learn, walk, replay, sweep, status, calibrate, serve)");
-  }
-  c.subcommand = first;
-  bool sweep_has_body = false, sweep_has_lr = false, sweep_has_rule = false;
-  bool has_seconds = false, has_ticks = false;
-  std::set<std::string> given;  // the flags on the command line
-  for (std::size_t i = 1; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    if (a == "--help" || a == "-h") {  // the command's own help
-      c.help_for = c.subcommand;
-      c.subcommand = "help";
-      return c;
-    }
-    if (a.rfind("--", 0) != 0) {
-      if ((c.subcommand == "replay" || c.subcommand == "status" || c.subcommand == "serve") && c.replay.empty()) {
-        c.replay = a;
-        continue;
-      }
-      throw UsageError("unexpected argument '" + a + "' for " + c.subcommand);
-    }
-    const auto it = flag_table().find(a);
-    if (it == flag_table().end()) throw UsageError("unknown flag " + a + " (see ganglion-hexapod --help)");
-    if (!it->second.subcommands.count(c.subcommand)) throw UsageError("flag " + a + " does not apply to " + c.subcommand);
-    given.insert(a);
-    if (it->second.takes_value) {
-      if (i + 1 >= args.size() || args[i + 1].rfind("--", 0) == 0) throw UsageError("flag " + a + " needs a value");
-      apply_flag(c, a, args[++i]);
-      sweep_has_body |= a == "--body";
-      sweep_has_lr |= a == "--lr";
-      sweep_has_rule |= a == "--rule";
-      has_seconds |= a == "--seconds";
-      has_ticks |= a == "--ticks";
-    } else if (a == "--raster") {
-      c.raster = true;
-    } else if (a == "--quiet") {
-      c.quiet = true;
-    } else if (a == "--no-plots") {
-      c.no_plots = true;
-    } else if (a == "--no-calibrate") {
-      c.run.calibrate = false;
-    } else if (a == "--fake-bus") {
-      c.fake_bus = true;
-    } else if (a == "--force") {
-      c.force = true;
-    } else if (a == "--adopt-config") {
-      c.adopt_config = true;
-    }
-  }
-  if (c.subcommand == "replay" && c.replay.empty()) throw UsageError("replay needs a run folder: replay DIR");
-  if (c.subcommand == "status" && c.replay.empty()) throw UsageError("status needs a run folder: status DIR");
-  if (c.subcommand == "serve" && c.replay.empty()) throw UsageError("serve needs a run folder: serve DIR");
-  if (!c.serve.empty() && !c.gait.empty()) throw UsageError("flag --serve does not apply to walk --gait (no network runs)");
-  if (!c.serve.empty()) {
-    try {
-      (void)dashboard::parse_listen_address(c.serve);
-    } catch (const ConfigError& e) {
-      throw UsageError(std::string("flag --serve: ") + e.what());
-    }
-  }
-  if (c.force && !c.resume.empty()) throw UsageError("flag --force: give --force (a fresh start) or --resume, not both");
+}
+
+// A comma list (the sweep's --body, --rule, --lr) with no empty item, each item accepted by `item`.
+CLI::Validator comma_list(CLI::Validator item) {
+  return CLI::Validator(
+      [item](std::string& text) -> std::string {
+        std::string rewritten;
+        for (std::string entry : split_list(text)) {
+          if (entry.empty()) return "empty item in list '" + text + "'";
+          if (const std::string why = item(entry); !why.empty()) return why;
+          rewritten += (rewritten.empty() ? "" : ",") + entry;
+        }
+        text = rewritten;
+        return {};
+      },
+      "", "");
+}
+
+CLI::Validator body_name() {
+  return accepted_by("--body", [](const std::string& text) { check_body_name(text); });
+}
+
+CLI::Validator rule_name() {
+  return accepted_by("--rule", [](const std::string& text) { (void)kernels::parse_hexapod_rule(text); });
+}
+
+CLI::Validator gait_name() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        const std::vector<std::string> names = gait_names();
+        if (std::find(names.begin(), names.end(), text) != names.end()) return {};
+        return "unknown gait '" + text + "' (known: " + joined(names) + ")";
+      },
+      "", "");
+}
+
+CLI::Validator name_value() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        const auto eq = text.find('=');
+        return eq == 0 || eq == std::string::npos ? "expected NAME=VALUE, got '" + text + "'" : std::string();
+      },
+      "", "");
+}
+
+// The flags, each on the commands that take it (the help lists a command's flags in these groups).
+void add_flags(CLI::App& learn, CLI::App& walk, CLI::App& replay, CLI::App& sweep, CLI::App& serve,
+               CLI::App& calibrate, HexapodCommand& c) {
+  HexapodRunConfig& r = c.run;
+  const auto on = [](std::initializer_list<CLI::App*> commands, const auto& add) {
+    for (CLI::App* command : commands) add(*command);
+  };
+  const auto text = [](CLI::App& command, const std::string& name, std::string& target, const std::string& value,
+                       const std::string& help, const char* group) {
+    return command.add_option(name, target, help)->type_name(value)->group(group);
+  };
+  const auto number = [](CLI::App& command, const std::string& name, auto set, const std::string& value,
+                         const std::string& help, const char* group) {
+    return command.add_option_function<double>(name, set, help)->transform(cli::finite_number())->type_name(value)->group(group);
+  };
+  const auto flag = [](CLI::App& command, const std::string& name, bool& target, const std::string& help,
+                       const char* group) { return command.add_flag(name, target, help)->group(group); };
+
+  // run
+  on({&learn, &walk, &calibrate}, [&](CLI::App& a) {
+    text(a, "--body", r.body, "B", "the body: paper, quasistatic, mujoco, mujoco-fast or robot (paper)", kRunGroup)
+        ->check(body_name());
+  });
+  sweep.add_option_function<std::string>(
+           "--body", [&c](const std::string& list) { c.sweep.bodies = split_list(list); },
+           "the bodies, a comma list of paper, quasistatic, mujoco, mujoco-fast (paper)")
+      ->transform(comma_list(body_name()))->type_name("B[,B]")->group(kRunGroup);
+  learn.add_option_function<std::string>(
+           "--rule", [&r](const std::string& name) { r.rule = kernels::parse_hexapod_rule(name); },
+           "the learning rule: literal, paper or improved (paper)")
+      ->check(rule_name())->type_name("R")->group(kRunGroup);
+  sweep.add_option_function<std::string>(
+           "--rule",
+           [&c](const std::string& list) {
+             c.sweep.rules.clear();
+             for (const std::string& name : split_list(list)) c.sweep.rules.push_back(kernels::parse_hexapod_rule(name));
+           },
+           "the learning rules, a comma list of literal, paper, improved (paper)")
+      ->transform(comma_list(rule_name()))->type_name("R[,R]")->group(kRunGroup);
+  on({&learn, &walk, &calibrate}, [&](CLI::App& a) {
+    cli::add_integer<std::uint64_t>(a, "--seed", r.seed, 0, kMaxSeed, "the run's seed (1)")->group(kRunGroup);
+  });
+  cli::add_integer<std::uint64_t>(sweep, "--seeds", c.sweep.seeds, 1, runtime::kMaxSeedsPerSweep,
+                                  "how many seeds, from --first-seed (100)")->group(kRunGroup);
+  cli::add_integer<std::uint64_t>(sweep, "--first-seed", c.sweep.first_seed, 0, kMaxSeed, "the first seed (1)")
+      ->group(kRunGroup);
+  cli::add_integer<unsigned>(sweep, "--threads", c.sweep.threads, 0, runtime::kMaxThreads, "runs at once (0: every core)")
+      ->group(kRunGroup);
+  on({&learn, &walk, &sweep}, [&](CLI::App& a) {
+    cli::add_integer<Tick>(a, "--ticks", r.ticks, 1, runtime::kMaxTicks, "ticks to run (1000)")->type_name("T")
+        ->group(kRunGroup);
+  });
+  learn.add_option("--lr", r.rule_params.learning_rate, "the learning rate θ (0.1)")
+      ->transform(positive_number())->type_name("X")->group(kRunGroup);
+  sweep.add_option_function<std::string>(
+           "--lr",
+           [&c](const std::string& list) {
+             c.sweep.learning_rates.clear();
+             for (const std::string& item : split_list(list)) c.sweep.learning_rates.push_back(canonical_number(item));
+           },
+           "the learning rates θ, a comma list of numbers > 0 (0.1)")
+      ->transform(comma_list(positive_number()))->type_name("X[,X]")->group(kRunGroup);
+  text(walk, "--weights", c.weights, "FILE", "walk with these weights (a weights CSV)", kRunGroup);
+  text(walk, "--gait", c.gait, "G", "walk a reference gait instead: " + joined(gait_names()) + " (MuJoCo bodies)",
+       kRunGroup)->check(gait_name());
+  cli::add_number(walk, "--seconds", c.seconds, 0, kMaxWalkSeconds, true, "simulated seconds of a reference gait (10)")
+      ->type_name("S")->group(kRunGroup);
+
+  // run folder
+  on({&learn, &walk, &sweep, &calibrate}, [&](CLI::App& a) {
+    text(a, "--out", c.out, "DIR", "the run folder; must be missing or empty (see --force)", kFolderGroup);
+    flag(a, "--force", c.force, "empty an existing --out folder first (a fresh start)", kFolderGroup);
+  });
+  text(learn, "--resume", c.resume, "DIR", "go on with the run in DIR from its checkpoint", kFolderGroup);
+  text(learn, "--runs", c.runs, "DIR",
+       "the service's folders: resume the newest unfinished run in DIR, else start a new one there", kFolderGroup);
+  cli::add_integer<Tick>(learn, "--checkpoint-every", c.checkpoint_every, 1, runtime::kMaxTicks,
+                         "ticks between checkpoints (100)")->group(kFolderGroup);
+
+  // model
+  on({&learn, &walk, &sweep}, [&](CLI::App& a) {
+    cli::add_number(a, "--alpha", r.cpg.neuron.alpha, "the neurons' α (1.1)")->group(kModelGroup);
+    cli::add_number(a, "--threshold", r.cpg.neuron.threshold, "the neurons' threshold (1)")->group(kModelGroup);
+    cli::add_integer<std::int32_t>(a, "--refractory", r.cpg.neuron.refractory, 0,
+                                   std::numeric_limits<std::int32_t>::max(), "the refractory period in ticks (1)")
+        ->group(kModelGroup);
+    number(a, "--weight-low", [&r](double low) { r.cpg.weight_low = static_cast<float>(low); }, "X",
+           "initial weights drawn from U(low, high): low (0)", kModelGroup);
+    number(a, "--weight-high", [&r](double high) { r.cpg.weight_high = static_cast<float>(high); }, "X",
+           "initial weights drawn from U(low, high): high (1)", kModelGroup);
+    cli::add_integer<std::int64_t>(a, "--window", r.window_ticks, 1, runtime::kMaxTicks,
+                                   "ticks of alternating tripods that count as converged (10)")
+        ->type_name("K")->group(kModelGroup);
+  });
+  on({&learn, &sweep}, [&](CLI::App& a) {
+    a.add_option_function<double>("--clip",
+                                  [&r](double clip) {
+                                    r.rule_params.weight_min = static_cast<float>(-clip);
+                                    r.rule_params.weight_max = static_cast<float>(clip);
+                                  },
+                                  "weights clipped to [-C, C] (2)")
+        ->transform(positive_number())->type_name("C")->group(kModelGroup);
+  });
+
+  // reward
+  on({&learn, &walk, &sweep}, [&](CLI::App& a) {
+    cli::add_number(a, "--ramp-ticks", r.reward.ramp_ticks, "ticks over which the visual reward ramps in (200)")
+        ->type_name("T1")->group(kRewardGroup);
+    number(a, "--gyro-threshold",
+           [&r](double threshold) {
+             r.reward.gyro_threshold = threshold;
+             r.gyro_threshold_given = true;
+           },
+           "G", "the balance threshold in report units (0.5 = 10°; a calibration sets it)", kRewardGroup);
+  });
+  on({&learn, &sweep}, [&](CLI::App& a) {
+    cli::add_number(a, "--lost-three-legs", r.reward.lost_three_legs,
+                    "reward term R_gyro, balance lost with exactly 3 legs (0)")->group(kRewardGroup);
+    cli::add_number(a, "--unfired-three-legs", r.reward.unfired_three_legs,
+                    "reward term R_unfired, balance lost with 3 legs (0)")->group(kRewardGroup);
+    cli::add_number(a, "--unfired-tripod", r.reward.unfired_tripod,
+                    "reward term R_unfired, the idle tripod when a tripod moved (-2)")->group(kRewardGroup);
+    cli::add_number(a, "--unfired-empty", r.reward.unfired_empty, "reward term R_unfired, no leg moved (0)")
+        ->group(kRewardGroup);
+    cli::add_number(a, "--visual-none", r.reward.visual_none,
+                    "reward term R_visual when no forward motion was seen (-1)")->group(kRewardGroup);
+  });
+
+  // physics and robot-like bodies
+  on({&learn, &walk, &sweep}, [&](CLI::App& a) {
+    number(a, "--progress-target",
+           [&r](double strides) {
+             r.reward.progress_target = strides;
+             r.progress_target_given = true;
+           },
+           "X", "strides a balanced step must advance (0.8 off the paper body; 0: off)", kPhysicsGroup);
+    number(a, "--free-fall",
+           [&r](double accel) {
+             r.reward.free_fall_accel = accel;
+             r.free_fall_given = true;
+           },
+           "A", "m/s²: a movement whose smallest |accel| is below A dropped (2.94 on MuJoCo and the robot; 0: off)",
+           kPhysicsGroup);
+    number(a, "--unsteady",
+           [&r](double fraction) {
+             r.reward.unsteady_fraction = fraction;
+             r.unsteady_given = true;
+           },
+           "F",
+           "a movement whose tilt passes F x the balance threshold lost balance (0.5 on MuJoCo and the robot; 0: off)",
+           kPhysicsGroup);
+    a.add_flag_callback("--no-calibrate", [&r] { r.calibrate = false; },
+                        "skip the self-calibration of a MuJoCo body or the robot")->group(kPhysicsGroup);
+  });
+  on({&learn, &walk, &sweep, &calibrate}, [&](CLI::App& a) {
+    a.add_option_function<std::string>("--randomize", [&r](const std::string& factors) { r.randomize = parse_randomize(factors); },
+                                       "a MuJoCo body drawn from the seed: all, none, or "
+                                       "mass,friction,servo,imu,camera,floor,battery (none)")
+        ->check(accepted_by("--randomize", [](const std::string& factors) { (void)parse_randomize(factors); }))
+        ->type_name("F")->group(kPhysicsGroup);
+  });
+
+  // circuit
+  on({&learn, &walk, &sweep}, [&](CLI::App& a) {
+    a.add_option_function<std::string>("--circuit", [&r](const std::string& file) { r.circuit.file = file; },
+                                       "run this circuit file in the loop instead of the built-in CPG")
+        ->type_name("FILE")->group(kCircuitGroup);
+    a.add_option_function<std::vector<std::string>>(
+         "--plugin", [&r](const std::vector<std::string>& paths) { r.circuit.plugins.assign(paths.begin(), paths.end()); },
+         "load a plug-in before the circuit (repeatable)")
+        ->allow_extra_args(false)->type_name("PATH")->group(kCircuitGroup);
+    a.add_option_function<std::vector<std::string>>(
+         "--set",
+         [&r](const std::vector<std::string>& settings) {
+           for (const std::string& setting : settings) {
+             const auto eq = setting.find('=');
+             r.circuit.overrides.emplace_back(setting.substr(0, eq), setting.substr(eq + 1));
+           }
+         },
+         "set a circuit parameter (repeatable)")
+        ->check(name_value())->allow_extra_args(false)->type_name("NAME=VALUE")->group(kCircuitGroup);
+  });
+
+  // output
+  on({&learn, &walk, &replay}, [&](CLI::App& a) {
+    flag(a, "--raster", c.raster, "print the gait raster even when not on a terminal", kOutputGroup);
+  });
+  on({&learn, &walk, &replay, &sweep}, [&](CLI::App& a) { flag(a, "--quiet", c.quiet, "only the final summary", kOutputGroup); });
+  flag(replay, "--no-plots", c.no_plots, "print the run without making its plots", kOutputGroup);
+  on({&learn, &walk}, [&](CLI::App& a) {
+    cli::add_integer<Tick>(a, "--progress-every", c.progress_every, 0, runtime::kMaxTicks,
+                           "a progress line every N ticks, for logs and the journal (0: none)")->group(kOutputGroup);
+  });
+  on({&learn, &walk, &serve}, [&](CLI::App& a) {
+    text(a, "--serve", c.serve, "[ADDR:]PORT",
+         "the live dashboard on ADDR:PORT (127.0.0.1 unless an address is given; serve: 127.0.0.1:8080)", kOutputGroup)
+        ->check(accepted_by("--serve", [](const std::string& address) { (void)dashboard::parse_listen_address(address); }));
+  });
+  on({&learn, &walk}, [&](CLI::App& a) {
+    text(a, "--record", c.record, "FILE", "the chase camera as an MP4 video (body mujoco)", kOutputGroup);
+    text(a, "--frames", c.frames, "DIR", "the chase camera as PNG frames (body mujoco)", kOutputGroup);
+  });
+  on({&learn, &walk, &replay, &sweep, &serve}, [&](CLI::App& a) {
+    text(a, "--data-dir", c.data_directory, "DIR", "search energy profiles and plots.py here first", kOutputGroup);
+  });
+
+  // robot
+  on({&learn, &walk, &calibrate}, [&](CLI::App& a) {
+    text(a, "--config", c.robot_config, "FILE",
+         "the robot config (else GANGLION_CONFIG, /etc/ganglion/robot.yaml, built-in defaults)", kRobotGroup);
+    flag(a, "--fake-bus", c.fake_bus, "SIMULATION: the in-process bus, register models and a fake robot, no hardware",
+         kRobotGroup);
+  });
+  on({&learn, &walk}, [&](CLI::App& a) {
+    text(a, "--fake-fault", c.fake_fault, "SPEC", "with --fake-bus: pca9685|mpu6050:nack|timeout|short-read|stuck@TICK",
+         kRobotGroup);
+  });
+  flag(learn, "--adopt-config", c.adopt_config, "with --resume: go on with a robot config or calibration that changed since",
+       kRobotGroup);
+}
+
+constexpr const char* kCommandNames = "learn, walk, replay, status, sweep, serve, calibrate";
+
+constexpr const char* kProgramFooter =
+    "COMMAND --help lists the flags of that command (help COMMAND too).\n"
+    "exit codes: 0 ok, 1 run failed, 2 usage error or an --out folder in use, 3 replay could not make plots";
+
+// The program and its commands, writing into `c`: `c` must outlive `app`'s parse.
+void add_commands(CLI::App& app, HexapodCommand& c) {
+  app.set_version_flag("--version", std::string("ganglion-hexapod ") + GANGLION_VERSION, "print the version and exit");
+  app.require_subcommand(1);
+  CLI::App& learn = *app.add_subcommand("learn", "learn a tripod gait: a run folder with ticks, spikes, weights, "
+                                                 "energy and summary (docs/hexapod.md)");
+  CLI::App& walk = *app.add_subcommand("walk", "walk with fixed weights (--weights FILE, no learning), or a reference "
+                                               "gait on a MuJoCo body (--gait G --body mujoco|mujoco-fast)");
+  walk.footer("walk takes --weights FILE or --gait G; --gait takes --seconds, the weights take --ticks.");
+  CLI::App& replay = *app.add_subcommand("replay", "print a run folder's summary and raster, and make its plots");
+  CLI::App& status = *app.add_subcommand("status", "where a learn run stands (its status.json): running, stopped "
+                                                   "(and why) or finished");
+  CLI::App& sweep = *app.add_subcommand("sweep", "seeds x learning rates x rules x bodies, on every core: Fig. 7's "
+                                                 "statistics and plots");
+  CLI::App& serve = *app.add_subcommand("serve", "the dashboard over a finished or running run folder, read-only, "
+                                                 "with a slider through its ticks (docs/dashboard.md)");
+  CLI::App& calibrate = *app.add_subcommand("calibrate", "the self-calibration of a MuJoCo body or the robot alone: "
+                                                         "calibration.json in --out, the values on stdout");
+  replay.add_option("DIR", c.replay, "the run or sweep folder")->required()->type_name("");
+  status.add_option("DIR", c.replay, "the run folder")->required()->type_name("");
+  serve.add_option("DIR", c.replay, "the run folder")->required()->type_name("");
+  add_flags(learn, walk, replay, sweep, serve, calibrate, c);
+  std::string footer = kProgramFooter;
+#if GANGLION_HAVE_ROBOT
+  footer += "\n\n" + robot_usage();  // probe and servo parse their own flags (robot_commands.h)
+#endif
+  app.footer(footer);  // after the commands, which would take it as theirs
+}
+
+// The checks that take more than one flag, made once CLI11 has read the command line into `c`; `command` is
+// the chosen command. cli::UsageError for a combination that cannot run.
+void check_command(const CLI::App& command, HexapodCommand& c) {
+  const auto given = [&command](const std::string& flag) {
+    const CLI::Option* option = command.get_option_no_throw(flag);
+    return option != nullptr && option->count() > 0;
+  };
+  if (!c.serve.empty() && !c.gait.empty()) throw cli::UsageError("--serve does not apply to walk --gait (no network runs)");
+  if (c.force && !c.resume.empty()) throw cli::UsageError("--force: give --force (a fresh start) or --resume, not both");
   if (!c.runs.empty() && (!c.resume.empty() || !c.out.empty() || c.force)) {
-    throw UsageError("flag --runs chooses the run folder itself (the newest unfinished run, else a new one); give "
-                     "--runs, or --out/--resume/--force, not both");
+    throw cli::UsageError("--runs chooses the run folder itself (the newest unfinished run, else a new one); give "
+                          "--runs, or --out/--resume/--force, not both");
   }
   if (!c.resume.empty()) {
     // The run folder's config.json is the run's configuration; a flag that would change it is not ignored.
@@ -465,73 +434,73 @@ HexapodCommand parse_hexapod_args(const std::vector<std::string>& args) {
     static const std::set<std::string> resume_flags = {
         "--resume",     "--quiet",    "--raster",     "--data-dir", "--checkpoint-every", "--progress-every", "--serve",
         "--config",     "--fake-bus", "--fake-fault", "--adopt-config", "--circuit",      "--record", "--frames"};
-    for (const std::string& flag : given) {
-      if (!resume_flags.count(flag)) {
-        throw UsageError("flag " + flag + " does not apply to --resume: the run folder's config.json holds the "
-                         "run's configuration");
+    for (const CLI::Option* option : command.get_options()) {
+      if (option->count() > 0 && !resume_flags.count(option->get_name())) {
+        throw cli::UsageError(option->get_name() + " does not apply to --resume: the run folder's config.json holds "
+                              "the run's configuration");
       }
     }
   } else if (c.run.body != "robot") {
     for (const char* flag : {"--fake-bus", "--fake-fault", "--config", "--adopt-config"}) {
-      if (given.count(flag)) throw UsageError(std::string("flag ") + flag + " applies to --body robot only");
+      if (given(flag)) throw cli::UsageError(std::string(flag) + " applies to --body robot only");
     }
   }
   if (!c.fake_fault.empty()) {
-    if (!c.fake_bus) throw UsageError("flag --fake-fault needs --fake-bus (it injects faults into the in-process bus)");
+    if (!c.fake_bus) throw cli::UsageError("--fake-fault needs --fake-bus (it injects faults into the in-process bus)");
 #if GANGLION_HAVE_ROBOT
     try {
       (void)parse_fake_fault(c.fake_fault);
     } catch (const ConfigError& e) {
-      throw UsageError(std::string("flag ") + e.what());
+      throw cli::UsageError(e.what());
     }
 #endif
   }
   if (c.run.circuit.file.empty()) {
     if (!c.run.circuit.plugins.empty() || !c.run.circuit.overrides.empty()) {
-      throw UsageError(std::string(c.run.circuit.plugins.empty() ? "flag --set" : "flag --plugin") + " needs --circuit FILE");
+      throw cli::UsageError(std::string(c.run.circuit.plugins.empty() ? "--set" : "--plugin") + " needs --circuit FILE");
     }
   } else {
     // A circuit carries its own model; --rule and --lr set its `rule` and `learning_rate` parameters.
     for (const char* flag : {"--alpha", "--threshold", "--refractory", "--weight-low", "--weight-high", "--clip"}) {
-      if (std::find(args.begin(), args.end(), flag) != args.end()) {
-        throw UsageError(std::string("flag ") + flag + " does not apply with --circuit; set the circuit's parameters with --set NAME=VALUE");
+      if (given(flag)) {
+        throw cli::UsageError(std::string(flag) +
+                              " does not apply with --circuit; set the circuit's parameters with --set NAME=VALUE");
       }
     }
-    if (!c.gait.empty()) throw UsageError("flag --circuit: walk --gait plays a reference gait without a network");
+    if (!c.gait.empty()) throw cli::UsageError("--circuit: walk --gait plays a reference gait without a network");
     if (!c.resume.empty()) {
-      throw UsageError("flag --circuit does not apply to --resume: the run folder's config.json names the circuit");
+      throw cli::UsageError("--circuit does not apply to --resume: the run folder's config.json names the circuit");
     }
-    c.run.circuit.set_rule = sweep_has_rule;
-    c.run.circuit.set_learning_rate = sweep_has_lr;
+    c.run.circuit.set_rule = given("--rule");
+    c.run.circuit.set_learning_rate = given("--lr");
   }
   if (c.subcommand == "walk" && c.weights.empty() && c.gait.empty()) {
-    throw UsageError("walk needs --weights FILE or --gait tripod|wave|ripple|four|drop");
+    throw cli::UsageError("walk needs --weights FILE or --gait " + joined(gait_names(), "|"));
   }
-  if (!c.gait.empty() && !c.weights.empty()) throw UsageError("flag --gait: give --gait or --weights, not both");
-  if (has_seconds && c.gait.empty()) throw UsageError("flag --seconds applies to walk --gait only (use --ticks)");
-  if (has_ticks && !c.gait.empty()) throw UsageError("flag --ticks does not apply to walk --gait (use --seconds)");
+  if (!c.gait.empty() && !c.weights.empty()) throw cli::UsageError("--gait: give --gait or --weights, not both");
+  if (given("--seconds") && c.gait.empty()) throw cli::UsageError("--seconds applies to walk --gait only (use --ticks)");
+  if (given("--ticks") && !c.gait.empty()) throw cli::UsageError("--ticks does not apply to walk --gait (use --seconds)");
   if (!c.gait.empty() && !is_physics_body_name(c.run.body)) {
-    throw UsageError("flag --gait: reference gaits need a physics body (--body mujoco or mujoco-fast)");
+    throw cli::UsageError("--gait: reference gaits need a physics body (--body mujoco or mujoco-fast)");
   }
   if ((!c.record.empty() || !c.frames.empty()) && c.run.body != "mujoco") {
-    throw UsageError(std::string(c.record.empty() ? "flag --frames" : "flag --record") +
-                     ": recording renders the chase camera and needs --body mujoco (mujoco-fast has no GL)");
+    throw cli::UsageError(std::string(c.record.empty() ? "--frames" : "--record") +
+                          ": recording renders the chase camera and needs --body mujoco (mujoco-fast has no GL)");
   }
   if ((!c.record.empty() || !c.frames.empty()) && !c.resume.empty()) {
-    throw UsageError("flags --record and --frames do not apply to --resume");
+    throw cli::UsageError("--record and --frames do not apply to --resume");
   }
   if (c.subcommand == "calibrate" && !is_physics_body_name(c.run.body) && c.run.body != "robot") {
-    throw UsageError("calibrate: body '" + c.run.body +
-                     "' has no calibration (the robot and the MuJoCo bodies have: robot, mujoco, mujoco-fast)");
+    throw cli::UsageError("--body: '" + c.run.body +
+                          "' has no calibration (the robot and the MuJoCo bodies have: robot, mujoco, mujoco-fast)");
   }
   if (c.subcommand == "walk") c.run.learn = false;
   if (c.subcommand == "sweep") {
-    (void)sweep_has_body;
     c.sweep.base = c.run;
     // Every seed of the sweep must be one learn --seed accepts.
     if (c.sweep.first_seed > static_cast<std::uint64_t>(kMaxSeed) - (c.sweep.seeds - 1)) {
-      throw UsageError("flag --first-seed: " + std::to_string(c.sweep.first_seed) + " + " +
-                       std::to_string(c.sweep.seeds) + " seeds passes the largest seed " + std::to_string(kMaxSeed));
+      throw cli::UsageError("--first-seed: " + std::to_string(c.sweep.first_seed) + " + " +
+                            std::to_string(c.sweep.seeds) + " seeds passes the largest seed " + std::to_string(kMaxSeed));
     }
   }
   if (c.subcommand != "replay" && c.subcommand != "status" && c.subcommand != "serve") {
@@ -540,10 +509,52 @@ HexapodCommand parse_hexapod_args(const std::vector<std::string>& args) {
       if (c.subcommand == "sweep") checked.body = c.sweep.bodies.front();  // run_sweep validates every body
       validate(checked);
     } catch (const ConfigError& e) {
-      throw UsageError(std::string("bad parameter: ") + e.what());
+      throw cli::UsageError(std::string("bad parameter: ") + e.what());
     }
   }
-  return c;
+}
+
+}  // namespace
+
+std::optional<int> read_hexapod_command_line(const std::vector<std::string>& args, HexapodCommand& command,
+                                             std::ostream& out, std::ostream& err) {
+  CLI::App app("Learn a tripod gait with the spiking CPG of Lele et al. (docs/hexapod.md).", "ganglion-hexapod");
+  add_commands(app, command);
+  std::vector<std::string> line = args;
+  if (!line.empty() && line.front() == "help") {  // "help" and "help COMMAND"
+    line.erase(line.begin());
+    line.push_back("--help");
+  }
+  const std::string first = line.empty() ? std::string() : line.front();
+  const bool is_command = !app.get_subcommands([&first](CLI::App* sub) { return sub->get_name() == first; }).empty();
+  if (!is_command && first != "--help" && first != "-h" && first != "--version") {
+    return cli::report_usage_error(app,
+                                   line.empty() ? std::string("no command given (") + kCommandNames + ")"
+                                                : "unknown command '" + first + "' (" + kCommandNames + ")",
+                                   err);
+  }
+  if (const std::optional<int> exit = cli::parse_command_line(app, line, out, err)) return exit;
+  const CLI::App& chosen = *app.get_subcommands().front();
+  command.subcommand = chosen.get_name();
+  try {
+    check_command(chosen, command);
+  } catch (const cli::UsageError& e) {
+    return cli::report_usage_error(app, e.what(), err);
+  }
+  return std::nullopt;
+}
+
+HexapodCommand parse_hexapod_args(const std::vector<std::string>& args) {
+  HexapodCommand command;
+  std::ostringstream out, err;
+  const std::optional<int> exit = read_hexapod_command_line(args, command, out, err);
+  if (!exit) return command;
+  if (*exit == 0) throw cli::UsageError("--help and --version print text; they run no command");
+  std::string refusal = err.str();
+  const std::string program = "ganglion-hexapod: ";
+  if (refusal.rfind(program, 0) == 0) refusal.erase(0, program.size());
+  if (!refusal.empty() && refusal.back() == '\n') refusal.pop_back();
+  throw cli::UsageError(refusal);
 }
 
 namespace {
@@ -673,7 +684,7 @@ void open_run_folder(const fs::path& dir, const HexapodCommand& cmd, bool resuma
     runtime::open_run_folder(dir, cmd.force ? runtime::ExistingFolder::kReplace : runtime::ExistingFolder::kRefuse,
                              resumable, {"ganglion-hexapod", cmd.subcommand});
   } catch (const runtime::RunFolderInUse& e) {
-    throw UsageError(e.what());
+    throw cli::UsageError(e.what());
   }
 }
 
@@ -825,13 +836,13 @@ RunStart open_run(const HexapodCommand& cmd, std::ostream& out) {
     try {
       runtime::check_run_folder_owner(r.dir, "ganglion-hexapod");
     } catch (const runtime::RunFolderInUse& e) {
-      throw UsageError(std::string("--resume ") + e.what());
+      throw cli::UsageError(std::string("--resume ") + e.what());
     }
   }
   const json resumed_config = r.resume ? read_json(config_file) : json();
   r.config = r.resume ? config_from_json(resumed_config, config_file.string()) : cmd.run;
   if (r.resume && r.config.body != "robot" && (cmd.fake_bus || !cmd.robot_config.empty() || cmd.adopt_config)) {
-    throw UsageError("flags --fake-bus, --fake-fault, --config and --adopt-config apply to --body robot only; " +
+    throw cli::UsageError("flags --fake-bus, --fake-fault, --config and --adopt-config apply to --body robot only; " +
                      config_file.string() + " is a run on body '" + r.config.body + "'");
   }
   if (r.resume) r.identity = run_identity(resumed_config, config_file);
@@ -1248,27 +1259,7 @@ int hexapod_main(const std::vector<std::string>& args, std::ostream& out, std::o
   if (auto code = robot_main(args, out, err)) return *code;  // probe, servo (apps/hexapod/robot_commands.h)
 #endif
   HexapodCommand cmd;
-  try {
-    cmd = parse_hexapod_args(args);
-  } catch (const UsageError& e) {
-    err << "ganglion-hexapod: " << e.what() << "\n";
-    return 2;
-  }
-  if (cmd.subcommand == "help" && !cmd.help_for.empty()) {
-    out << hexapod_command_usage(cmd.help_for);
-    return 0;
-  }
-  if (cmd.subcommand == "help") {
-    out << hexapod_usage();
-#if GANGLION_HAVE_ROBOT
-    out << "\n" << robot_usage();
-#endif
-    return 0;
-  }
-  if (cmd.subcommand == "version") {
-    out << "ganglion-hexapod " << GANGLION_VERSION << "\n";
-    return 0;
-  }
+  if (const std::optional<int> exit = read_hexapod_command_line(args, cmd, out, err)) return *exit;
   // A failure is said on stderr and, under systemd (Type=notify), as the service's status.
   const auto fail = [&](int code, const std::string& message) {
     const std::string line = "ganglion-hexapod " + cmd.subcommand + ": " + message;
@@ -1290,7 +1281,7 @@ int hexapod_main(const std::vector<std::string>& args, std::ostream& out, std::o
   } catch (const RobotStopped& e) {
     return fail(robot_stop_exit_code(e.stop()), std::string("robot stopped: ") + e.what());
 #endif
-  } catch (const UsageError& e) {  // found only once the command runs: an --out folder in use, a changed config
+  } catch (const cli::UsageError& e) {  // found only once the command runs: an --out folder in use, a changed config
     return fail(2, e.what());
   } catch (const json::exception& e) {  // a run folder's JSON file without a field it needs
     return fail(1, "a run folder file is malformed: " + runtime::json_error_text(e));
@@ -1303,8 +1294,7 @@ int hexapod_main(const std::vector<std::string>& args, std::ostream& out, std::o
 
 int hexapod_main(int argc, char** argv) {
   runtime::install_stop_signals();
-  std::vector<std::string> args(argv + 1, argv + argc);
-  return hexapod_main(args, std::cout, std::cerr);
+  return hexapod_main(cli::arguments(argc, argv), std::cout, std::cerr);
 }
 
 }  // namespace ganglion::apps::hexapod

@@ -1,34 +1,38 @@
 // ganglion/apps/hexapod/hexapod_cli.h — the ganglion-hexapod command line (docs/hexapod.md).
 //
 // Contract
-//   hexapod_main(argc, argv, out, err) runs one subcommand (learn, walk, replay, sweep) and returns the exit
-//   code: 0 success; 1 a run failed (I/O, body, checkpoint); 2 usage error (unknown subcommand or flag, a bad
-//   or missing value: the message names the flag), or an --out folder that exists and is not empty without
-//   --force (runtime/run_folder.h); 3 replay printed the run but the plots could not be made.
-//   parse_hexapod_args(args) turns the arguments after the program name into a HexapodCommand, throwing
-//   UsageError naming the flag for anything it cannot accept.
+//   hexapod_main(argc, argv, out, err) runs one command (learn, walk, replay, status, sweep, serve, calibrate;
+//   probe and servo with the robot body) and returns the exit code: 0 success, or --help / --version printed;
+//   1 a run failed (I/O, body, checkpoint); 2 usage error (unknown command or flag, a flag of another command,
+//   a bad or missing value, flags that exclude each other: the message names the flag and the command's
+//   --help), or an --out folder that exists and is not empty without --force (runtime/run_folder.h); 3 replay
+//   printed the run but the plots could not be made.
+//   The command line is a CLI::App (apps/common/cli.h) with one subcommand per command, each taking exactly
+//   its flags and printing its own --help; integers are read by the strict reader ("010" is 10, "1e3" and
+//   anything out of range are refused before anything runs). A flag given twice is refused, except the
+//   repeatable --plugin and --set.
+//   read_hexapod_command_line(args, command, out, err) reads the arguments after the program name into
+//   `command`: std::nullopt to run it, else the exit code after printing help or the version to `out` (0) or
+//   the refusal to `err` (2), as "ganglion-hexapod: MESSAGE (see ganglion-hexapod COMMAND --help)".
+//   parse_hexapod_args(args) is the same for callers that run in memory (tests, the Python module): the
+//   HexapodCommand, or cli::UsageError whose message is the refusal without the program's name; --help and
+//   --version are refused too (they run nothing).
 #pragma once
 
 #include <filesystem>
 #include <iosfwd>
 #include <optional>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "apps/common/cli.h"
 #include "apps/hexapod/hexapod_sweep.h"
 #include "runtime/checkpoint_format.h"
 
 namespace ganglion::apps::hexapod {
 
-class UsageError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
-
 struct HexapodCommand {
-  std::string subcommand;        // learn | walk | replay | sweep | status | calibrate | help | version
-  std::string help_for;          // help: the command whose --help was asked for ("" = the program's)
+  std::string subcommand;        // learn | walk | replay | status | sweep | serve | calibrate
   HexapodRunConfig run{};        // learn, walk, and the sweep's base
   SweepSpec sweep{};             // sweep
   std::string out;               // run or sweep folder ("" = default)
@@ -41,7 +45,7 @@ struct HexapodCommand {
   double seconds = 10.0;         // walk --gait: simulated seconds
   std::string record;            // --record FILE.mp4: the chase camera as a video (body mujoco)
   std::string frames;            // --frames DIR: the chase camera as PNGs (body mujoco)
-  std::string replay;            // replay DIR
+  std::string replay;            // the DIR of replay, status and serve
   Tick checkpoint_every = 100;   // learn: ticks between checkpoints
   bool raster = false;           // --raster: force the live raster
   bool quiet = false;            // --quiet: only the final summary
@@ -55,10 +59,9 @@ struct HexapodCommand {
   std::string fake_fault;        // --fake-fault SPEC: with --fake-bus, inject a bus fault at a tick
 };
 
+std::optional<int> read_hexapod_command_line(const std::vector<std::string>& args, HexapodCommand& command,
+                                             std::ostream& out, std::ostream& err);
 HexapodCommand parse_hexapod_args(const std::vector<std::string>& args);
-std::string hexapod_usage();
-// One command's --help: its synopsis, what it does, and every flag it takes (from the flag table).
-std::string hexapod_command_usage(const std::string& command);
 
 // The identity the checkpoints of run folder `dir` carry (docs/reliability.md): the seed, the digest of
 // its config.json without the run_id, and the run_id. ConfigError when config.json is unreadable or has

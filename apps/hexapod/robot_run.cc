@@ -27,7 +27,7 @@ std::unique_ptr<RobotSession> open_recorded_robot_session(const HexapodCommand& 
   if (resume) {
     if (const std::string difference = robot_files_difference(recorded, now); !difference.empty()) {
       if (!cmd.adopt_config) {
-        throw UsageError("--resume " + dir.string() + ": " + difference + " since the run began (" + record.string() +
+        throw cli::UsageError("--resume " + dir.string() + ": " + difference + " since the run began (" + record.string() +
                          "); give --adopt-config to go on with the files as they are now");
       }
       out << "robot: adopting the changed files: " << difference << "\n";
