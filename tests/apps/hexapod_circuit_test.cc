@@ -220,14 +220,23 @@ TEST(HexapodCircuit, ModelFlagsWithACircuitAreUsageErrorsAndSetNeedsACircuit) {
     try {
       parse_hexapod_args({"learn", "--circuit", file, flag, "1"});
       FAIL() << "accepted " << flag;
-    } catch (const UsageError& e) {
-      EXPECT_NE(std::string(e.what()).find(std::string(flag) + " does not apply with --circuit"), std::string::npos)
-          << e.what();
+    } catch (const cli::UsageError& e) {
+      EXPECT_EQ(std::string(e.what()), std::string(flag) + " does not apply with --circuit; set the circuit's "
+                                       "parameters with --set NAME=VALUE (see ganglion-hexapod learn --help)");
     }
   }
-  EXPECT_THROW(parse_hexapod_args({"learn", "--set", "rule=paper"}), UsageError);
-  EXPECT_THROW(parse_hexapod_args({"learn", "--plugin", "x.so"}), UsageError);
-  EXPECT_THROW(parse_hexapod_args({"learn", "--circuit", file, "--set", "novalue"}), UsageError);
+  const auto refusal = [](const std::vector<std::string>& args) {
+    try {
+      parse_hexapod_args(args);
+    } catch (const cli::UsageError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_EQ(refusal({"learn", "--set", "rule=paper"}), "--set needs --circuit FILE (see ganglion-hexapod learn --help)");
+  EXPECT_EQ(refusal({"learn", "--plugin", "x.so"}), "--plugin needs --circuit FILE (see ganglion-hexapod learn --help)");
+  EXPECT_EQ(refusal({"learn", "--circuit", file, "--set", "novalue"}),
+            "--set: expected NAME=VALUE, got 'novalue' (see ganglion-hexapod learn --help)");
   const HexapodCommand c = parse_hexapod_args({"sweep", "--circuit", file, "--lr", "0.5", "--set", "weight_high=0.5"});
   EXPECT_TRUE(c.sweep.base.circuit.set_learning_rate);
   EXPECT_FALSE(c.sweep.base.circuit.set_rule);

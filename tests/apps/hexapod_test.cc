@@ -20,6 +20,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "apps/hexapod/hexapod_bodies.h"
 #include "apps/hexapod/hexapod_cli.h"
 #include "apps/hexapod/hexapod_loop.h"
 #include "apps/hexapod/hexapod_sweep.h"
@@ -227,51 +228,153 @@ TEST(Body, RejectsUnknownBodyNamingTheKnownOnes) {
   }
 }
 
-void expect_usage_error(const std::vector<std::string>& args, const std::string& names) {
+// The refusal parse_hexapod_args throws for `args`: the line ganglion-hexapod prints, without its name.
+std::string usage_error(const std::vector<std::string>& args) {
   try {
     parse_hexapod_args(args);
-    FAIL() << "accepted " << args.back();
-  } catch (const UsageError& e) {
-    EXPECT_NE(std::string(e.what()).find(names), std::string::npos) << e.what();
+  } catch (const cli::UsageError& e) {
+    return e.what();
   }
+  ADD_FAILURE() << "accepted " << (args.empty() ? std::string("no arguments") : args.back());
+  return {};
 }
 
 TEST(HexapodCli, BadFlagsAndParametersAreUsageErrorsNamingTheFlag) {
-  expect_usage_error({"learn", "--bogus"}, "--bogus");
-  expect_usage_error({"learn", "--lr", "abc"}, "--lr");
-  expect_usage_error({"learn", "--lr", "-0.1"}, "--lr");
-  expect_usage_error({"learn", "--ticks"}, "--ticks");
-  expect_usage_error({"learn", "--body", "moon"}, "--body");
-  expect_usage_error({"learn", "--rule", "magic"}, "--rule");
-  expect_usage_error({"learn", "--alpha", "0.5"}, "alpha");
-  expect_usage_error({"learn", "--weights", "w.csv"}, "--weights");
-  expect_usage_error({"sweep", "--lr", "0.1,,1"}, "--lr");
-  expect_usage_error({"walk"}, "--weights");
-  expect_usage_error({"fly"}, "fly");
-  expect_usage_error({}, "command");
+  EXPECT_EQ(usage_error({"learn", "--bogus"}), "unexpected argument '--bogus' (see ganglion-hexapod learn --help)");
+  EXPECT_EQ(usage_error({"learn", "--lr", "abc"}),
+            "--lr: expected a number > 0, got 'abc' (see ganglion-hexapod learn --help)");
+  EXPECT_EQ(usage_error({"learn", "--lr", "-0.1"}),
+            "--lr: expected a number > 0, got '-0.1' (see ganglion-hexapod learn --help)");
+  EXPECT_EQ(usage_error({"learn", "--ticks"}).rfind("--ticks", 0), 0u);  // CLI11's text: the value is missing
+  EXPECT_EQ(usage_error({"learn", "--body", "moon"}),
+            "--body: body: field 'name': unknown body 'moon' (known: " + [] {
+              std::string known;
+              for (const std::string& name : body_names()) known += (known.empty() ? "" : ", ") + name;
+              return known;
+            }() + ") (see ganglion-hexapod learn --help)");
+  EXPECT_EQ(usage_error({"learn", "--rule", "magic"}),
+            "--rule: hexapod: field 'rule': unknown rule 'magic' (known: literal, paper, improved) (see "
+            "ganglion-hexapod learn --help)");
+  EXPECT_EQ(usage_error({"learn", "--alpha", "0.5"}),
+            "bad parameter: hexapod cpg: field 'alpha': leak divisor must be finite and > 1, got 0.500000 (see "
+            "ganglion-hexapod learn --help)");
+  EXPECT_EQ(usage_error({"learn", "--weights", "w.csv"}),
+            "unexpected arguments '--weights' 'w.csv' (see ganglion-hexapod learn --help)");
+  EXPECT_EQ(usage_error({"sweep", "--lr", "0.1,,1"}),
+            "--lr: empty item in list '0.1,,1' (see ganglion-hexapod sweep --help)");
+  EXPECT_EQ(usage_error({"sweep", "--lr", "0.1,-1"}),
+            "--lr: expected a number > 0, got '-1' (see ganglion-hexapod sweep --help)");
+  EXPECT_EQ(usage_error({"walk"}),
+            "walk needs --weights FILE or --gait tripod|wave|ripple|four|drop (see ganglion-hexapod walk --help)");
+  EXPECT_EQ(usage_error({"replay"}), "DIR is required (see ganglion-hexapod replay --help)");
+  EXPECT_EQ(usage_error({"learn", "--set", "x"}),
+            "--set: expected NAME=VALUE, got 'x' (see ganglion-hexapod learn --help)");
+  EXPECT_EQ(usage_error({"fly"}),
+            "unknown command 'fly' (learn, walk, replay, status, sweep, serve, calibrate) (see ganglion-hexapod --help)");
+  EXPECT_EQ(usage_error({}),
+            "no command given (learn, walk, replay, status, sweep, serve, calibrate) (see ganglion-hexapod --help)");
+  EXPECT_EQ(usage_error({"learn", "--help"}), "--help and --version print text; they run no command");
+}
+
+TEST(HexapodCli, AFlagOfAnotherCommandIsRefusedNamingIt) {
+  EXPECT_EQ(usage_error({"learn", "--seeds", "3"}), "unexpected arguments '--seeds' '3' (see ganglion-hexapod learn --help)");
+  EXPECT_EQ(usage_error({"sweep", "--resume", "runs/r"}),
+            "unexpected arguments '--resume' 'runs/r' (see ganglion-hexapod sweep --help)");
+  EXPECT_EQ(usage_error({"replay", "runs/r", "--ticks", "5"}),
+            "unexpected arguments '--ticks' '5' (see ganglion-hexapod replay --help)");
+  std::ostringstream out, err;
+  EXPECT_EQ(hexapod_main({"calibrate", "--body", "mujoco-fast", "--ticks", "5"}, out, err), 2);
+  EXPECT_EQ(err.str(), "ganglion-hexapod: unexpected arguments '--ticks' '5' (see ganglion-hexapod calibrate --help)\n");
+  EXPECT_EQ(out.str(), "");
+}
+
+TEST(HexapodCli, AnIntegerThatDoesNotFitIsRefusedBeforeAnythingRuns) {
+  const fs::path dir = fresh_dir("refractory-too-big");
+  std::ostringstream out, err;
+  EXPECT_EQ(hexapod_main({"learn", "--refractory", "4294967297", "--quiet", "--out", dir.string()}, out, err), 2);
+  EXPECT_EQ(err.str(), "ganglion-hexapod: --refractory: expected an integer in [0, 2147483647], got '4294967297' (see "
+                       "ganglion-hexapod learn --help)\n");
+  EXPECT_EQ(out.str(), "");
+  EXPECT_FALSE(fs::exists(dir));  // no run folder was made
+}
+
+TEST(HexapodCli, LeadingZerosAreDecimalNotOctal) {
+  const HexapodCommand c = parse_hexapod_args({"learn", "--ticks", "010", "--seed", "010", "--refractory", "010"});
+  EXPECT_EQ(c.run.ticks, 10);
+  EXPECT_EQ(c.run.seed, 10u);
+  EXPECT_EQ(c.run.cpg.neuron.refractory, 10);
+  const HexapodCommand sweep = parse_hexapod_args({"sweep", "--seeds", "010", "--first-seed", "07", "--threads", "08"});
+  EXPECT_EQ(sweep.sweep.seeds, 10u);
+  EXPECT_EQ(sweep.sweep.first_seed, 7u);
+  EXPECT_EQ(sweep.sweep.threads, 8u);
+}
+
+TEST(HexapodCli, ASingleValueFlagGivenTwiceIsRefusedAndPluginAndSetRepeat) {
+  EXPECT_EQ(usage_error({"learn", "--seed", "1", "--seed", "2"}).rfind("--seed: ", 0), 0u);
+  const HexapodCommand c = parse_hexapod_args({"learn", "--circuit", "c.yaml", "--plugin", "a.so", "--plugin", "b.so",
+                                               "--set", "x=1", "--set", "y=2"});
+  EXPECT_EQ(c.run.circuit.plugins, (std::vector<fs::path>{"a.so", "b.so"}));
+  EXPECT_EQ(c.run.circuit.overrides, (std::vector<std::pair<std::string, std::string>>{{"x", "1"}, {"y", "2"}}));
+  EXPECT_EQ(usage_error({"learn", "--circuit", "c.yaml", "--plugin", "a.so", "b.so"}),
+            "unexpected argument 'b.so' (see ganglion-hexapod learn --help)");
+}
+
+TEST(HexapodCli, SweepListsAreReadItemByItem) {
+  const HexapodCommand c = parse_hexapod_args({"sweep", "--body", "paper,quasistatic", "--rule", "paper,improved",
+                                               "--lr", "0.1,0.25", "--seeds", "2"});
+  EXPECT_EQ(c.sweep.bodies, (std::vector<std::string>{"paper", "quasistatic"}));
+  EXPECT_EQ(c.sweep.rules, (std::vector<kernels::HexapodRuleKind>{kernels::HexapodRuleKind::kPaper,
+                                                                  kernels::HexapodRuleKind::kImproved}));
+  EXPECT_EQ(c.sweep.learning_rates, (std::vector<double>{0.1, 0.25}));
+  EXPECT_EQ(usage_error({"sweep", "--body", "paper,"}), "--body: empty item in list 'paper,' (see ganglion-hexapod sweep --help)");
 }
 
 // Each command's --help lists the flags that command takes, and no other command's.
 TEST(HexapodCli, EachCommandsHelpListsExactlyTheFlagsItTakes) {
-  const auto help = [](const std::string& command) {
+  const auto help = [](const std::vector<std::string>& args) {
     std::ostringstream out, err;
-    EXPECT_EQ(hexapod_main({command, "--help"}, out, err), 0);
+    EXPECT_EQ(hexapod_main(args, out, err), 0);
+    EXPECT_EQ(err.str(), "");
     return out.str();
   };
-  const std::string learn = help("learn"), sweep = help("sweep"), status = help("status"), calibrate = help("calibrate");
-  EXPECT_EQ(learn.rfind("usage: ganglion-hexapod learn [flags]\n", 0), 0u) << learn;
-  EXPECT_NE(learn.find("\n  --resume DIR "), std::string::npos);
-  EXPECT_NE(learn.find("\n  --runs DIR "), std::string::npos);
-  EXPECT_EQ(learn.find("--seeds"), std::string::npos);
-  EXPECT_NE(sweep.find("\n  --seeds N "), std::string::npos);
-  EXPECT_EQ(sweep.find("--resume"), std::string::npos);
-  EXPECT_NE(calibrate.find("\n  --fake-bus "), std::string::npos);
-  EXPECT_EQ(calibrate.find("--ticks"), std::string::npos);
-  EXPECT_EQ(status, "usage: ganglion-hexapod status DIR\n\nwhere a learn run stands (its status.json): running, "
-                    "stopped (and why) or finished (docs/hexapod.md).\n\nflags:\n  --help  this text\n");
-  std::ostringstream out, err;
-  EXPECT_EQ(hexapod_main({"--help"}, out, err), 0);
-  EXPECT_NE(out.str().find("COMMAND --help"), std::string::npos);
+  const auto lists = [](const std::string& text, const std::string& flag) {
+    return text.find("\n  " + flag + " ") != std::string::npos;
+  };
+  const std::string learn = help({"learn", "--help"}), sweep = help({"sweep", "-h"}), walk = help({"help", "walk"});
+  const std::string status = help({"status", "--help"}), calibrate = help({"calibrate", "--help"});
+  const std::string replay = help({"replay", "--help"}), serve = help({"serve", "--help"});
+  EXPECT_NE(learn.find("\nUsage: ganglion-hexapod learn [OPTIONS]\n"), std::string::npos) << learn;
+  for (const char* flag : {"--resume DIR", "--runs DIR", "--lr X", "--checkpoint-every N", "--adopt-config"}) {
+    EXPECT_TRUE(lists(learn, flag)) << flag << "\n" << learn;
+  }
+  for (const char* flag : {"--seeds", "--first-seed", "--threads", "--weights", "--gait", "--seconds", "--no-plots"}) {
+    EXPECT_FALSE(lists(learn, flag)) << flag;
+  }
+  for (const char* flag : {"--seeds N", "--first-seed N", "--threads N", "--body B[,B]", "--lr X[,X]"}) {
+    EXPECT_TRUE(lists(sweep, flag)) << flag << "\n" << sweep;
+  }
+  for (const char* flag : {"--resume", "--runs", "--seed", "--serve", "--record", "--fake-bus"}) {
+    EXPECT_FALSE(lists(sweep, flag)) << flag;
+  }
+  for (const char* flag : {"--weights FILE", "--gait G", "--seconds S", "--ticks T"}) EXPECT_TRUE(lists(walk, flag)) << flag;
+  for (const char* flag : {"--lr", "--clip", "--resume", "--checkpoint-every"}) EXPECT_FALSE(lists(walk, flag)) << flag;
+  EXPECT_TRUE(lists(calibrate, "--fake-bus"));
+  EXPECT_FALSE(lists(calibrate, "--ticks"));
+  EXPECT_TRUE(lists(replay, "--no-plots"));
+  EXPECT_FALSE(lists(replay, "--out"));
+  EXPECT_TRUE(lists(serve, "--serve [ADDR:]PORT"));
+  EXPECT_FALSE(lists(serve, "--quiet"));
+  EXPECT_EQ(status, "where a learn run stands (its status.json): running, stopped (and why) or finished\n"
+                    "Usage: ganglion-hexapod status [OPTIONS] DIR\n\n"
+                    "Positionals:\n  DIR REQUIRED                the run folder\n\n"
+                    "Options:\n  -h,--help                   Print this help message and exit\n\n");
+  const std::string program = help({"--help"});
+  EXPECT_EQ(help({"help"}), program);
+  for (const char* command : {"learn", "walk", "replay", "status", "sweep", "serve", "calibrate"}) {
+    EXPECT_TRUE(lists(program, command)) << command << "\n" << program;
+  }
+  EXPECT_FALSE(lists(program, "--ticks"));
+  EXPECT_NE(program.find("COMMAND --help"), std::string::npos);
 }
 
 TEST(HexapodCli, ExitCodesAreDocumented) {
