@@ -51,7 +51,13 @@ add_executable(ganglion-hexapod main.cc)
 target_link_libraries(ganglion-hexapod PRIVATE ganglion_hexapod_app ganglion_warnings)
 set_target_properties(ganglion-hexapod PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/apps)
 install(TARGETS ganglion-hexapod RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-ganglion_man_page(ganglion-hexapod ganglion-hexapod "learn a tripod gait with a spiking central pattern generator, in simulation or on a RaspClaws hexapod")
+# The man page from --help-all: the program's help and every command's flags.
+if(GANGLION_MAN_PAGES)
+  ganglion_host_command(ganglion-hexapod hexapod_man_command)
+  ganglion_help2man_page(ganglion-hexapod
+    "learn a tripod gait with a spiking central pattern generator, in simulation or on a RaspClaws hexapod"
+    ganglion-hexapod --help-option=--help-all "${hexapod_man_command}")
+endif()
 
 if(GANGLION_BUILD_TESTS)
   # plots.py on a real run folder and sweep folder: every figure is written and not blank.

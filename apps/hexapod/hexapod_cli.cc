@@ -389,6 +389,7 @@ constexpr const char* kProgramFooter =
 // The program and its commands, writing into `c`: `c` must outlive `app`'s parse.
 void add_commands(CLI::App& app, HexapodCommand& c) {
   app.set_version_flag("--version", std::string("ganglion-hexapod ") + GANGLION_VERSION, "print the version and exit");
+  app.set_help_all_flag("--help-all", "print the help of every command and exit (the man page is made from it)");
   app.require_subcommand(1);
   CLI::App& learn = *app.add_subcommand("learn", "learn a tripod gait: a run folder with ticks, spikes, weights, "
                                                  "energy and summary (docs/hexapod.md)");
@@ -527,7 +528,7 @@ std::optional<int> read_hexapod_command_line(const std::vector<std::string>& arg
   }
   const std::string first = line.empty() ? std::string() : line.front();
   const bool is_command = !app.get_subcommands([&first](CLI::App* sub) { return sub->get_name() == first; }).empty();
-  if (!is_command && first != "--help" && first != "-h" && first != "--version") {
+  if (!is_command && first != "--help" && first != "-h" && first != "--help-all" && first != "--version") {
     return cli::report_usage_error(app,
                                    line.empty() ? std::string("no command given (") + kCommandNames + ")"
                                                 : "unknown command '" + first + "' (" + kCommandNames + ")",

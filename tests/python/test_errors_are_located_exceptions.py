@@ -55,8 +55,16 @@ def test_synapse_list_out_of_range_names_the_entry():
 
 
 def test_bad_hexapod_flag_raises_usage_error_naming_the_flag():
-    with pytest.raises(ganglion.UsageError, match="--ticks"):
+    with pytest.raises(ganglion.UsageError) as error:
         ganglion.hexapod.learn(body="paper", ticks=-5)
+    assert str(error.value) == ("--ticks: expected an integer in [1, 1099511627776], got '-5' "
+                                "(see ganglion-hexapod learn --help)")
+
+
+def test_a_flag_of_another_hexapod_command_raises_usage_error_naming_it():
+    with pytest.raises(ganglion.UsageError) as error:
+        ganglion.hexapod.learn(body="paper", seeds=3)
+    assert str(error.value) == "unexpected arguments '--seeds' '3' (see ganglion-hexapod learn --help)"
 
 
 def test_unknown_projection_is_a_config_error_listing_the_projections():
