@@ -389,7 +389,6 @@ constexpr const char* kProgramFooter =
 // The program and its commands, writing into `c`: `c` must outlive `app`'s parse.
 void add_commands(CLI::App& app, HexapodCommand& c) {
   app.set_version_flag("--version", std::string("ganglion-hexapod ") + GANGLION_VERSION, "print the version and exit");
-  app.set_help_all_flag("--help-all", "print the help of every command and exit (the man page is made from it)");
   app.require_subcommand(1);
   CLI::App& learn = *app.add_subcommand("learn", "learn a tripod gait: a run folder with ticks, spikes, weights, "
                                                  "energy and summary (docs/hexapod.md)");
@@ -413,7 +412,9 @@ void add_commands(CLI::App& app, HexapodCommand& c) {
 #if GANGLION_HAVE_ROBOT
   footer += "\n\n" + robot_usage();  // probe and servo parse their own flags (robot_commands.h)
 #endif
-  app.footer(footer);  // after the commands, which would take it as theirs
+  // After the commands, which would take them as theirs.
+  app.set_help_all_flag("--help-all", "print the help of every command and exit (the man page is made from it)");
+  app.footer(footer);
 }
 
 // The checks that take more than one flag, made once CLI11 has read the command line into `c`; `command` is
