@@ -380,8 +380,6 @@ void add_flags(CLI::App& learn, CLI::App& walk, CLI::App& replay, CLI::App& swee
        kRobotGroup);
 }
 
-constexpr const char* kCommandNames = "learn, walk, replay, status, sweep, serve, calibrate";
-
 constexpr const char* kProgramFooter =
     "COMMAND --help lists the flags of that command (help COMMAND too).\n"
     "exit codes: 0 ok, 1 run failed, 2 usage error or an --out folder in use, 3 replay could not make plots";
@@ -410,7 +408,8 @@ void add_commands(CLI::App& app, HexapodCommand& c) {
   add_flags(learn, walk, replay, sweep, serve, calibrate, c);
   std::string footer = kProgramFooter;
 #if GANGLION_HAVE_ROBOT
-  footer += "\n\n" + robot_usage();  // probe and servo parse their own flags (robot_commands.h)
+  add_robot_tool_commands(app, c.robot_tool);  // probe, servo
+  footer += "\n\n" + robot_usage();
 #endif
   // After the commands, which would take them as theirs.
   app.set_help_all_flag("--help-all", "print the help of every command and exit (the man page is made from it)");
@@ -420,6 +419,9 @@ void add_commands(CLI::App& app, HexapodCommand& c) {
 // The checks that take more than one flag, made once CLI11 has read the command line into `c`; `command` is
 // the chosen command. cli::UsageError for a combination that cannot run.
 void check_command(const CLI::App& command, HexapodCommand& c) {
+#if GANGLION_HAVE_ROBOT
+  if (c.subcommand == "probe" || c.subcommand == "servo") return check_robot_tool_command(command, c.robot_tool);
+#endif
   const auto given = [&command](const std::string& flag) {
     const CLI::Option* option = command.get_option_no_throw(flag);
     return option != nullptr && option->count() > 0;
@@ -528,12 +530,13 @@ std::optional<int> read_hexapod_command_line(const std::vector<std::string>& arg
     line.push_back("--help");
   }
   const std::string first = line.empty() ? std::string() : line.front();
-  const bool is_command = !app.get_subcommands([&first](CLI::App* sub) { return sub->get_name() == first; }).empty();
+  std::vector<std::string> names;
+  for (const CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) names.push_back(sub->get_name());
+  const bool is_command = std::find(names.begin(), names.end(), first) != names.end();
   if (!is_command && first != "--help" && first != "-h" && first != "--help-all" && first != "--version") {
-    return cli::report_usage_error(app,
-                                   line.empty() ? std::string("no command given (") + kCommandNames + ")"
-                                                : "unknown command '" + first + "' (" + kCommandNames + ")",
-                                   err);
+    const std::string commands = " (" + joined(names) + ")";
+    return cli::report_usage_error(
+        app, line.empty() ? "no command given" + commands : "unknown command '" + first + "'" + commands, err);
   }
   if (const std::optional<int> exit = cli::parse_command_line(app, line, out, err)) return exit;
   const CLI::App& chosen = *app.get_subcommands().front();
@@ -1257,11 +1260,13 @@ runtime::RunIdentity run_folder_identity(const fs::path& dir) {
 }
 
 int hexapod_main(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
-#if GANGLION_HAVE_ROBOT
-  if (auto code = robot_main(args, out, err)) return *code;  // probe, servo (apps/hexapod/robot_commands.h)
-#endif
   HexapodCommand cmd;
   if (const std::optional<int> exit = read_hexapod_command_line(args, cmd, out, err)) return *exit;
+#if GANGLION_HAVE_ROBOT
+  if (cmd.subcommand == "probe" || cmd.subcommand == "servo") {
+    return run_robot_tool_command(cmd.subcommand, cmd.robot_tool, out, err);
+  }
+#endif
   // A failure is said on stderr and, under systemd (Type=notify), as the service's status.
   const auto fail = [&](int code, const std::string& message) {
     const std::string line = "ganglion-hexapod " + cmd.subcommand + ": " + message;

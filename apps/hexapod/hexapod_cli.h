@@ -31,8 +31,18 @@
 
 namespace ganglion::apps::hexapod {
 
+// probe and servo (apps/hexapod/robot_commands.h; builds with the robot body).
+struct RobotToolCommand {
+  std::string bus;        // --bus PATH ("" = the config's bus)
+  std::string config;     // --config FILE ("" = GANGLION_CONFIG, /etc, defaults)
+  bool fake_bus = false;  // --fake-bus
+  int channel = 0;        // servo --channel C
+  int counts = 0;         // servo --counts N
+  bool off = false;       // servo --off
+};
+
 struct HexapodCommand {
-  std::string subcommand;        // learn | walk | replay | status | sweep | serve | calibrate
+  std::string subcommand;        // learn | walk | replay | status | sweep | serve | calibrate | probe | servo
   HexapodRunConfig run{};        // learn, walk, and the sweep's base
   SweepSpec sweep{};             // sweep
   std::string out;               // run or sweep folder ("" = default)
@@ -57,6 +67,7 @@ struct HexapodCommand {
   bool adopt_config = false;     // --adopt-config: a resume takes a changed robot config or calibration as it is
   bool fake_bus = false;         // --fake-bus: developer option, SIMULATION on the in-process bus
   std::string fake_fault;        // --fake-fault SPEC: with --fake-bus, inject a bus fault at a tick
+  RobotToolCommand robot_tool{};  // probe, servo
 };
 
 std::optional<int> read_hexapod_command_line(const std::vector<std::string>& args, HexapodCommand& command,

@@ -603,13 +603,11 @@ int servos_off(devices::I2cBus& bus, const RobotConfig& config, std::ostream& ou
   return 0;
 }
 
+constexpr int kPca9685Counts = 4096;  // a 12-bit PWM period
+
 std::string robot_usage() {
-  return R"(robot commands (docs/hardware.md):
-  probe   [--bus /dev/i2c-1] [--config robot.yaml] [--fake-bus]
-          scan for the PCA9685 (0x40, 0x5F) and the MPU-6050 (0x68, 0x69, WHO_AM_I)
-  servo   --channel C (--counts N | --off) [--config robot.yaml] [--bus PATH] [--fake-bus]
-          move one servo (0..13), clamped to its calibrated limits, for calibration; --off: all outputs off
-  learn|walk --body robot [--config robot.yaml] ...   the paper's loop on the RaspClaws
+  return R"(the robot (docs/hardware.md):
+  learn|walk|calibrate --body robot [--config robot.yaml] ...   the paper's loop on the RaspClaws
   learn --resume DIR [--adopt-config]   a robot run resumes with the config it recorded (robot_files.json);
           it refuses, naming the difference, when that file or its calibration changed, unless --adopt-config
   the config in force: --config FILE, else $GANGLION_CONFIG, else /etc/ganglion/robot.yaml, else the
@@ -620,64 +618,40 @@ exit codes: 0 ok, 1 bus cannot be opened, 2 usage, 4 device fault, 5 movement ti
 )";
 }
 
-std::optional<int> robot_main(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
-  if (args.empty() || (args[0] != "probe" && args[0] != "servo")) return std::nullopt;
-  const std::string& command = args[0];
-  std::string bus_path, config_path;
-  bool fake_bus = false, off = false;
-  std::optional<int> channel, counts;
-  auto usage = [&](const std::string& what) {
-    err << "ganglion-hexapod " << command << ": " << what << "\n";
-    return 2;
-  };
-  auto integer = [&](const std::string& flag, const std::string& text) -> std::optional<int> {
-    int v = 0;
-    const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
-    if (ec != std::errc() || ptr != text.data() + text.size()) return std::nullopt;
-    (void)flag;
-    return v;
-  };
-  for (std::size_t i = 1; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    const bool has_value = i + 1 < args.size();
-    if (a == "--help" || a == "-h") {
-      out << robot_usage();
-      return 0;
-    } else if (a == "--fake-bus") {
-      fake_bus = true;
-    } else if (a == "--off" && command == "servo") {
-      off = true;
-    } else if (a == "--bus" || a == "--config" || (command == "servo" && (a == "--channel" || a == "--counts"))) {
-      if (!has_value) return usage("flag " + a + " needs a value");
-      const std::string& v = args[++i];
-      if (a == "--bus") {
-        bus_path = v;
-      } else if (a == "--config") {
-        config_path = v;
-      } else {
-        const auto n = integer(a, v);
-        if (!n) return usage("flag " + a + ": '" + v + "' is not an integer");
-        (a == "--channel" ? channel : counts) = *n;
-      }
-    } else {
-      return usage("unknown flag " + a + " (see ganglion-hexapod " + command + " --help)");
-    }
+void add_robot_tool_commands(CLI::App& app, RobotToolCommand& c) {
+  CLI::App& probe = *app.add_subcommand(
+      "probe", "scan the bus for the PCA9685 (0x40, 0x5F) and the MPU-6050 (0x68, 0x69, WHO_AM_I) (docs/hardware.md)");
+  CLI::App& servo = *app.add_subcommand(
+      "servo", "move one servo, clamped to its calibrated limits, for calibration; --off: all outputs off "
+               "(docs/hardware.md)");
+  cli::add_integer(servo, "--channel", c.channel, 0, devices::raspclaws::kServoCount - 1, "the servo channel")
+      ->type_name("C")->required();
+  cli::add_integer(servo, "--counts", c.counts, 0, kPca9685Counts - 1, "the pulse in PCA9685 counts (centre 300)");
+  servo.add_flag("--off", c.off, "all PWM outputs off (servos limp)");
+  for (CLI::App* command : {&probe, &servo}) {
+    command->add_option("--bus", c.bus, "the I2C bus (else the config's, /dev/i2c-1)")->type_name("PATH");
+    command->add_option("--config", c.config, "the robot config (else GANGLION_CONFIG, /etc/ganglion/robot.yaml, "
+                                               "built-in defaults)")->type_name("FILE");
+    command->add_flag("--fake-bus", c.fake_bus, "SIMULATION: the in-process bus with register models, no hardware");
   }
-  if (command == "servo") {
-    if (!channel) return usage("needs --channel C (0..13)");
-    if (*channel < 0 || *channel >= devices::raspclaws::kServoCount) {
-      return usage("flag --channel: " + std::to_string(*channel) + " is not a servo channel (0..13)");
-    }
-    if (!counts && !off) return usage("needs --counts N (PCA9685 counts, centre 300) or --off");
-    if (counts && off) return usage("--counts and --off exclude each other");
-  }
+}
+
+void check_robot_tool_command(const CLI::App& command, const RobotToolCommand& c) {
+  if (command.get_name() != "servo") return;
+  const bool counts = command.get_option_no_throw("--counts")->count() > 0;
+  if (!counts && !c.off) throw cli::UsageError("servo needs --counts N (PCA9685 counts, centre 300) or --off");
+  if (counts && c.off) throw cli::UsageError("--counts and --off exclude each other");
+}
+
+int run_robot_tool_command(const std::string& command, const RobotToolCommand& c, std::ostream& out,
+                           std::ostream& err) {
   try {
-    const RobotConfig config = load_chosen_config(find_robot_config(config_path), out);
-    const std::string path = bus_path.empty() ? config.bus : bus_path;
+    const RobotConfig config = load_chosen_config(find_robot_config(c.config), out);
+    const std::string path = c.bus.empty() ? config.bus : c.bus;
     std::unique_ptr<FakeRobotHardware> fake;
     std::unique_ptr<devices::I2cBus> linux_bus;
     devices::I2cBus* bus = nullptr;
-    if (fake_bus) {
+    if (c.fake_bus) {
       out << command << ": " << kSimulationBanner << "\n";
       fake = std::make_unique<FakeRobotHardware>(FakeRobotHardware::Parameters{});
       bus = &fake->bus();
@@ -691,7 +665,7 @@ std::optional<int> robot_main(const std::vector<std::string>& args, std::ostream
       bus = linux_bus.get();
     }
     if (command == "probe") return probe_bus(*bus, out);
-    return off ? servos_off(*bus, config, out) : move_servo(*bus, config, *channel, *counts, out);
+    return c.off ? servos_off(*bus, config, out) : move_servo(*bus, config, c.channel, c.counts, out);
   } catch (const ConfigError& e) {
     err << "ganglion-hexapod " << command << ": " << e.what() << "\n";
     return 2;

@@ -52,9 +52,15 @@
 //   move_servo(bus, config, channel, counts, out)  brings up the PCA9685 (probe, prescale; channels untouched)
 //                       and writes one channel's pulse, clamped to its calibrated min..max (says so when it
 //                       clamps). Returns 0, or 4 on a device fault. The servo holds the pulse after exit.
-//   robot_main(args, out, err)  the `probe` and `servo` subcommands: std::nullopt when args[0] is neither.
-//                       Exit codes: 0 ok, 1 the bus could not be opened (the message says how to enable I²C),
-//                       2 usage, 4 device fault, 10 probe found something missing.
+//   add_robot_tool_commands(app, c)  the `probe` and `servo` subcommands of ganglion-hexapod's command line
+//                       (hexapod_cli.h), writing into `c`: --bus PATH, --config FILE, --fake-bus; servo also
+//                       --channel C (0..13, required), --counts N (0..4095) or --off.
+//   check_robot_tool_command(command, c)  after parsing: servo takes exactly one of --counts and --off
+//                       (cli::UsageError otherwise).
+//   run_robot_tool_command(command, c, out, err)  runs probe or servo. Exit codes: 0 ok, 1 the bus could not
+//                       be opened (the message says how to enable I²C), 2 a config that cannot be read, 4 device
+//                       fault, 10 probe found something missing.
+//   robot_usage()       the robot's part of the program's --help: the robot body's flags and exit codes.
 #pragma once
 
 #include <array>
@@ -69,6 +75,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "apps/common/cli.h"
+#include "apps/hexapod/hexapod_cli.h"
 #include "apps/hexapod/robot_config.h"
 #include "apps/hexapod/safe_stop.h"
 #include "devices/camera/frame_source.h"
@@ -187,7 +195,10 @@ std::unique_ptr<RobotSession> open_robot_session(RobotConfig config, bool fake_b
 nlohmann::json robot_files_json(const RobotConfigChoice& choice, const RobotConfig& config);
 std::string robot_files_difference(const nlohmann::json& recorded, const nlohmann::json& now);
 
-std::optional<int> robot_main(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+void add_robot_tool_commands(CLI::App& app, RobotToolCommand& command);
+void check_robot_tool_command(const CLI::App& command, const RobotToolCommand& c);
+int run_robot_tool_command(const std::string& command, const RobotToolCommand& c, std::ostream& out,
+                           std::ostream& err);
 std::string robot_usage();
 
 }  // namespace ganglion::apps::hexapod

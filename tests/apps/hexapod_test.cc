@@ -269,10 +269,10 @@ TEST(HexapodCli, BadFlagsAndParametersAreUsageErrorsNamingTheFlag) {
   EXPECT_EQ(usage_error({"replay"}), "DIR is required (see ganglion-hexapod replay --help)");
   EXPECT_EQ(usage_error({"learn", "--set", "x"}),
             "--set: expected NAME=VALUE, got 'x' (see ganglion-hexapod learn --help)");
-  EXPECT_EQ(usage_error({"fly"}),
-            "unknown command 'fly' (learn, walk, replay, status, sweep, serve, calibrate) (see ganglion-hexapod --help)");
-  EXPECT_EQ(usage_error({}),
-            "no command given (learn, walk, replay, status, sweep, serve, calibrate) (see ganglion-hexapod --help)");
+  const std::string commands = GANGLION_HAVE_ROBOT ? "learn, walk, replay, status, sweep, serve, calibrate, probe, servo"
+                                                    : "learn, walk, replay, status, sweep, serve, calibrate";
+  EXPECT_EQ(usage_error({"fly"}), "unknown command 'fly' (" + commands + ") (see ganglion-hexapod --help)");
+  EXPECT_EQ(usage_error({}), "no command given (" + commands + ") (see ganglion-hexapod --help)");
   EXPECT_EQ(usage_error({"learn", "--help"}), "--help and --version print text; they run no command");
 }
 
@@ -368,6 +368,15 @@ TEST(HexapodCli, EachCommandsHelpListsExactlyTheFlagsItTakes) {
                     "Usage: ganglion-hexapod status [OPTIONS] DIR\n\n"
                     "Positionals:\n  DIR REQUIRED                the run folder\n\n"
                     "Options:\n  -h,--help                   Print this help message and exit\n\n");
+#if GANGLION_HAVE_ROBOT
+  const std::string probe = help({"probe", "--help"}), servo = help({"servo", "--help"});
+  for (const char* flag : {"--channel C", "--counts N", "--off", "--bus PATH", "--fake-bus"}) {
+    EXPECT_TRUE(lists(servo, flag)) << flag << "\n" << servo;
+  }
+  EXPECT_TRUE(lists(probe, "--bus PATH"));
+  EXPECT_FALSE(lists(probe, "--channel"));
+  EXPECT_FALSE(lists(servo, "--ticks"));
+#endif
   const std::string program = help({"--help"});
   EXPECT_EQ(help({"help"}), program);
   for (const char* command : {"learn", "walk", "replay", "status", "sweep", "serve", "calibrate"}) {

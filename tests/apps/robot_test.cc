@@ -779,7 +779,14 @@ TEST(RobotProgram, ServoOnTheFakeBusRejectsANonServoChannel) {
   const fs::path dir = temp_dir("servo-bad");
   const Program p = run_program({"servo", "--fake-bus", "--channel", "14", "--counts", "300"}, dir);
   EXPECT_EQ(p.exit_code, 2);
-  EXPECT_NE(p.err.find("flag --channel: 14 is not a servo channel (0..13)"), std::string::npos) << p.err;
+  EXPECT_EQ(p.err, "ganglion-hexapod: --channel: expected an integer in [0, 13], got '14' (see ganglion-hexapod "
+                   "servo --help)\n");
+  EXPECT_EQ(run_program({"servo", "--fake-bus", "--channel", "0"}, dir).err,
+            "ganglion-hexapod: servo needs --counts N (PCA9685 counts, centre 300) or --off (see ganglion-hexapod "
+            "servo --help)\n");
+  EXPECT_EQ(run_program({"servo", "--fake-bus", "--channel", "0", "--counts", "4096"}, dir).err,
+            "ganglion-hexapod: --counts: expected an integer in [0, 4095], got '4096' (see ganglion-hexapod servo "
+            "--help)\n");
   const Program ok = run_program({"servo", "--fake-bus", "--channel", "0", "--counts", "320"}, dir);
   EXPECT_EQ(ok.exit_code, 0) << ok.err;
   EXPECT_NE(ok.out.find("servo: channel 0 (left_I_swing) at 320 counts; centre 300"), std::string::npos) << ok.out;
