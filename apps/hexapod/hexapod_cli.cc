@@ -12,7 +12,6 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <map>
 #include <new>
 #include <set>
 #include <thread>
@@ -172,7 +171,10 @@ void add_flags(CLI::App& learn, CLI::App& walk, CLI::App& replay, CLI::App& swee
   };
   const auto number = [](CLI::App& command, const std::string& name, auto set, const std::string& value,
                          const std::string& help, const char* group) {
-    return command.add_option_function<double>(name, set, help)->transform(cli::finite_number())->type_name(value)->group(group);
+    return command.add_option_function<double>(name, set, help)
+        ->transform(cli::finite_number())
+        ->type_name(value)
+        ->group(group);
   };
   const auto flag = [](CLI::App& command, const std::string& name, bool& target, const std::string& help,
                        const char* group) { return command.add_flag(name, target, help)->group(group); };
@@ -314,7 +316,8 @@ void add_flags(CLI::App& learn, CLI::App& walk, CLI::App& replay, CLI::App& swee
                         "skip the self-calibration of a MuJoCo body or the robot")->group(kPhysicsGroup);
   });
   on({&learn, &walk, &sweep, &calibrate}, [&](CLI::App& a) {
-    a.add_option_function<std::string>("--randomize", [&r](const std::string& factors) { r.randomize = parse_randomize(factors); },
+    a.add_option_function<std::string>("--randomize",
+                                       [&r](const std::string& factors) { r.randomize = parse_randomize(factors); },
                                        "a MuJoCo body drawn from the seed: all, none, or "
                                        "mass,friction,servo,imu,camera,floor,battery (none)")
         ->check(accepted_by("--randomize", [](const std::string& factors) { (void)parse_randomize(factors); }))
@@ -346,7 +349,8 @@ void add_flags(CLI::App& learn, CLI::App& walk, CLI::App& replay, CLI::App& swee
   on({&learn, &walk, &replay}, [&](CLI::App& a) {
     flag(a, "--raster", c.raster, "print the gait raster even when not on a terminal", kOutputGroup);
   });
-  on({&learn, &walk, &replay, &sweep}, [&](CLI::App& a) { flag(a, "--quiet", c.quiet, "only the final summary", kOutputGroup); });
+  on({&learn, &walk, &replay, &sweep},
+     [&](CLI::App& a) { flag(a, "--quiet", c.quiet, "only the final summary", kOutputGroup); });
   flag(replay, "--no-plots", c.no_plots, "print the run without making its plots", kOutputGroup);
   on({&learn, &walk}, [&](CLI::App& a) {
     cli::add_integer<Tick>(a, "--progress-every", c.progress_every, 0, runtime::kMaxTicks,
@@ -376,8 +380,8 @@ void add_flags(CLI::App& learn, CLI::App& walk, CLI::App& replay, CLI::App& swee
     text(a, "--fake-fault", c.fake_fault, "SPEC", "with --fake-bus: pca9685|mpu6050:nack|timeout|short-read|stuck@TICK",
          kRobotGroup);
   });
-  flag(learn, "--adopt-config", c.adopt_config, "with --resume: go on with a robot config or calibration that changed since",
-       kRobotGroup);
+  flag(learn, "--adopt-config", c.adopt_config,
+       "with --resume: go on with a robot config or calibration that changed since", kRobotGroup);
 }
 
 constexpr const char* kProgramFooter =

@@ -212,9 +212,11 @@ std::string usage_error(const std::vector<std::string>& args) {
 
 TEST(HexapodFlagBounds, WalkSecondsAreBoundedToASimulatedDay) {
   EXPECT_EQ(usage_error({"walk", "--seconds", "1e9", "--gait", "tripod", "--body", "mujoco-fast"}),
-            "ganglion-hexapod: --seconds: expected a number in (0, 86400], got '1e9' (see ganglion-hexapod walk --help)\n");
+            "ganglion-hexapod: --seconds: expected a number in (0, 86400], got '1e9' "
+                "(see ganglion-hexapod walk --help)\n");
   EXPECT_EQ(usage_error({"walk", "--seconds", "0", "--gait", "tripod", "--body", "mujoco-fast"}),
-            "ganglion-hexapod: --seconds: expected a number in (0, 86400], got '0' (see ganglion-hexapod walk --help)\n");
+            "ganglion-hexapod: --seconds: expected a number in (0, 86400], got '0' "
+                "(see ganglion-hexapod walk --help)\n");
 }
 
 TEST(HexapodFlagBounds, FlagsThatWouldBeIgnoredAreUsageErrors) {
@@ -230,7 +232,8 @@ TEST(HexapodFlagBounds, FlagsThatWouldBeIgnoredAreUsageErrors) {
             "ganglion-hexapod: --config applies to --body robot only (see ganglion-hexapod walk --help)\n");
 #if GANGLION_HAVE_ROBOT
   EXPECT_EQ(usage_error({"learn", "--body", "robot", "--fake-fault", "mpu6050:nack@3"}),
-            "ganglion-hexapod: --fake-fault needs --fake-bus (it injects faults into the in-process bus) (see ganglion-hexapod learn --help)\n");
+            "ganglion-hexapod: --fake-fault needs --fake-bus (it injects faults into the in-process bus) "
+                "(see ganglion-hexapod learn --help)\n");
   // The PCA9685 is only written: a read fault on it would be accepted and never act.
   for (const std::string kind : {"short-read", "stuck"}) {
     EXPECT_EQ(usage_error({"learn", "--body", "robot", "--fake-bus", "--fake-fault", "pca9685:" + kind + "@2"}),
@@ -243,11 +246,14 @@ TEST(HexapodFlagBounds, FlagsThatWouldBeIgnoredAreUsageErrors) {
 
 TEST(HexapodFlagBounds, CountsTicksAndSeedsAreBoundedAndNeverNarrowed) {
   EXPECT_EQ(usage_error({"learn", "--refractory", "4294967297"}),
-            "ganglion-hexapod: --refractory: expected an integer in [0, 2147483647], got '4294967297' (see ganglion-hexapod learn --help)\n");
+            "ganglion-hexapod: --refractory: expected an integer in [0, 2147483647], got '4294967297' "
+                "(see ganglion-hexapod learn --help)\n");
   EXPECT_EQ(usage_error({"sweep", "--seeds", "1000000000000"}),
-            "ganglion-hexapod: --seeds: expected an integer in [1, 100000], got '1000000000000' (see ganglion-hexapod sweep --help)\n");
+            "ganglion-hexapod: --seeds: expected an integer in [1, 100000], got '1000000000000' "
+                "(see ganglion-hexapod sweep --help)\n");
   EXPECT_EQ(usage_error({"learn", "--ticks", "1000000000000000"}),
-            "ganglion-hexapod: --ticks: expected an integer in [1, 1099511627776], got '1000000000000000' (see ganglion-hexapod learn --help)\n");
+            "ganglion-hexapod: --ticks: expected an integer in [1, 1099511627776], got '1000000000000000' "
+                "(see ganglion-hexapod learn --help)\n");
   EXPECT_EQ(usage_error({"sweep", "--first-seed", "9223372036854775808"}),
             "ganglion-hexapod: --first-seed: expected an integer in [0, 9223372036854775807], got "
             "'9223372036854775808' (see ganglion-hexapod sweep --help)\n");
@@ -255,7 +261,8 @@ TEST(HexapodFlagBounds, CountsTicksAndSeedsAreBoundedAndNeverNarrowed) {
             "ganglion-hexapod: --first-seed: 9223372036854775807 + 2 seeds passes the largest seed "
             "9223372036854775807 (see ganglion-hexapod sweep --help)\n");
   EXPECT_EQ(usage_error({"sweep", "--threads", "100000"}),
-            "ganglion-hexapod: --threads: expected an integer in [0, 256], got '100000' (see ganglion-hexapod sweep --help)\n");
+            "ganglion-hexapod: --threads: expected an integer in [0, 256], got '100000' "
+                "(see ganglion-hexapod sweep --help)\n");
 }
 
 }  // namespace
