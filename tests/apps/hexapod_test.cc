@@ -245,7 +245,6 @@ TEST(HexapodCli, BadFlagsAndParametersAreUsageErrorsNamingTheFlag) {
             "--lr: expected a number > 0, got 'abc' (see ganglion-hexapod learn --help)");
   EXPECT_EQ(usage_error({"learn", "--lr", "-0.1"}),
             "--lr: expected a number > 0, got '-0.1' (see ganglion-hexapod learn --help)");
-  EXPECT_EQ(usage_error({"learn", "--ticks"}).rfind("--ticks", 0), 0u);  // CLI11's text: the value is missing
   EXPECT_EQ(usage_error({"learn", "--body", "moon"}),
             "--body: body: field 'name': unknown body 'moon' (known: " + [] {
               std::string known;
@@ -309,8 +308,19 @@ TEST(HexapodCli, LeadingZerosAreDecimalNotOctal) {
   EXPECT_EQ(sweep.sweep.threads, 8u);
 }
 
+TEST(HexapodCli, AMissingValueIsRefusedNotTakenFromTheNextFlag) {
+  EXPECT_EQ(usage_error({"learn", "--ticks"}), "--ticks: 1 required T missing (see ganglion-hexapod learn --help)");
+  EXPECT_EQ(usage_error({"learn", "--out", "--quiet"}),
+            "--out: expected a value, got the flag '--quiet' (see ganglion-hexapod learn --help)");
+  EXPECT_EQ(usage_error({"learn", "--circuit", "--set", "x=1"}),
+            "--circuit: expected a value, got the flag '--set' (see ganglion-hexapod learn --help)");
+  EXPECT_EQ(usage_error({"learn", "--ticks", "--quiet"}),
+            "--ticks: expected an integer in [1, 1099511627776], got '--quiet' (see ganglion-hexapod learn --help)");
+}
+
 TEST(HexapodCli, ASingleValueFlagGivenTwiceIsRefusedAndPluginAndSetRepeat) {
-  EXPECT_EQ(usage_error({"learn", "--seed", "1", "--seed", "2"}).rfind("--seed: ", 0), 0u);
+  EXPECT_EQ(usage_error({"learn", "--seed", "1", "--seed", "2"}),
+            "--seed: At Most 1 required but received 2 (see ganglion-hexapod learn --help)");
   const HexapodCommand c = parse_hexapod_args({"learn", "--circuit", "c.yaml", "--plugin", "a.so", "--plugin", "b.so",
                                                "--set", "x=1", "--set", "y=2"});
   EXPECT_EQ(c.run.circuit.plugins, (std::vector<fs::path>{"a.so", "b.so"}));
