@@ -10,7 +10,8 @@
 //   The command line is a CLI::App (apps/common/cli.h) with one subcommand per command, each taking exactly
 //   its flags and printing its own --help; integers are read by the strict reader ("010" is 10, "1e3" and
 //   anything out of range are refused before anything runs). A flag given twice is refused, except the
-//   repeatable --plugin and --set.
+//   repeatable --plugin and --set, and so is a flag where a text value belongs ("--out --quiet").
+//   --help-all prints every command's help (the man page is made from it).
 //   read_hexapod_command_line(args, command, out, err) reads the arguments after the program name into
 //   `command`: std::nullopt to run it, else the exit code after printing help or the version to `out` (0) or
 //   the refusal to `err` (2), as "ganglion-hexapod: MESSAGE (see ganglion-hexapod COMMAND --help)".
