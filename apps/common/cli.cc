@@ -61,6 +61,14 @@ CLI::Validator finite_number() {
       "", "");
 }
 
+CLI::Validator not_a_flag() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        return text.rfind("--", 0) == 0 ? "expected a value, got the flag '" + text + "'" : std::string();
+      },
+      "", "");
+}
+
 CLI::Validator number_in(double min, double max, bool min_open) {
   return CLI::Validator(
       [min, max, min_open](std::string& text) -> std::string {

@@ -58,6 +58,9 @@ CLI::Validator integer_in(T min, T max) {
 // A transform accepting a finite number (std::from_chars, general format) and, when given, only within
 // [min, max] (min_open: (min, max]); the text is rewritten to a round-tripping decimal of the value.
 CLI::Validator finite_number();
+// A check for text and path values: a value that starts with "--" is refused. CLI11 takes the word after an option
+// as its value whatever it is, so "--out --quiet" would otherwise name a folder "--quiet".
+CLI::Validator not_a_flag();
 CLI::Validator number_in(double min, double max, bool min_open = false);
 
 template <std::integral T>

@@ -73,12 +73,12 @@ void add_options(CLI::App& app, Options& options) {
                                   "the whole network on one core, without Loihi's limits")
       ->type_name("C");
   app.add_option("--spikes", options.spikes_file,
-                 "write spikes as CSV: header tick,neuron; neuron is the global id 0..3999")
+                 "write spikes as CSV: header tick,neuron; neuron is the global id 0..3999")->check(cli::not_a_flag())
       ->check(not_empty("a file name"))
       ->type_name("FILE");
   app.add_option("--energy", options.energy_profiles,
                  "price the counts with an energy profile (a name such as loihi, truenorth, spinnaker, spinnaker2, "
-                 "paper, or a .json file); may repeat; default loihi")
+                 "paper, or a .json file); may repeat; default loihi")->check(cli::not_a_flag())
       ->allow_extra_args(false)
       ->check(not_empty("a profile name or file"))
       ->type_name("PROFILE");

@@ -60,16 +60,16 @@ EnergyCommandLine::EnergyCommandLine()
       ->type_name("K");
   app_.add_option("--profile", options_.profiles,
                   "energy profile name (loihi, truenorth, spinnaker, spinnaker2, paper) or .json file; may repeat; "
-                  "default every shipped profile")
+                  "default every shipped profile")->check(cli::not_a_flag())
       ->allow_extra_args(false)
       ->check(not_empty("a profile name or file"))
       ->type_name("P");
   app_.add_option("--data-dir", options_.data_directory,
-                  "shipped data (DIR/profiles) before $GANGLION_DATA_DIR and <exe>/../share/ganglion")
+                  "shipped data (DIR/profiles) before $GANGLION_DATA_DIR and <exe>/../share/ganglion")->check(cli::not_a_flag())
       ->check(not_empty("a folder"))
       ->type_name("DIR");
   app_.add_option("--json", options_.json_file,
-                  "write the report as JSON to OUT (plot it with apps/energy/plot_energy.py)")
+                  "write the report as JSON to OUT (plot it with apps/energy/plot_energy.py)")->check(cli::not_a_flag())
       ->check(not_empty("a file name"))
       ->type_name("OUT");
   cli::add_integer<Tick>(app_, "--ticks", ticks_, 1, runtime::kMaxTicks,
@@ -84,7 +84,7 @@ EnergyCommandLine::EnergyCommandLine()
       ->type_name("W");
   app_.add_option("--plugin", plugins_,
                   "circuit: load a plug-in library before the file (repeatable); the file's own plugins: are loaded "
-                  "too, relative to it")
+                  "too, relative to it")->check(cli::not_a_flag())
       ->allow_extra_args(false)
       ->check(not_empty("a plug-in library path"))
       ->type_name("PATH");

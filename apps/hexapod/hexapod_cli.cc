@@ -131,16 +131,6 @@ CLI::Validator comma_list(CLI::Validator item) {
       "", "");
 }
 
-// A text value that is not a flag: CLI11 takes the word after an option as its value whatever it is, so
-// "--out --quiet" would otherwise name a folder "--quiet".
-CLI::Validator not_a_flag() {
-  return CLI::Validator(
-      [](std::string& text) -> std::string {
-        return text.rfind("--", 0) == 0 ? "expected a value, got the flag '" + text + "'" : std::string();
-      },
-      "", "");
-}
-
 CLI::Validator body_name() {
   return accepted_by("--body", [](const std::string& text) { check_body_name(text); });
 }
@@ -177,7 +167,7 @@ void add_flags(CLI::App& learn, CLI::App& walk, CLI::App& replay, CLI::App& swee
   };
   const auto text = [](CLI::App& command, const std::string& name, std::string& target, const std::string& value,
                        const std::string& help, const char* group) {
-    return command.add_option(name, target, help)->check(not_a_flag())->type_name(value)->group(group);
+    return command.add_option(name, target, help)->check(cli::not_a_flag())->type_name(value)->group(group);
   };
   const auto number = [](CLI::App& command, const std::string& name, auto set, const std::string& value,
                          const std::string& help, const char* group) {
@@ -338,12 +328,12 @@ void add_flags(CLI::App& learn, CLI::App& walk, CLI::App& replay, CLI::App& swee
   on({&learn, &walk, &sweep}, [&](CLI::App& a) {
     a.add_option_function<std::string>("--circuit", [&r](const std::string& file) { r.circuit.file = file; },
                                        "run this circuit file in the loop instead of the built-in CPG")
-        ->check(not_a_flag())
+        ->check(cli::not_a_flag())
         ->type_name("FILE")->group(kCircuitGroup);
     a.add_option_function<std::vector<std::string>>(
          "--plugin", [&r](const std::vector<std::string>& paths) { r.circuit.plugins.assign(paths.begin(), paths.end()); },
          "load a plug-in before the circuit (repeatable)")
-        ->check(not_a_flag())->allow_extra_args(false)->type_name("PATH")->group(kCircuitGroup);
+        ->check(cli::not_a_flag())->allow_extra_args(false)->type_name("PATH")->group(kCircuitGroup);
     a.add_option_function<std::vector<std::string>>(
          "--set",
          [&r](const std::vector<std::string>& settings) {
@@ -353,7 +343,7 @@ void add_flags(CLI::App& learn, CLI::App& walk, CLI::App& replay, CLI::App& swee
            }
          },
          "set a circuit parameter (repeatable)")
-        ->check(not_a_flag())
+        ->check(cli::not_a_flag())
         ->check(name_value())
         ->allow_extra_args(false)
         ->type_name("NAME=VALUE")

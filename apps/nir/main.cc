@@ -127,10 +127,10 @@ void add_convert_options(CLI::App& convert, ConvertOptions& o) {
   cli::add_number(convert, "--dt", o.dt, 0.0, 1e6, true, "the circuit's tick in seconds (the graph's step), in (0, 1000000]")
       ->required()
       ->type_name("SECONDS");
-  convert.add_option("--output", o.outputs, "circuit to NIR: a group whose spikes are an Output node (repeatable)")
+  convert.add_option("--output", o.outputs, "circuit to NIR: a group whose spikes are an Output node (repeatable)")->check(cli::not_a_flag())
       ->allow_extra_args(false)
       ->type_name("GROUP");
-  convert.add_option("--set", o.overrides, "circuit to NIR: a circuit parameter (repeatable)")
+  convert.add_option("--set", o.overrides, "circuit to NIR: a circuit parameter (repeatable)")->check(cli::not_a_flag())
       ->allow_extra_args(false)
       ->check(name_equals_value())
       ->type_name("NAME=VALUE");

@@ -132,7 +132,7 @@ std::optional<int> parse(const std::vector<std::string>& args, Options& o) {
   cli::add_integer<std::int64_t>(app, "--ticks", o.ticks, 1, runtime::kMaxTicks, "ticks to run, in [1, 2^40]")
       ->required();
   app.add_option("--out", o.out,
-                 "run folder; created if missing, refused (exit 2) if it holds anything. Nothing is written outside it.")
+                 "run folder; created if missing, refused (exit 2) if it holds anything. Nothing is written outside it.")->check(cli::not_a_flag())
       ->required()
       ->type_name("DIR");
   CLI::Option* seed_flag =
@@ -147,10 +147,10 @@ std::optional<int> parse(const std::vector<std::string>& args, Options& o) {
                      "pace ticks in real time, e.g. 10ms, 500us, 1s; at most 1 hour (default: free-running)")
           ->transform(period())
           ->type_name("PERIOD");
-  app.add_option("--plugin", plugins, "load a plug-in shared library first (repeatable)")
+  app.add_option("--plugin", plugins, "load a plug-in shared library first (repeatable)")->check(cli::not_a_flag())
       ->allow_extra_args(false)
       ->type_name("PATH");
-  app.add_option("--set", overrides, "override a circuit parameter from its params block (repeatable)")
+  app.add_option("--set", overrides, "override a circuit parameter from its params block (repeatable)")->check(cli::not_a_flag())
       ->allow_extra_args(false)
       ->check(name_equals_value())
       ->type_name("NAME=VALUE");
@@ -159,7 +159,7 @@ std::optional<int> parse(const std::vector<std::string>& args, Options& o) {
       app.add_option("--serve", serve,
                      "the live dashboard on http://ADDR:PORT/ (loopback unless ADDR is given; port 0 picks a free "
                      "one): rasters of the recorded groups and the energy ledger; pause, resume and stop with the "
-                     "token in DIR/dashboard_token (docs/dashboard.md)")
+                     "token in DIR/dashboard_token (docs/dashboard.md)")->check(cli::not_a_flag())
           ->type_name("[ADDR:]PORT");
   app.add_flag("--quiet", o.quiet, "do not print the energy report");
   app.footer("exit codes: 0 ok, 1 run failed, 2 usage error, 3 circuit/plug-in/profile rejected");

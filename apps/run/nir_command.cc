@@ -56,13 +56,13 @@ int run_nir_command(const std::vector<std::string>& args, std::ostream& out, std
       ->type_name("SECONDS");
   cli::add_integer<std::int64_t>(app, "--ticks", o.ticks, 1, kMaxNirSteps, "NIR steps to run, in [1, 4294967296]")
       ->required();
-  app.add_option("--out", o.out, "run folder; created if missing, refused (exit 2) if it holds anything")
+  app.add_option("--out", o.out, "run folder; created if missing, refused (exit 2) if it holds anything")->check(cli::not_a_flag())
       ->required()
       ->type_name("DIR");
   app.add_flag("--force", o.force, "empty an existing --out folder first (a fresh start)");
   app.add_option("--input", inputs,
                  "FILE.npy: the array for the graph's only Input node, shape (N, *shape), values 0/1; "
-                 "NAME=FILE.npy: the array for the Input node NAME (repeatable)")
+                 "NAME=FILE.npy: the array for the Input node NAME (repeatable)")->check(cli::not_a_flag())
       ->allow_extra_args(false)
       ->check(input_spec())
       ->type_name("[NAME=]FILE");
@@ -83,7 +83,7 @@ int run_nir_command(const std::vector<std::string>& args, std::ostream& out, std
                  "CubaLI, CubaLIF; not with --current updated)")
       ->check(one_of(NirNeuron::parse_integration, "euler or exact"))
       ->type_name("METHOD");
-  app.add_option("--energy", o.energy, "energy profile name or path (repeatable; default loihi)")
+  app.add_option("--energy", o.energy, "energy profile name or path (repeatable; default loihi)")->check(cli::not_a_flag())
       ->allow_extra_args(false)
       ->type_name("PROFILE");
   app.add_flag("--quiet", o.quiet, "do not print the energy report");

@@ -123,6 +123,22 @@ TEST(CliThreadsFlag, AutoReadsAsZeroAndACountPastTheBoundIsRefused) {
   }
 }
 
+TEST(CliTextFlag, AFlagInAValuesPlaceIsRefusedNotTakenAsTheValue) {
+  CLI::App app("test", "prog");
+  std::string out;
+  bool quiet = false;
+  app.add_option("--out", out, "folder")->check(not_a_flag());
+  app.add_flag("--quiet", quiet, "quiet");
+  const Parsed p = parse(app, {"--out", "--quiet"});
+  EXPECT_EQ(p.exit, kExitUsage);
+  EXPECT_EQ(p.err, "prog: --out: expected a value, got the flag '--quiet' (see prog --help)\n");
+  EXPECT_EQ(out, "");
+  CLI::App ok("test", "prog");
+  ok.add_option("--out", out, "folder")->check(not_a_flag());
+  EXPECT_EQ(parse(ok, {"--out", "-dash-folder"}).exit, std::nullopt);  // one dash is a name, not a flag
+  EXPECT_EQ(out, "-dash-folder");
+}
+
 TEST(CliHelp, EachCommandHasItsOwnHelpOnStdoutWithExitZero) {
   CLI::App app("the program", "prog");
   app.require_subcommand(1);
