@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -354,15 +355,11 @@ TEST(RobotSafeStop, BringUpWithoutAPca9685FailsWithExitCode7) {
   }
 }
 
-// A SIGTERM that the program's handler recorded before bring-up (runtime/stop_signals.h) ends bring-up at its
-// first check, right after the safe stance: no gyro sample is read, and the legs park as in any safe stop.
-TEST(RobotSafeStop, ASignalBeforeBringUpParksWithoutTheGyroCalibrationAndExitCode143) {
-  const fs::path dir = temp_dir("bring-up-signal");
-  std::ostringstream log;
-  RobotSession session(parse_robot_config(kFastConfig, (dir / "robot.yaml").string()), true, log);
-  session.fake()->bus().set_record_transfers(true);
+// Brings the session up with the program's stop-signal handler installed, after `before` (which may raise a
+// signal); the stop that ended bring-up, if one did.
+std::optional<RobotStop> bring_up_with_stop_signals(RobotSession& session, const std::function<void()>& before) {
   runtime::install_stop_signals();
-  ::raise(SIGTERM);
+  before();
   std::optional<RobotStop> stop;
   try {
     session.bring_up();
@@ -370,6 +367,17 @@ TEST(RobotSafeStop, ASignalBeforeBringUpParksWithoutTheGyroCalibrationAndExitCod
     stop = e.stop();
   }
   runtime::reset_stop_signal_for_testing();
+  return stop;
+}
+
+// A SIGTERM that the program's handler recorded before bring-up (runtime/stop_signals.h) ends bring-up at its
+// first check, right after the safe stance: no gyro sample is read, and the legs park as in any safe stop.
+TEST(RobotSafeStop, ASignalBeforeBringUpParksWithoutTheGyroCalibrationAndExitCode143) {
+  const fs::path dir = temp_dir("bring-up-signal");
+  std::ostringstream log;
+  RobotSession session(parse_robot_config(kFastConfig, (dir / "robot.yaml").string()), true, log);
+  session.fake()->bus().set_record_transfers(true);
+  const std::optional<RobotStop> stop = bring_up_with_stop_signals(session, [] { ::raise(SIGTERM); });
   ASSERT_TRUE(stop) << "bring-up went on after the signal";
   EXPECT_EQ(stop->cause, RobotStopCause::kSignal);
   EXPECT_EQ(stop->device, "SIGTERM");
@@ -422,14 +430,7 @@ TEST(RobotSafeStop, ASignalInTheMiddleOfTheGyroCalibrationStopsItBeforeTheNextSa
   session.fake()->bus().detach(0x68);
   session.fake()->bus().attach(0x68, tap);
   session.fake()->bus().set_record_transfers(true);
-  runtime::install_stop_signals();
-  std::optional<RobotStop> stop;
-  try {
-    session.bring_up();
-  } catch (const RobotStopped& e) {
-    stop = e.stop();
-  }
-  runtime::reset_stop_signal_for_testing();
+  const std::optional<RobotStop> stop = bring_up_with_stop_signals(session, [] {});
   ASSERT_TRUE(stop) << "bring-up went on after the signal";
   EXPECT_EQ(stop->cause, RobotStopCause::kSignal);
   EXPECT_EQ(stop->message,
