@@ -28,6 +28,7 @@
 #endif
 #include "runtime/atomic_file.h"
 #include "runtime/bounded_file.h"
+#include "runtime/config_tree.h"
 #include "runtime/data_directory.h"
 #include "runtime/integer_flag.h"
 #include "runtime/energy_report.h"
@@ -586,14 +587,44 @@ json circuit_json(const HexapodCircuitSpec& c) {
               {"set_rule", c.set_rule}, {"set_learning_rate", c.set_learning_rate}};
 }
 
-HexapodCircuitSpec circuit_from_json(const json& j) {
+HexapodCircuitSpec circuit_from_config(const runtime::ConfigNode& node, const std::string& path) {
   HexapodCircuitSpec c;
-  if (j.is_null()) return c;
-  c.file = j.at("file").get<std::string>();
-  for (const auto& o : j.at("overrides")) c.overrides.emplace_back(o.at(0).get<std::string>(), o.at(1).get<std::string>());
-  for (const auto& p : j.at("plugins")) c.plugins.emplace_back(p.get<std::string>());
-  c.set_rule = j.at("set_rule").get<bool>();
-  c.set_learning_rate = j.at("set_learning_rate").get<bool>();
+  if (node.kind == runtime::ConfigNode::Kind::kNull) return c;
+  runtime::ConfigMap m(node, path, "the circuit (a map, or null)");
+  c.file = m.text("file");
+  const runtime::ConfigNode& overrides = m.require("overrides", "a list of [NAME, VALUE] pairs");
+  const auto list_of = [](const runtime::ConfigNode& list, const std::string& field, const std::string& what) {
+    if (list.kind != runtime::ConfigNode::Kind::kSequence) {
+      runtime::config_fail(list.location, field, "expected " + what + ", found " + runtime::ConfigNode::kind_name(list.kind));
+    }
+    return &list.items;
+  };
+  const auto text_of = [](const runtime::ConfigNode& item, const std::string& field) {
+    if (item.kind != runtime::ConfigNode::Kind::kScalar || !item.quoted) {
+      runtime::config_fail(item.location, field, std::string("expected a string, found ") +
+                                                     (item.kind == runtime::ConfigNode::Kind::kScalar
+                                                          ? "'" + item.scalar + "'"
+                                                          : std::string(runtime::ConfigNode::kind_name(item.kind))));
+    }
+    return item.scalar;
+  };
+  const std::string overrides_field = m.field("overrides");
+  const auto* pairs = list_of(overrides, overrides_field, "a list of [NAME, VALUE] pairs");
+  for (std::size_t i = 0; i < pairs->size(); ++i) {
+    const std::string field = overrides_field + "[" + std::to_string(i) + "]";
+    const auto* pair = list_of((*pairs)[i], field, "a [NAME, VALUE] pair");
+    if (pair->size() != 2) runtime::config_fail((*pairs)[i].location, field, "expected a [NAME, VALUE] pair");
+    c.overrides.emplace_back(text_of((*pair)[0], field + "[0]"), text_of((*pair)[1], field + "[1]"));
+  }
+  const std::string plugins_field = m.field("plugins");
+  const auto* plugins = list_of(m.require("plugins", "a list of paths"), plugins_field, "a list of paths");
+  for (std::size_t i = 0; i < plugins->size(); ++i) {
+    c.plugins.emplace_back(text_of((*plugins)[i], plugins_field + "[" + std::to_string(i) + "]"));
+  }
+  c.set_rule = m.boolean("set_rule", false);
+  c.set_learning_rate = m.boolean("set_learning_rate", false);
+  (void)m.get("resolved");  // the circuit as it was loaded, for the reader of the folder; a resume loads the file again
+  m.reject_unknown();
   return c;
 }
 
@@ -634,63 +665,101 @@ json config_json(const HexapodRunConfig& r) {
   };
 }
 
-HexapodRunConfig config_from_json(const json& j, const std::string& file) {
-  try {
-    HexapodRunConfig r;
-    r.body = j.at("body").get<std::string>();
-    r.rule = kernels::parse_hexapod_rule(j.at("rule").get<std::string>());
-    r.seed = j.at("seed").get<std::uint64_t>();
-    r.ticks = j.at("ticks").get<Tick>();
-    r.learn = j.at("learn").get<bool>();
-    const json& n = j.at("neuron");
-    r.cpg.neuron.alpha = n.at("alpha");
-    r.cpg.neuron.threshold = n.at("threshold");
-    r.cpg.neuron.reset = n.at("reset");
-    r.cpg.neuron.refractory = n.at("refractory");
-    r.cpg.weight_low = j.at("initial_weights").at("low");
-    r.cpg.weight_high = j.at("initial_weights").at("high");
-    r.cpg.gyro_injection = j.at("gyro_injection");
-    const json& l = j.at("learning");
-    r.rule_params.learning_rate = l.at("learning_rate");
-    r.rule_params.weight_min = l.at("weight_min");
-    r.rule_params.weight_max = l.at("weight_max");
-    r.rule_params.lost_three_legs_fired = l.at("lost_three_legs_fired");
-    r.rule_params.empty_unfired = l.at("empty_unfired");
-    const json& w = j.at("reward");
-    auto& p = r.reward;
-    p.balance_kept = w.at("balance_kept");
-    p.lost_few_legs = w.at("lost_few_legs");
-    p.lost_many_legs = w.at("lost_many_legs");
-    p.lost_three_legs = w.at("lost_three_legs");
-    p.visual_forward = w.at("visual_forward");
-    p.visual_none = w.at("visual_none");
-    p.ramp_ticks = w.at("ramp_ticks");
-    p.gyro_threshold = w.at("gyro_threshold");
-    p.visual_threshold = w.at("visual_threshold");
-    p.unfired_few_legs = w.at("unfired_few_legs");
-    p.unfired_many_legs = w.at("unfired_many_legs");
-    p.unfired_tripod = w.at("unfired_tripod");
-    p.unfired_empty = w.at("unfired_empty");
-    p.unfired_three_legs = w.at("unfired_three_legs");
-    // Folders from before the progress target keep the reward they ran with.
-    p.progress_target = w.value("progress_target", 0.0);
-    r.progress_target_given = j.value("progress_target_given", !w.contains("progress_target"));
-    p.free_fall_accel = w.value("free_fall_accel", 0.0);
-    r.free_fall_given = j.value("free_fall_given", !w.contains("free_fall_accel"));
-    p.unsteady_fraction = w.value("unsteady_fraction", 0.0);
-    r.unsteady_given = j.value("unsteady_given", !w.contains("unsteady_fraction"));
-    r.window_ticks = j.at("window_ticks");
-    r.calibrate = j.value("calibrate", true);
-    r.gyro_threshold_given = j.value("gyro_threshold_given", false);
-    r.randomize = parse_randomize(j.value("randomize", std::string("none")));
-    if (j.contains("circuit")) r.circuit = circuit_from_json(j.at("circuit"));
-    validate(r);
-    return r;
-  } catch (const json::exception& e) {
-    throw ConfigError(file + ": " + runtime::json_error_text(e));
+// config.json back into the run's configuration: every field located (FILE:LINE:COL and its path), counts and
+// ticks within their flags' bounds, and no key the writer above does not write.
+HexapodRunConfig config_from_file(const fs::path& file) {
+  const runtime::ConfigNode tree = runtime::read_json_file(file, runtime::kRunConfigFileBound);
+  runtime::ConfigMap j(tree, "", "a run configuration");
+  constexpr std::int64_t kMaxSeed = std::numeric_limits<std::int64_t>::max();
+  HexapodRunConfig r;
+  (void)j.integer("format_version", 1, 1, 1);
+  (void)j.get("run_id");  // the run's identity (run_folder_identity), checked against the checkpoint
+  r.body = j.text("body");
+  {
+    const runtime::ConfigNode& rule = j.scalar_node("rule", "literal, paper or improved");
+    try {
+      r.rule = kernels::parse_hexapod_rule(rule.scalar);
+    } catch (const ConfigError& e) {
+      runtime::config_fail(rule.location, j.field("rule"), e.what());
+    }
   }
+  r.seed = static_cast<std::uint64_t>(j.integer("seed", 0, kMaxSeed));
+  r.ticks = j.integer("ticks", 1, runtime::kMaxTicks);
+  r.learn = j.boolean("learn", true);
+  {
+    runtime::ConfigMap n(j.require("neuron", "a map"), j.field("neuron"), "the neuron (a map)");
+    r.cpg.neuron.alpha = n.number("alpha");
+    r.cpg.neuron.threshold = n.number("threshold");
+    r.cpg.neuron.reset = n.number("reset");
+    r.cpg.neuron.refractory =
+        static_cast<std::int32_t>(n.integer("refractory", 0, std::numeric_limits<std::int32_t>::max()));
+    n.reject_unknown();
+  }
+  {
+    runtime::ConfigMap w(j.require("initial_weights", "a map"), j.field("initial_weights"), "the initial weights (a map)");
+    r.cpg.weight_low = static_cast<float>(w.number("low"));
+    r.cpg.weight_high = static_cast<float>(w.number("high"));
+    w.reject_unknown();
+  }
+  r.cpg.gyro_injection = j.number("gyro_injection");
+  {
+    runtime::ConfigMap l(j.require("learning", "a map"), j.field("learning"), "the learning rule's parameters (a map)");
+    r.rule_params.learning_rate = l.number("learning_rate");
+    r.rule_params.weight_min = static_cast<float>(l.number("weight_min"));
+    r.rule_params.weight_max = static_cast<float>(l.number("weight_max"));
+    r.rule_params.lost_three_legs_fired = l.number("lost_three_legs_fired");
+    r.rule_params.empty_unfired = l.number("empty_unfired");
+    l.reject_unknown();
+  }
+  {
+    runtime::ConfigMap w(j.require("reward", "a map"), j.field("reward"), "the reward (a map)");
+    auto& p = r.reward;
+    p.balance_kept = w.number("balance_kept");
+    p.lost_few_legs = w.number("lost_few_legs");
+    p.lost_many_legs = w.number("lost_many_legs");
+    p.lost_three_legs = w.number("lost_three_legs");
+    p.visual_forward = w.number("visual_forward");
+    p.visual_none = w.number("visual_none");
+    p.ramp_ticks = w.number("ramp_ticks");
+    p.gyro_threshold = w.number("gyro_threshold");
+    p.visual_threshold = w.number("visual_threshold");
+    p.unfired_few_legs = w.number("unfired_few_legs");
+    p.unfired_many_legs = w.number("unfired_many_legs");
+    p.unfired_tripod = w.number("unfired_tripod");
+    p.unfired_empty = w.number("unfired_empty");
+    p.unfired_three_legs = w.number("unfired_three_legs");
+    // Folders from before these terms keep the reward they ran with.
+    const bool has_progress_target = w.has_value("progress_target");
+    const bool has_free_fall = w.has_value("free_fall_accel");
+    const bool has_unsteady = w.has_value("unsteady_fraction");
+    p.progress_target = w.number("progress_target", 0.0);
+    p.free_fall_accel = w.number("free_fall_accel", 0.0);
+    p.unsteady_fraction = w.number("unsteady_fraction", 0.0);
+    r.progress_target_given = j.boolean("progress_target_given", !has_progress_target);
+    r.free_fall_given = j.boolean("free_fall_given", !has_free_fall);
+    r.unsteady_given = j.boolean("unsteady_given", !has_unsteady);
+    w.reject_unknown();
+  }
+  r.window_ticks = j.integer("window_ticks", 1, runtime::kMaxTicks);
+  r.calibrate = j.boolean("calibrate", true);
+  r.gyro_threshold_given = j.boolean("gyro_threshold_given", false);
+  {
+    const std::string randomize = j.text("randomize", "none");
+    try {
+      r.randomize = parse_randomize(randomize);
+    } catch (const ConfigError& e) {
+      runtime::config_fail(j.get("randomize")->location, j.field("randomize"), e.what());
+    }
+  }
+  if (const runtime::ConfigNode* circuit = j.get("circuit")) r.circuit = circuit_from_config(*circuit, j.field("circuit"));
+  j.reject_unknown();
+  try {
+    validate(r);
+  } catch (const ConfigError& e) {
+    throw ConfigError(file.string() + ": " + e.what());
+  }
+  return r;
 }
-
 
 // --out: a fresh folder, or an emptied one with --force (runtime/run_folder.h); RunFolderInUse exits 2.
 void open_run_folder(const fs::path& dir, const HexapodCommand& cmd, bool resumable) {
@@ -854,7 +923,7 @@ RunStart open_run(const HexapodCommand& cmd, std::ostream& out) {
     }
   }
   const json resumed_config = r.resume ? read_json(config_file) : json();
-  r.config = r.resume ? config_from_json(resumed_config, config_file.string()) : cmd.run;
+  r.config = r.resume ? config_from_file(config_file) : cmd.run;
   if (r.resume && r.config.body != "robot" && (cmd.fake_bus || !cmd.robot_config.empty() || cmd.adopt_config)) {
     throw cli::UsageError("flags --fake-bus, --fake-fault, --config and --adopt-config apply to --body robot only; " +
                      config_file.string() + " is a run on body '" + r.config.body + "'");

@@ -1,6 +1,8 @@
 // Hexapod checkpoints from someone else: forged, foreign or left half-written (docs/reliability.md).
 // Each is refused with a ConfigError naming the file and the field, and nothing in the run folder changes.
 #include <gtest/gtest.h>
+
+#include <algorithm>
 #include <unistd.h>
 
 #include <cmath>
@@ -165,6 +167,48 @@ TEST(HexapodCheckpointCli, EditedConfigurationIsRefusedByItsDigest) {
   runtime::write_file_atomically(dir / "config.json", config);
   EXPECT_EQ(hexapod({"learn", "--quiet", "--resume", dir.string()}, error), 1);
   EXPECT_NE(error.find(": field 'config_digest': it belongs to another run: "), std::string::npos) << error;
+}
+
+// config.json is read as a located tree: a mistyped, out-of-range or unknown field is named with its line,
+// column and path, before the run's identity is compared and before anything is written.
+TEST(HexapodCheckpointCli, AMistypedOutOfRangeOrUnknownConfigFieldIsNamedWithItsLineAndPath) {
+  const fs::path dir = fresh_dir("config-fields");
+  std::string error;
+  ASSERT_EQ(hexapod(learn(dir, "3"), error), 0) << error;
+  const std::string original = slurp(dir / "config.json");
+  const std::string ticks_before = slurp(dir / "ticks.csv");
+  const auto line_and_column_of = [&](const std::string& text, const std::string& needle) {
+    const std::size_t at = text.find(needle);
+    const std::size_t line_start = text.rfind('\n', at) + 1;
+    return std::to_string(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(at), '\n') + 1) + ":" +
+           std::to_string(at - line_start + 1 + needle.find(':') + 2);
+  };
+  struct Case {
+    std::string from, to, field, what;
+  };
+  const std::vector<Case> cases = {
+      {"\"refractory\": 1", "\"refractory\": \"one\"", "neuron.refractory",
+       "expected an integer in [0, 2147483647], got 'one'"},
+      {"\"ticks\": 120", "\"ticks\": -120", "ticks", "expected an integer in [1, 1099511627776], got '-120'"},
+      {"\"balance_kept\": 5.0", "\"balance_kept\": [5]", "reward.balance_kept", "expected a finite number, found a list"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.field);
+    std::string config = original;
+    const auto at = config.find(c.from);
+    ASSERT_NE(at, std::string::npos);
+    config.replace(at, c.from.size(), c.to);
+    runtime::write_file_atomically(dir / "config.json", config);
+    EXPECT_EQ(hexapod({"learn", "--quiet", "--resume", dir.string()}, error), 1);
+    EXPECT_EQ(error, "ganglion-hexapod learn: " + (dir / "config.json").string() + ":" + line_and_column_of(config, c.to) +
+                         ": field '" + c.field + "': " + c.what + "\n");
+    EXPECT_EQ(slurp(dir / "ticks.csv"), ticks_before);
+  }
+  std::string config = original;
+  config.insert(config.find("\"ticks\": 120"), "\"tick\": 5,\n  ");
+  runtime::write_file_atomically(dir / "config.json", config);
+  EXPECT_EQ(hexapod({"learn", "--quiet", "--resume", dir.string()}, error), 1);
+  EXPECT_NE(error.find(": field 'tick': unknown key 'tick'; expected one of: "), std::string::npos) << error;
 }
 
 TEST(HexapodCheckpointCli, FileOffsetPastTheEndIsRefusedAndNothingIsPadded) {
