@@ -5,10 +5,12 @@
 #   ./run.sh test             build, then run every test (ctest --preset release)
 #   ./run.sh help             this text
 #
-# Environment: GANGLION_SKIP_APT=1 skips the package step.
+# Environment: GANGLION_SKIP_APT=1 skips the package step; CTEST_PARALLEL_LEVEL sets how many tests run at once
+# (default: one per core).
 set -euo pipefail
 
 cd "$(dirname "${BASH_SOURCE[0]}")"
+export CTEST_PARALLEL_LEVEL="${CTEST_PARALLEL_LEVEL:-$(nproc)}"
 
 # ---- The demo: change it here. -------------------------------------------------------------------
 # Runs the hexapod learning a tripod gait on the paper's rule-table body when that app is built,
