@@ -29,18 +29,10 @@ CLI::Validator not_empty(std::string what) {
       "", "");
 }
 
-// Runs after cli::finite_number(), so the text is a finite number.
-CLI::Validator positive() {
-  return CLI::Validator(
-      [](std::string& text) -> std::string {
-        double value = 0.0;
-        std::from_chars(text.data(), text.data() + text.size(), value);
-        return value > 0.0 ? std::string() : "expected a number > 0, got '" + text + "'";
-      },
-      "", "");
-}
-
 }  // namespace
+
+// A host's power draw: a rack of servers at most, so a typing slip ("15e9") is refused.
+constexpr double kMaxHostWatts = 100'000.0;
 
 EnergyCommandLine::EnergyCommandLine()
     : app_("Counts every operation of a spiking workload and prices the counts with hardware energy profiles.",
@@ -78,9 +70,8 @@ EnergyCommandLine::EnergyCommandLine()
   cli::add_number(app_, "--activity", options_.workload.activity, 0.0, 1.0, false,
                   "random: spike probability of a source a tick, in [0, 1] (default 0.01)")
       ->type_name("A");
-  cli::add_number(app_, "--watts", options_.watts,
-                  "host watts for the CPU-time estimate when RAPL cannot be read, > 0 (default 15)")
-      ->check(positive())
+  cli::add_number(app_, "--watts", options_.watts, 0.0, kMaxHostWatts, true,
+                  "host watts for the CPU-time estimate when RAPL cannot be read, in (0, 100000] (default 15)")
       ->type_name("W");
   app_.add_option("--plugin", plugins_,
                   "circuit: load a plug-in library before the file (repeatable); the file's own plugins: are loaded "

@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <charconv>
 #include <cstdio>
 #include <filesystem>
 #include <ostream>
@@ -20,6 +19,7 @@
 #include "devices/pca9685.h"
 #include "devices/pca9685_registers.h"
 #include "runtime/bounded_file.h"
+#include "runtime/integer_flag.h"
 #include "runtime/stop_signals.h"
 #include "runtime/types.h"
 
@@ -289,8 +289,9 @@ FakeFault parse_fake_fault(const std::string& spec) {
   if (device == "pca9685" && (kind == "short-read" || kind == "stuck")) {
     throw bad("the PCA9685 is only written, so a read fault never acts on it; use nack or timeout");
   }
-  const auto [ptr, ec] = std::from_chars(tick.data(), tick.data() + tick.size(), f.tick);
-  if (ec != std::errc() || ptr != tick.data() + tick.size() || f.tick < 0) throw bad("bad tick '" + tick + "'");
+  const auto tick_value = runtime::parse_integer_flag<Tick>(tick, 0, runtime::kMaxTicks);
+  if (!tick_value) throw bad("the tick: " + runtime::integer_range_refusal(tick, Tick{0}, runtime::kMaxTicks));
+  f.tick = *tick_value;
   return f;
 }
 

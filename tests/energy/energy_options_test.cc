@@ -111,8 +111,11 @@ TEST(EnergyOptions, RejectsBadFlagsNamingTheFlag) {
   EXPECT_EQ(error_of({"--workload", "random", "--ticks"}), "--ticks: 1 required T missing");
   EXPECT_EQ(error_of({"--workload", "random", "--activity", "1.5"}), "--activity: expected a number in [0, 1], got '1.5'");
   EXPECT_EQ(error_of({"--workload", "random", "--activity", "lots"}), "--activity: expected a number in [0, 1], got 'lots'");
-  EXPECT_EQ(error_of({"--workload", "random", "--watts", "0"}), "--watts: expected a number > 0, got '0'");
-  EXPECT_EQ(error_of({"--workload", "random", "--watts", "inf"}), "--watts: expected a finite number, got 'inf'");
+  EXPECT_EQ(error_of({"--workload", "random", "--watts", "0"}), "--watts: expected a number in (0, 100000], got '0'");
+  EXPECT_EQ(error_of({"--workload", "random", "--watts", "1e9"}),
+            "--watts: expected a number in (0, 100000], got '1e9'");
+  EXPECT_EQ(error_of({"--workload", "random", "--watts", "inf"}), "--watts: expected a number in (0, 100000], got 'inf'");
+  EXPECT_EQ(error_of({"--workload", "random", "--watts", "1e9"}), "--watts: expected a number in (0, 100000], got '1e9'");
   EXPECT_EQ(error_of({"--workload", "random", "--json", ""}), "--json: expected a file name, got ''");
   EXPECT_EQ(error_of({"--workload", "hexapod", "--size", "100"}), "--size: the hexapod workload has a fixed size (8 neurons)");
   // A flag the workload would ignore is refused, not dropped.
