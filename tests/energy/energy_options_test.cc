@@ -115,7 +115,6 @@ TEST(EnergyOptions, RejectsBadFlagsNamingTheFlag) {
   EXPECT_EQ(error_of({"--workload", "random", "--watts", "1e9"}),
             "--watts: expected a number in (0, 100000], got '1e9'");
   EXPECT_EQ(error_of({"--workload", "random", "--watts", "inf"}), "--watts: expected a number in (0, 100000], got 'inf'");
-  EXPECT_EQ(error_of({"--workload", "random", "--watts", "1e9"}), "--watts: expected a number in (0, 100000], got '1e9'");
   EXPECT_EQ(error_of({"--workload", "random", "--json", ""}), "--json: expected a file name, got ''");
   EXPECT_EQ(error_of({"--workload", "hexapod", "--size", "100"}), "--size: the hexapod workload has a fixed size (8 neurons)");
   // A flag the workload would ignore is refused, not dropped.
