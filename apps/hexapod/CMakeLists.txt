@@ -57,7 +57,7 @@ endif()
 # ---- end robot body
 
 add_executable(ganglion-hexapod main.cc)
-target_link_libraries(ganglion-hexapod PRIVATE ganglion_hexapod_app ganglion_warnings)
+target_link_libraries(ganglion-hexapod PRIVATE ganglion_hexapod_app ganglion::mpi ganglion_warnings)
 set_target_properties(ganglion-hexapod PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/apps)
 install(TARGETS ganglion-hexapod RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # The man page from --help-all: the program's help and every command's flags.

@@ -1178,11 +1178,19 @@ int replay_command(const HexapodCommand& cmd, std::ostream& out, std::ostream& e
   return 0;
 }
 
-int sweep_command(const HexapodCommand& cmd, std::ostream& out, std::ostream& err) {
+int write_sweep_folder(const HexapodCommand& cmd, const fs::path& dir, std::vector<SweepRun>& runs,
+                       const std::vector<runtime::EnergyProfile>& profiles, bool tty, std::ostream& out,
+                       std::ostream& err);
+
+// Under MPI (`ranks` of more than one) every rank runs its share and rank 0 writes the folder.
+int sweep_command(const HexapodCommand& cmd, std::ostream& out, std::ostream& err, SweepRanks* ranks) {
   const fs::path dir = cmd.out.empty() ? fs::path("runs/sweep") : fs::path(cmd.out);
-  open_run_folder(dir, cmd, false);
+  const bool across_ranks = ranks != nullptr && ranks->ranks() > 1;
+  const bool root = !across_ranks || ranks->rank() == 0;
+  if (root) open_run_folder(dir, cmd, false);
   const auto profiles = default_profiles(cmd.data_directory);
-  const bool tty = ::isatty(STDERR_FILENO) == 1 && !cmd.quiet;
+  // The bar redraws one line with \r, which a rank's line-prefixed standard error cannot carry.
+  const bool tty = ::isatty(STDERR_FILENO) == 1 && !cmd.quiet && !across_ranks;
   auto runs = run_sweep(cmd.sweep, [&](std::size_t done, std::size_t total) {
     if (!tty) return;
     const int width = 40;
@@ -1190,10 +1198,27 @@ int sweep_command(const HexapodCommand& cmd, std::ostream& out, std::ostream& er
     err << "\r[" << std::string(filled, '#') << std::string(width - filled, ' ') << "] " << done << "/" << total
         << std::flush;
     if (done == total) err << "\n";
-  });
-  // After SIGINT/SIGTERM the files hold the runs that finished, and the summary says it is partial.
+  }, ranks);
+  if (!root) {
+    ranks->written();
+    return runtime::stop_signal() != 0 ? runtime::signal_exit_code(runtime::stop_signal()) : 0;
+  }
+  const int code = write_sweep_folder(cmd, dir, runs, profiles, tty, out, err);
+  if (across_ranks) ranks->written();
+  return code;
+}
+
+// The sweep folder from every run of the sweep: runs.csv, config.json, summary.json.
+int write_sweep_folder(const HexapodCommand& cmd, const fs::path& dir, std::vector<SweepRun>& runs,
+                       const std::vector<runtime::EnergyProfile>& profiles, bool tty, std::ostream& out,
+                       std::ostream& err) {
+  // After SIGINT/SIGTERM the files hold the runs that finished, and the summary says it is partial. Under
+  // MPI a signal may have reached another rank only: its unfinished runs name it.
   const std::size_t runs_requested = runs.size();
-  const int stopped_by = runtime::stop_signal();
+  int stopped_by = runtime::stop_signal();
+  for (const auto& r : runs) {
+    if (stopped_by == 0 && !r.finished) stopped_by = r.stopped_by;
+  }
   if (stopped_by != 0) std::erase_if(runs, [](const SweepRun& r) { return !r.finished; });
   std::ostringstream csv;
   csv.precision(17);
@@ -1268,9 +1293,15 @@ runtime::RunIdentity run_folder_identity(const fs::path& dir) {
   return run_identity(read_json(dir / "config.json"), dir / "config.json");
 }
 
-int hexapod_main(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+int hexapod_main(const std::vector<std::string>& args, std::ostream& out, std::ostream& err, SweepRanks* ranks) {
   HexapodCommand cmd;
   if (const std::optional<int> exit = read_hexapod_command_line(args, cmd, out, err)) return *exit;
+  if (ranks != nullptr && ranks->ranks() > 1 && cmd.subcommand != "sweep") {
+    err << "ganglion-hexapod: " << cmd.subcommand << " runs in one process; only sweep spreads over MPI ranks (its "
+        << "runs are shared among them): start " << cmd.subcommand << " without mpirun or srun (see ganglion-hexapod "
+        << cmd.subcommand << " --help)\n";
+    return 2;
+  }
 #if GANGLION_HAVE_ROBOT
   if (cmd.subcommand == "probe" || cmd.subcommand == "servo") {
     return run_robot_tool_command(cmd.subcommand, cmd.robot_tool, out, err);
@@ -1289,7 +1320,7 @@ int hexapod_main(const std::vector<std::string>& args, std::ostream& out, std::o
     if (cmd.subcommand == "serve") {
       return serve_run_folder(cmd.replay, cmd.serve.empty() ? "127.0.0.1:8080" : cmd.serve, cmd.data_directory, out);
     }
-    if (cmd.subcommand == "sweep") return sweep_command(cmd, out, err);
+    if (cmd.subcommand == "sweep") return sweep_command(cmd, out, err, ranks);
     if (cmd.subcommand == "walk" && !cmd.gait.empty()) return gait_command(cmd, out);
     if (cmd.subcommand == "calibrate") return calibrate_command(cmd, out);
     return run_loop_command(cmd, out, err);
@@ -1308,9 +1339,9 @@ int hexapod_main(const std::vector<std::string>& args, std::ostream& out, std::o
   }
 }
 
-int hexapod_main(int argc, char** argv) {
+int hexapod_main(int argc, char** argv, SweepRanks* ranks) {
   runtime::install_stop_signals();
-  return hexapod_main(cli::arguments(argc, argv), std::cout, std::cerr);
+  return hexapod_main(cli::arguments(argc, argv), std::cout, std::cerr, ranks);
 }
 
 }  // namespace ganglion::apps::hexapod

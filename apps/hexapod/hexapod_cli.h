@@ -12,6 +12,10 @@
 //   anything out of range are refused before anything runs). A flag given twice is refused, except the
 //   repeatable --plugin and --set, and so is a flag where a text value belongs ("--out --quiet").
 //   --help-all prints every command's help (the man page is made from it).
+//   In an MPI job of more than one rank (`ranks`), sweep shares its runs among the ranks
+//   (apps/hexapod/hexapod_sweep.h) and rank 0 writes the sweep folder; every other command is refused on
+//   every rank with exit 2, "ganglion-hexapod: learn runs in one process; only sweep spreads over MPI
+//   ranks ...", before it writes anything.
 //   read_hexapod_command_line(args, command, out, err) reads the arguments after the program name into
 //   `command`: std::nullopt to run it, else the exit code after printing help or the version to `out` (0) or
 //   the refusal to `err` (2), as "ganglion-hexapod: MESSAGE (see ganglion-hexapod COMMAND --help)".
@@ -80,7 +84,9 @@ HexapodCommand parse_hexapod_args(const std::vector<std::string>& args);
 // no run_id.
 runtime::RunIdentity run_folder_identity(const std::filesystem::path& dir);
 
-int hexapod_main(int argc, char** argv);
-int hexapod_main(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+// `ranks`: the MPI job the program was started in (apps/hexapod/main.cc), null for a process of its own.
+int hexapod_main(int argc, char** argv, SweepRanks* ranks = nullptr);
+int hexapod_main(const std::vector<std::string>& args, std::ostream& out, std::ostream& err,
+                 SweepRanks* ranks = nullptr);
 
 }  // namespace ganglion::apps::hexapod

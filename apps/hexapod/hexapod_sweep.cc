@@ -2,11 +2,15 @@
 
 #include <algorithm>
 #include <atomic>
+#include <bit>
 #include <cmath>
 #include <mutex>
+#include <stdexcept>
+#include <string_view>
 #include <thread>
 
 #include "apps/hexapod/hexapod_bodies.h"
+#include "runtime/energy_ledger.h"
 #include "runtime/energy_report.h"
 #include "runtime/stop_signals.h"
 
@@ -19,7 +23,129 @@ double median(std::vector<double> v) {
   return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
-std::vector<SweepRun> run_sweep(const SweepSpec& spec, const std::function<void(std::size_t, std::size_t)>& progress) {
+namespace {
+
+// One rank's runs as bytes for rank 0: per run its index, whether it finished, the signal that stopped it,
+// then (finished runs) every result field in a fixed order. Integers are 8 bytes little-endian, doubles their
+// bits, strings a length and their bytes, JSON its CBOR (exact doubles, NaN included).
+class RecordWriter {
+ public:
+  void integer(std::uint64_t v) {
+    for (int b = 0; b < 8; ++b) bytes_.push_back(static_cast<char>((v >> (8 * b)) & 0xff));
+  }
+  void number(double v) { integer(std::bit_cast<std::uint64_t>(v)); }
+  void text(std::string_view t) {
+    integer(t.size());
+    bytes_.append(t);
+  }
+  void json(const nlohmann::json& j) {
+    const std::vector<std::uint8_t> cbor = nlohmann::json::to_cbor(j);
+    text(std::string_view(reinterpret_cast<const char*>(cbor.data()), cbor.size()));
+  }
+  void counts(const runtime::Counts& c) {
+#define GANGLION_WRITE_COUNT(field, kind) integer(c.field);
+    GANGLION_ENERGY_COUNTS(GANGLION_WRITE_COUNT)
+#undef GANGLION_WRITE_COUNT
+  }
+  const std::string& bytes() const { return bytes_; }
+
+ private:
+  std::string bytes_;
+};
+
+class RecordReader {
+ public:
+  RecordReader(std::string_view bytes, int rank) : bytes_(bytes), rank_(rank) {}
+  bool done() const { return at_ == bytes_.size(); }
+  std::uint64_t integer() {
+    need(8);
+    std::uint64_t v = 0;
+    for (int b = 0; b < 8; ++b) v |= std::uint64_t{static_cast<unsigned char>(bytes_[at_ + b])} << (8 * b);
+    at_ += 8;
+    return v;
+  }
+  double number() { return std::bit_cast<double>(integer()); }
+  std::string text() {
+    const std::uint64_t size = integer();
+    need(size);
+    std::string t(bytes_.substr(at_, size));
+    at_ += size;
+    return t;
+  }
+  nlohmann::json json() { return nlohmann::json::from_cbor(text()); }
+  runtime::Counts counts() {
+    runtime::Counts c;
+#define GANGLION_READ_COUNT(field, kind) c.field = integer();
+    GANGLION_ENERGY_COUNTS(GANGLION_READ_COUNT)
+#undef GANGLION_READ_COUNT
+    return c;
+  }
+
+ private:
+  void need(std::uint64_t size) const {
+    // Both ends are this program: a short record is a broken invariant, not bad input.
+    if (size > bytes_.size() - at_) {
+      throw std::logic_error("sweep: the run records from rank " + std::to_string(rank_) + " end early");
+    }
+  }
+  std::string_view bytes_;
+  std::size_t at_ = 0;
+  int rank_;
+};
+
+void write_record(RecordWriter& w, std::size_t index, const SweepRun& r) {
+  w.integer(index);
+  w.integer(r.finished ? 1 : 0);
+  w.integer(static_cast<std::uint64_t>(r.stopped_by));
+  if (!r.finished) return;
+  const RunOutcome& o = r.outcome;
+  w.integer(o.converged ? 1 : 0);
+  w.integer(static_cast<std::uint64_t>(o.convergence_tick));
+  w.integer(o.spikes_to_convergence);
+  w.counts(o.counts_to_convergence);
+  w.counts(o.counts);
+  w.integer(o.cpg_spikes);
+  w.number(o.cumulative_reward);
+  w.integer(static_cast<std::uint64_t>(o.ticks));
+  w.json(r.physics);
+  w.text(r.fault);
+  w.number(r.speed_after_convergence);
+  w.number(r.scripted_tripod_speed);
+  w.json(r.randomization);
+}
+
+void read_records(RecordReader& reader, int rank, int ranks, std::vector<SweepRun>& runs) {
+  while (!reader.done()) {
+    const std::uint64_t index = reader.integer();
+    if (index >= runs.size() || index % static_cast<std::uint64_t>(ranks) != static_cast<std::uint64_t>(rank)) {
+      throw std::logic_error("sweep: rank " + std::to_string(rank) + " sent run " + std::to_string(index) +
+                             ", which is not one of its runs");
+    }
+    SweepRun& r = runs[index];
+    r.finished = reader.integer() != 0;
+    r.stopped_by = static_cast<int>(reader.integer());
+    if (!r.finished) continue;
+    RunOutcome& o = r.outcome;
+    o.converged = reader.integer() != 0;
+    o.convergence_tick = static_cast<Tick>(reader.integer());
+    o.spikes_to_convergence = reader.integer();
+    o.counts_to_convergence = reader.counts();
+    o.counts = reader.counts();
+    o.cpg_spikes = reader.integer();
+    o.cumulative_reward = reader.number();
+    o.ticks = static_cast<Tick>(reader.integer());
+    r.physics = reader.json();
+    r.fault = reader.text();
+    r.speed_after_convergence = reader.number();
+    r.scripted_tripod_speed = reader.number();
+    r.randomization = reader.json();
+  }
+}
+
+}  // namespace
+
+std::vector<SweepRun> run_sweep(const SweepSpec& spec, const std::function<void(std::size_t, std::size_t)>& progress,
+                                SweepRanks* ranks) {
   std::vector<SweepRun> runs;
   for (const auto& body : spec.bodies) {
     for (auto rule : spec.rules) {
@@ -50,8 +176,15 @@ std::vector<SweepRun> run_sweep(const SweepSpec& spec, const std::function<void(
       if (r.body == body) r.scripted_tripod_speed = speed;
     }
   }
+  // This rank's share: run k goes to rank k mod P.
+  const int rank = ranks != nullptr ? ranks->rank() : 0;
+  const int rank_count = ranks != nullptr ? ranks->ranks() : 1;
+  std::vector<std::size_t> mine;
+  for (std::size_t k = static_cast<std::size_t>(rank); k < runs.size(); k += static_cast<std::size_t>(rank_count)) {
+    mine.push_back(k);
+  }
   unsigned threads = spec.threads != 0 ? spec.threads : std::max(1u, std::thread::hardware_concurrency());
-  threads = static_cast<unsigned>(std::min<std::size_t>(threads, std::max<std::size_t>(1, runs.size())));
+  threads = static_cast<unsigned>(std::min<std::size_t>(threads, std::max<std::size_t>(1, mine.size())));
   std::atomic<std::size_t> next{0};
   std::atomic<std::size_t> done{0};
   std::mutex progress_mutex;
@@ -59,8 +192,9 @@ std::vector<SweepRun> run_sweep(const SweepSpec& spec, const std::function<void(
   std::mutex error_mutex;
   auto worker = [&] {
     for (;;) {
-      const std::size_t i = next.fetch_add(1);
-      if (i >= runs.size() || runtime::stop_signal() != 0) return;
+      const std::size_t slot = next.fetch_add(1);
+      if (slot >= mine.size() || runtime::stop_signal() != 0) return;
+      const std::size_t i = mine[slot];
       try {
         HexapodRunConfig c = spec.base;
         c.body = runs[i].body;
@@ -73,7 +207,7 @@ std::vector<SweepRun> run_sweep(const SweepSpec& spec, const std::function<void(
         try {
           loop.run(c.ticks);
           if (runtime::stop_signal() != 0 && loop.tick() < c.ticks) {
-            next.store(runs.size());
+            next.store(mine.size());
             return;
           }
           runs[i].outcome = loop.finish();
@@ -95,13 +229,13 @@ std::vector<SweepRun> run_sweep(const SweepSpec& spec, const std::function<void(
       } catch (...) {
         std::lock_guard lock(error_mutex);
         if (!error) error = std::current_exception();
-        next.store(runs.size());
+        next.store(mine.size());
         return;
       }
       const std::size_t d = done.fetch_add(1) + 1;
       if (progress) {
         std::lock_guard lock(progress_mutex);
-        progress(d, runs.size());
+        progress(d, mine.size());
       }
     }
   };
@@ -110,6 +244,17 @@ std::vector<SweepRun> run_sweep(const SweepSpec& spec, const std::function<void(
   worker();
   for (auto& t : pool) t.join();
   if (error) std::rethrow_exception(error);
+  for (std::size_t i : mine) {
+    if (!runs[i].finished) runs[i].stopped_by = runtime::stop_signal();
+  }
+  if (rank_count < 2) return runs;
+  RecordWriter writer;
+  for (std::size_t i : mine) write_record(writer, i, runs[i]);
+  const std::vector<std::string> records = ranks->gather_to_root(writer.bytes());
+  for (int q = 1; q < static_cast<int>(records.size()); ++q) {
+    RecordReader reader(records[static_cast<std::size_t>(q)], q);
+    read_records(reader, q, rank_count, runs);
+  }
   return runs;
 }
 

@@ -2,12 +2,16 @@
 
 #include <mpi.h>
 
+#include <cstddef>
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
+#include <limits>
 #include <span>
 #include <streambuf>
+#include <string>
 #include <utility>
+#include <vector>
 
 #include "runtime/stop_signals.h"
 
@@ -127,13 +131,50 @@ Session::~Session() {
 int Session::finish(int code) {
   // A stop by SIGINT or SIGTERM is agreed in the exchange: every rank stopped after the same tick and none
   // waits for another, so the ranks finalise as after a full run and mpirun passes the status on.
-  if (code == 0 || ranks_ < 2 || runtime::stop_signal() != 0) return code;
+  if (code == 0 || ranks_ < 2 || runtime::stop_signal() != 0 || collectives_done_) return code;
   std::fflush(stdout);
   std::cerr << program_ << ": rank " << rank_ << " of " << ranks_ << " failed (exit status " << code
             << ", the cause is above); ending the job\n";
   std::cerr.flush();
   MPI_Abort(MPI_COMM_WORLD, code);
   return code;
+}
+
+std::vector<std::string> Session::gather_to_root(std::string_view bytes) {
+  if (ranks_ < 2) return {std::string(bytes)};
+  // The lengths first, then the strings into one buffer at their offsets (one MPI call moves at most
+  // INT_MAX bytes, so a rank's string is refused above that rather than cut).
+  if (bytes.size() > static_cast<std::size_t>(std::numeric_limits<int>::max())) {
+    std::cerr << program_ << ": rank " << rank_ << " has " << bytes.size()
+              << " bytes to gather, more than one MPI call moves\n";
+    std::cerr.flush();
+    MPI_Abort(MPI_COMM_WORLD, 1);
+  }
+  const int length = static_cast<int>(bytes.size());
+  std::vector<int> lengths(is_root() ? static_cast<std::size_t>(ranks_) : 0);
+  MPI_Gather(&length, 1, MPI_INT, lengths.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
+  std::vector<int> offsets(lengths.size());
+  std::size_t total = 0;
+  for (std::size_t q = 0; q < lengths.size(); ++q) {
+    if (total + static_cast<std::size_t>(lengths[q]) > static_cast<std::size_t>(std::numeric_limits<int>::max())) {
+      std::cerr << program_ << ": the ranks' strings add up to more bytes than one MPI call moves\n";
+      std::cerr.flush();
+      MPI_Abort(MPI_COMM_WORLD, 1);
+    }
+    offsets[q] = static_cast<int>(total);
+    total += static_cast<std::size_t>(lengths[q]);
+  }
+  std::string all(total, '\0');
+  MPI_Gatherv(bytes.data(), length, MPI_BYTE, all.data(), lengths.data(), offsets.data(), MPI_BYTE, 0, MPI_COMM_WORLD);
+  std::vector<std::string> strings;
+  for (std::size_t q = 0; q < lengths.size(); ++q) {
+    strings.push_back(all.substr(static_cast<std::size_t>(offsets[q]), static_cast<std::size_t>(lengths[q])));
+  }
+  return strings;
+}
+
+void Session::barrier() {
+  if (ranks_ > 1) MPI_Barrier(MPI_COMM_WORLD);
 }
 
 }  // namespace ganglion::mpi

@@ -14,10 +14,19 @@
 // and ends the whole job with MPI_Abort, so the other ranks do not wait forever in the next exchange. The
 // exception is a stop by SIGINT or SIGTERM (runtime/stop_signals.h): the ranks agree on it in the exchange
 // and stop after the same tick, so each returns its code and finalises.
+//
+// gather_to_root(bytes) is a collective for programs that share out independent work (ganglion-hexapod
+// sweep): every rank calls it once with a byte string of any length; rank 0 gets every rank's string in
+// rank order, the other ranks get an empty list; a process of its own gets its own string back. barrier()
+// returns once every rank has called it. After collectives_done() (say, after the job's last barrier) no
+// rank waits for this one any more, so finish(code) returns any code without ending the job (rank 0
+// reporting a stop that only another rank received, say).
 #pragma once
 
 #include <memory>
 #include <string>
+#include <string_view>
+#include <vector>
 
 #include "runtime/rank_exchange.h"
 
@@ -37,11 +46,15 @@ class Session {
   runtime::RankExchange* exchange() const { return exchange_.get(); }
   // Returns `code`, or ends the job when it is not 0 and there are other ranks (it does not return then).
   int finish(int code);
+  std::vector<std::string> gather_to_root(std::string_view bytes);
+  void barrier();
+  void collectives_done() { collectives_done_ = true; }
 
  private:
   std::string program_;
   int rank_ = 0;
   int ranks_ = 1;
+  bool collectives_done_ = false;
   std::unique_ptr<runtime::RankExchange> exchange_;
   struct Streams;
   std::unique_ptr<Streams> streams_;

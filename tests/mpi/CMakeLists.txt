@@ -1,5 +1,7 @@
 # MPI across processes (docs/scaling.md): ganglion-cuba and a circuit through ganglion-run under mpirun give
-# what one process gives, byte for byte, and a failing rank ends the job. Label mpi; all under 60 s together.
+# what one process gives, byte for byte, and a failing rank ends the job; a ganglion-hexapod sweep spread
+# over ranks writes the one-process sweep folder. Label mpi; the first under 60 s together, the hexapod ones
+# under 30 s.
 find_program(GANGLION_MPIRUN NAMES mpirun mpiexec)
 if(NOT GANGLION_MPIRUN)
   return()
@@ -29,3 +31,27 @@ add_test(NAME mpi.state_recorder_is_refused_across_ranks
 --out '${CMAKE_CURRENT_BINARY_DIR}/refused' 2>&1; echo \"exit=$?\"")
 set_tests_properties(mpi.state_recorder_is_refused_across_ranks PROPERTIES LABELS mpi TIMEOUT 30
   PASS_REGULAR_EXPRESSION "rank [01]: ganglion-run: state probe of group 'chain': field 'ranks': state probes are not distributed across MPI ranks yet; run this circuit in one process\n.*exit=3\n")
+
+# ganglion-hexapod: a sweep shares its runs among the ranks and rank 0 writes the one-process folder; a signal
+# on one rank ends the job with a partial summary; every other command is refused on every rank.
+if(TARGET ganglion-hexapod)
+  foreach(ranks 2 3)
+    add_test(NAME mpi.hexapod_sweep_matches_one_process_at_${ranks}_ranks
+             COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/hexapod_sweep_matches_one_process.sh ${GANGLION_MPIRUN} ${ranks}
+                     ${CMAKE_CURRENT_BINARY_DIR}/hexapod_sweep_${ranks} $<TARGET_FILE:ganglion-hexapod>)
+    set_tests_properties(mpi.hexapod_sweep_matches_one_process_at_${ranks}_ranks PROPERTIES LABELS mpi TIMEOUT 30)
+  endforeach()
+  foreach(signalled 1 all)
+    add_test(NAME mpi.hexapod_sweep_signal_on_rank_${signalled}_ends_with_a_partial_summary
+             COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/hexapod_sweep_signal.sh ${GANGLION_MPIRUN}
+                     ${CMAKE_CURRENT_BINARY_DIR}/hexapod_signal_${signalled} $<TARGET_FILE:ganglion-hexapod> ${signalled})
+    set_tests_properties(mpi.hexapod_sweep_signal_on_rank_${signalled}_ends_with_a_partial_summary
+      PROPERTIES LABELS mpi TIMEOUT 40)
+  endforeach()
+  add_test(NAME mpi.hexapod_learn_is_refused_across_ranks
+           COMMAND sh -c "rm -rf '${CMAKE_CURRENT_BINARY_DIR}/hexapod_learn' && ${GANGLION_MPIRUN} -np 2 --oversubscribe \
+--allow-run-as-root '$<TARGET_FILE:ganglion-hexapod>' learn --ticks 10 --out '${CMAKE_CURRENT_BINARY_DIR}/hexapod_learn' 2>&1; \
+echo \"exit=$? folder=$(test -e '${CMAKE_CURRENT_BINARY_DIR}/hexapod_learn' && echo made || echo none)\"")
+  set_tests_properties(mpi.hexapod_learn_is_refused_across_ranks PROPERTIES LABELS mpi TIMEOUT 30
+    PASS_REGULAR_EXPRESSION "rank [01]: ganglion-hexapod: learn runs in one process; only sweep spreads over MPI ranks \\(its runs are shared among them\\): start learn without mpirun or srun \\(see ganglion-hexapod learn --help\\)\n.*exit=2 folder=none\n")
+endif()
