@@ -1178,36 +1178,6 @@ int replay_command(const HexapodCommand& cmd, std::ostream& out, std::ostream& e
   return 0;
 }
 
-int write_sweep_folder(const HexapodCommand& cmd, const fs::path& dir, std::vector<SweepRun>& runs,
-                       const std::vector<runtime::EnergyProfile>& profiles, bool tty, std::ostream& out,
-                       std::ostream& err);
-
-// Under MPI (`ranks` of more than one) every rank runs its share and rank 0 writes the folder.
-int sweep_command(const HexapodCommand& cmd, std::ostream& out, std::ostream& err, SweepRanks* ranks) {
-  const fs::path dir = cmd.out.empty() ? fs::path("runs/sweep") : fs::path(cmd.out);
-  const bool across_ranks = ranks != nullptr && ranks->ranks() > 1;
-  const bool root = !across_ranks || ranks->rank() == 0;
-  if (root) open_run_folder(dir, cmd, false);
-  const auto profiles = default_profiles(cmd.data_directory);
-  // The bar redraws one line with \r, which a rank's line-prefixed standard error cannot carry.
-  const bool tty = ::isatty(STDERR_FILENO) == 1 && !cmd.quiet && !across_ranks;
-  auto runs = run_sweep(cmd.sweep, [&](std::size_t done, std::size_t total) {
-    if (!tty) return;
-    const int width = 40;
-    const int filled = static_cast<int>(width * done / total);
-    err << "\r[" << std::string(filled, '#') << std::string(width - filled, ' ') << "] " << done << "/" << total
-        << std::flush;
-    if (done == total) err << "\n";
-  }, ranks);
-  if (!root) {
-    ranks->written();
-    return runtime::stop_signal() != 0 ? runtime::signal_exit_code(runtime::stop_signal()) : 0;
-  }
-  const int code = write_sweep_folder(cmd, dir, runs, profiles, tty, out, err);
-  if (across_ranks) ranks->written();
-  return code;
-}
-
 // The sweep folder from every run of the sweep: runs.csv, config.json, summary.json.
 int write_sweep_folder(const HexapodCommand& cmd, const fs::path& dir, std::vector<SweepRun>& runs,
                        const std::vector<runtime::EnergyProfile>& profiles, bool tty, std::ostream& out,
@@ -1285,6 +1255,32 @@ int write_sweep_folder(const HexapodCommand& cmd, const fs::path& dir, std::vect
   out << "sweep: " << runs.size() << " runs, " << summary["converged_fraction"].get<double>() * 100
       << "% converged; summary in " << (dir / "summary.json").string() << "\n";
   return 0;
+}
+
+// Under MPI (`ranks` of more than one) every rank runs its share and rank 0 writes the folder.
+int sweep_command(const HexapodCommand& cmd, std::ostream& out, std::ostream& err, SweepRanks* ranks) {
+  const fs::path dir = cmd.out.empty() ? fs::path("runs/sweep") : fs::path(cmd.out);
+  const bool across_ranks = ranks != nullptr && ranks->ranks() > 1;
+  const bool root = !across_ranks || ranks->rank() == 0;
+  if (root) open_run_folder(dir, cmd, false);
+  const auto profiles = default_profiles(cmd.data_directory);
+  // The bar redraws one line with \r, which a rank's line-prefixed standard error cannot carry.
+  const bool tty = ::isatty(STDERR_FILENO) == 1 && !cmd.quiet && !across_ranks;
+  auto runs = run_sweep(cmd.sweep, [&](std::size_t done, std::size_t total) {
+    if (!tty) return;
+    const int width = 40;
+    const int filled = static_cast<int>(width * done / total);
+    err << "\r[" << std::string(filled, '#') << std::string(width - filled, ' ') << "] " << done << "/" << total
+        << std::flush;
+    if (done == total) err << "\n";
+  }, ranks);
+  if (!root) {
+    ranks->written();
+    return runtime::stop_signal() != 0 ? runtime::signal_exit_code(runtime::stop_signal()) : 0;
+  }
+  const int code = write_sweep_folder(cmd, dir, runs, profiles, tty, out, err);
+  if (across_ranks) ranks->written();
+  return code;
 }
 
 }  // namespace

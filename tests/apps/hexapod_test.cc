@@ -154,6 +154,93 @@ TEST(HexapodSweep, ResultsAreIdenticalAtAnyThreadCount) {
   }
 }
 
+// The ranks of a job played in turn in one process: ranks 1..P-1 hand their records over, then rank 0
+// gets them back, in rank order, with its own.
+class TurnRanks final : public SweepRanks {
+ public:
+  TurnRanks(int rank, int ranks, std::vector<std::string>& records) : rank_(rank), ranks_(ranks), records_(records) {}
+  int rank() const override { return rank_; }
+  int ranks() const override { return ranks_; }
+  std::vector<std::string> gather_to_root(const std::string& bytes) override {
+    if (rank_ != 0) {
+      records_.push_back(bytes);
+      return {};
+    }
+    std::vector<std::string> all{bytes};
+    all.insert(all.end(), records_.begin(), records_.end());
+    return all;
+  }
+  void written() override {}
+
+ private:
+  int rank_;
+  int ranks_;
+  std::vector<std::string>& records_;
+};
+
+TEST(HexapodSweep, RunsSharedAmongRanksGatherOnRankZeroToTheOneProcessRuns) {
+  SweepSpec spec;
+  spec.base.ticks = 160;
+  spec.bodies = {"paper", "quasistatic"};
+  spec.learning_rates = {0.1, 0.2};
+  spec.seeds = 2;
+  spec.threads = 1;
+  const auto one = run_sweep(spec);
+  for (int ranks : {2, 3}) {
+    std::vector<std::string> records;
+    for (int rank = 1; rank < ranks; ++rank) {
+      TurnRanks turn(rank, ranks, records);
+      const auto share = run_sweep(spec, {}, &turn);
+      for (std::size_t k = 0; k < share.size(); ++k) {
+        EXPECT_EQ(share[k].finished, k % static_cast<std::size_t>(ranks) == static_cast<std::size_t>(rank)) << k;
+      }
+    }
+    TurnRanks root(0, ranks, records);
+    const auto all = run_sweep(spec, {}, &root);
+    ASSERT_EQ(all.size(), one.size());
+    for (std::size_t k = 0; k < one.size(); ++k) {
+      SCOPED_TRACE("run " + std::to_string(k) + " at " + std::to_string(ranks) + " ranks");
+      EXPECT_TRUE(all[k].finished);
+      EXPECT_EQ(all[k].body, one[k].body);
+      EXPECT_EQ(all[k].seed, one[k].seed);
+      EXPECT_EQ(all[k].outcome.converged, one[k].outcome.converged);
+      EXPECT_EQ(all[k].outcome.convergence_tick, one[k].outcome.convergence_tick);
+      EXPECT_EQ(all[k].outcome.spikes_to_convergence, one[k].outcome.spikes_to_convergence);
+      EXPECT_EQ(all[k].outcome.counts_to_convergence, one[k].outcome.counts_to_convergence);
+      EXPECT_EQ(all[k].outcome.counts, one[k].outcome.counts);
+      EXPECT_EQ(all[k].outcome.cpg_spikes, one[k].outcome.cpg_spikes);
+      EXPECT_EQ(std::bit_cast<std::uint64_t>(all[k].outcome.cumulative_reward),
+                std::bit_cast<std::uint64_t>(one[k].outcome.cumulative_reward));
+      EXPECT_EQ(all[k].outcome.ticks, one[k].outcome.ticks);
+      EXPECT_EQ(all[k].physics, one[k].physics);
+      EXPECT_EQ(all[k].fault, one[k].fault);
+      EXPECT_EQ(std::bit_cast<std::uint64_t>(all[k].speed_after_convergence),
+                std::bit_cast<std::uint64_t>(one[k].speed_after_convergence));
+      EXPECT_EQ(std::bit_cast<std::uint64_t>(all[k].scripted_tripod_speed),
+                std::bit_cast<std::uint64_t>(one[k].scripted_tripod_speed));
+      EXPECT_EQ(all[k].randomization, one[k].randomization);
+    }
+    EXPECT_EQ(sweep_summary(spec, all, {}).dump(), sweep_summary(spec, one, {}).dump());
+  }
+}
+
+TEST(HexapodSweep, EveryCommandButSweepIsRefusedAcrossRanksBeforeItWrites) {
+  const fs::path dir = fresh_dir("refused-across-ranks");
+  std::vector<std::string> records;
+  TurnRanks rank1(1, 2, records);
+  for (const std::string command : {"learn", "replay", "status"}) {
+    const fs::path out_dir = dir / command;
+    std::vector<std::string> args{command, "--ticks", "10", "--out", out_dir.string()};
+    if (command != "learn") args = {command, out_dir.string()};
+    std::ostringstream out, err;
+    EXPECT_EQ(hexapod_main(args, out, err, &rank1), 2) << command;
+    EXPECT_EQ(err.str(), "ganglion-hexapod: " + command + " runs in one process; only sweep spreads over MPI ranks (its "
+                         "runs are shared among them): start " + command + " without mpirun or srun (see "
+                         "ganglion-hexapod " + command + " --help)\n");
+    EXPECT_FALSE(fs::exists(out_dir)) << command;
+  }
+}
+
 TEST(HexapodSweep, MedianOfEvenAndOddAndEmpty) {
   EXPECT_EQ(median({3, 1, 2}), 2.0);
   EXPECT_EQ(median({4, 1, 2, 3}), 2.5);
