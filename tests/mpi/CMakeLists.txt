@@ -35,11 +35,19 @@ set_tests_properties(mpi.state_recorder_is_refused_across_ranks PROPERTIES LABEL
 # ganglion-hexapod: a sweep shares its runs among the ranks and rank 0 writes the one-process folder; a signal
 # on one rank ends the job with a partial summary; every other command is refused on every rank.
 if(TARGET ganglion-hexapod)
-  foreach(ranks 2 3)
-    add_test(NAME mpi.hexapod_sweep_matches_one_process_at_${ranks}_ranks
+  set(sweeps paper:2 paper:3)  # body:ranks
+  if(TARGET ganglion::devices_mujoco)
+    list(APPEND sweeps mujoco:2)
+  endif()
+  foreach(sweep ${sweeps})
+    string(REPLACE ":" ";" sweep ${sweep})
+    list(GET sweep 0 body)
+    list(GET sweep 1 ranks)
+    set(name mpi.hexapod_${body}_sweep_matches_one_process_at_${ranks}_ranks)
+    add_test(NAME ${name}
              COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/hexapod_sweep_matches_one_process.sh ${GANGLION_MPIRUN} ${ranks}
-                     ${CMAKE_CURRENT_BINARY_DIR}/hexapod_sweep_${ranks} $<TARGET_FILE:ganglion-hexapod>)
-    set_tests_properties(mpi.hexapod_sweep_matches_one_process_at_${ranks}_ranks PROPERTIES LABELS mpi TIMEOUT 30)
+                     ${CMAKE_CURRENT_BINARY_DIR}/hexapod_${body}_sweep_${ranks} $<TARGET_FILE:ganglion-hexapod> ${body})
+    set_tests_properties(${name} PROPERTIES LABELS mpi TIMEOUT 30)
   endforeach()
   foreach(signalled 1 all)
     add_test(NAME mpi.hexapod_sweep_signal_on_rank_${signalled}_ends_with_a_partial_summary
