@@ -1,7 +1,7 @@
 # MPI across processes (docs/scaling.md): ganglion-cuba and a circuit through ganglion-run under mpirun give
 # what one process gives, byte for byte, and a failing rank ends the job; a ganglion-hexapod sweep spread
-# over ranks writes the one-process sweep folder. Label mpi; the first under 60 s together, the hexapod ones
-# under 30 s.
+# over ranks writes the one-process sweep folder. Label mpi; the cuba and circuit ones under 60 s together,
+# the hexapod ones under 30 s.
 find_program(GANGLION_MPIRUN NAMES mpirun mpiexec)
 if(NOT GANGLION_MPIRUN)
   return()
