@@ -9,6 +9,8 @@
 //             offsets are bytes, one per rank; a rank's own entries are 0.
 //   sum       replaces `values` with their sum over all ranks, on every rank (integer counts, so the
 //             total is exact in any order).
+//   broadcast replaces `bytes` bytes at `data` with rank `root`'s, on every rank (the Simulator shares the
+//             weights of each core from the rank that learns them, when something reads weights).
 // A failure on one rank ends the job (MPI_Abort); no call returns an error.
 #pragma once
 
@@ -26,6 +28,7 @@ class RankExchange {
   virtual void exchange(const std::byte* send, std::span<const int> send_counts, std::span<const int> send_offsets,
                         std::byte* receive, std::span<int> receive_counts, std::span<const int> receive_offsets) = 0;
   virtual void sum(std::span<std::uint64_t> values) = 0;
+  virtual void broadcast(std::byte* data, std::size_t bytes, int root) = 0;
 };
 
 }  // namespace ganglion::runtime

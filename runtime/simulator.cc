@@ -96,12 +96,6 @@ Simulator::Simulator(Network& network, SimulatorOptions options)
     for (std::size_t r = 0; r <= ranks; ++r) rank_first_core_.push_back(static_cast<CoreId>(cores_ * r / ranks));
     first_core_ = rank_first_core_[static_cast<std::size_t>(ranks_->rank())];
     end_core_ = rank_first_core_[static_cast<std::size_t>(ranks_->rank()) + 1];
-    for (const auto& p : network_.projections()) {
-      if (p.rule != nullptr) {
-        throw ConfigError("projection '" + p.spec.name + "'", "rule",
-                          "learning is not distributed across MPI ranks yet; run this network in one process");
-      }
-    }
   }
   for (const auto& p : network_.projections()) {
     plastic_.push_back(p.rule != nullptr);
@@ -596,6 +590,19 @@ void Simulator::gather_core_results() {
   });
 }
 
+void Simulator::share_weights(std::optional<ProjectionId> projection) {
+  for (CoreId c = 0; c < cores_; ++c) {
+    // The owner of core c: the last rank whose block starts at or before it (empty blocks share a start).
+    const auto owner = std::upper_bound(rank_first_core_.begin(), rank_first_core_.end(), c) - rank_first_core_.begin() - 1;
+    Core& core = network_.mutable_cores()[c];
+    for (const Core::ProjectionRows& rows : core.projection_rows) {
+      if (!plastic_[rows.projection] || (projection && rows.projection != *projection)) continue;
+      ranks_->broadcast(reinterpret_cast<std::byte*>(core.weight.data() + rows.first_synapse),
+                        sizeof(float) * (rows.end_synapse - rows.first_synapse), static_cast<int>(owner));
+    }
+  }
+}
+
 void Simulator::io_phase() noexcept {
   try {
     if (ranks_ != nullptr) {
@@ -613,7 +620,11 @@ void Simulator::io_phase() noexcept {
     for (auto& m : spike_monitors_) m->record(t, spikes_);
     for (auto& p : state_probes_) p->sample(t);
     // The learn step of t is still pending here, so these are the weights tick t delivered with.
-    for (auto& w : weight_monitors_) w->sample(t);
+    for (auto& w : weight_monitors_) {
+      if (t % w->every() != 0) continue;
+      if (ranks_ != nullptr) share_weights(w->projection());
+      w->sample(t);
+    }
     IoPhase phase(*this, t, spikes_);
     // Injections made by hooks land at t+1.
     tick_ = t + 1;
@@ -696,10 +707,16 @@ RunResult Simulator::run(Tick ticks) {
 
 void Simulator::finish() {
   GANGLION_CHECK(!running_, "Simulator::finish() called during a run (from a hook)");
-  if (!learn_pending_) return;
-  for (CoreId c = first_core_; c < end_core_; ++c) learn(c);
-  for (auto& s : core_state_) s.arrived_rows.clear();
-  learn_pending_ = false;
+  if (learn_pending_) {
+    for (CoreId c = first_core_; c < end_core_; ++c) learn(c);
+    for (auto& s : core_state_) s.arrived_rows.clear();
+    learn_pending_ = false;
+  }
+  if (ranks_ != nullptr) {
+    // The last learn step's ledger and warnings, and every learned weight, from the cores' owners.
+    gather_core_results();
+    share_weights(std::nullopt);
+  }
 }
 
 // ---- checkpoints ----------------------------------------------------------------------------------

@@ -69,6 +69,7 @@
 #include <filesystem>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <semaphore>
 #include <span>
 #include <thread>
@@ -252,6 +253,9 @@ class Simulator {
   void plan_exchange();
   void exchange_with_ranks();
   void gather_core_results();
+  // Every rank's copy of the weights of plastic projections (one, or all when none is named) becomes
+  // their owner's; a collective, called at the same point on every rank.
+  void share_weights(std::optional<ProjectionId> projection);
   void worker_loop(unsigned thread);
   std::vector<RowMessage>& outbox(unsigned parity, CoreId from, CoreId to) {
     return outboxes_[(parity * cores_ + from) * cores_ + to];

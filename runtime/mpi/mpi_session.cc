@@ -2,6 +2,8 @@
 
 #include <mpi.h>
 
+#include <algorithm>
+#include <cstddef>
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
@@ -42,6 +44,13 @@ class MpiExchange final : public runtime::RankExchange {
   }
   void sum(std::span<std::uint64_t> values) override {
     MPI_Allreduce(MPI_IN_PLACE, values.data(), static_cast<int>(values.size()), MPI_UINT64_T, MPI_SUM, comm_);
+  }
+  void broadcast(std::byte* data, std::size_t bytes, int root) override {
+    // One MPI call moves at most INT_MAX elements: larger spans go in pieces, the same on every rank.
+    constexpr std::size_t kPiece = std::size_t{1} << 30;
+    for (std::size_t done = 0; done < bytes; done += kPiece) {
+      MPI_Bcast(data + done, static_cast<int>(std::min(kPiece, bytes - done)), MPI_BYTE, root, comm_);
+    }
   }
 
  private:

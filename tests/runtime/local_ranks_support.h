@@ -27,6 +27,7 @@ class LocalJob {
     const std::byte* send = nullptr;
     std::span<const int> counts, offsets;
     std::span<const std::uint64_t> values;
+    const std::byte* broadcast = nullptr;
   };
   class Rank final : public runtime::RankExchange {
    public:
@@ -56,6 +57,12 @@ class LocalJob {
       }
       job_.barrier_.arrive_and_wait();
       std::copy(total_.begin(), total_.end(), values.begin());
+    }
+    void broadcast(std::byte* data, std::size_t bytes, int root) override {
+      if (rank_ == root) job_.published_[static_cast<std::size_t>(rank_)].broadcast = data;
+      job_.barrier_.arrive_and_wait();
+      if (rank_ != root && bytes > 0) std::memcpy(data, job_.published_[static_cast<std::size_t>(root)].broadcast, bytes);
+      job_.barrier_.arrive_and_wait();
     }
 
    private:

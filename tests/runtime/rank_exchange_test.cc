@@ -2,10 +2,12 @@
 // rank builds the same network, simulates its block of cores, and must give what one process gives.
 #include <gtest/gtest.h>
 
+#include <string>
 #include <thread>
 #include <vector>
 
 #include "local_ranks_support.h"
+#include "kernels/stdp.h"
 #include "runtime/simulator.h"
 
 namespace ganglion {
@@ -85,16 +87,94 @@ TEST(Ranks, AStopAskedOnOneRankEndsEveryRankAfterTheNextTick) {
   }
 }
 
-TEST(Ranks, RefusesLearningRulesAcrossRanks) {
-  LocalJob job(2);
-  runtime::Network network = testing::make_recurrent_network(5);
-  try {
-    runtime::Simulator sim(network, {.threads = 1, .ranks = &job.rank(0)});
-    FAIL() << "a plastic network was accepted across ranks";
-  } catch (const ConfigError& e) {
-    EXPECT_STREQ(e.what(),
-                 "projection 'lif->lif': field 'rule': learning is not distributed across MPI ranks yet; run this "
-                 "network in one process");
+// Drive -> lif under pair STDP and lif -> lif under reward-modulated STDP, over 9 cores, with a reward
+// that a hook sets each tick from the whole network's spikes.
+runtime::Network make_plastic_network() {
+  runtime::NetworkConfig config;
+  config.seed = 23;
+  config.max_delay = 5;
+  config.limits = {40, 0, 0};
+  runtime::NetworkBuilder b(config);
+  b.add_group<kernels::PoissonSource>("drive", 50, {0.2, 0});
+  b.add_group<kernels::PaperLif>("lif", 300, {1.2, 1.0, 0.0, 1});
+  const auto drive = b.connect({"drive->lif", 0, 1, runtime::Connectivity::fixed_probability(0.1, 3),
+                                runtime::WeightInit::uniform(0.1f, 0.6f), 2, 0});
+  const auto recurrent = b.connect({"lif->lif", 1, 1, runtime::Connectivity::fixed_probability(0.05, 4, false),
+                                    runtime::WeightInit::uniform(0.0f, 0.3f), 3, 0});
+  b.set_learning_rule<kernels::PairStdp>(drive, {0.02, 0.025, 15.0, 20.0, 0.0f, 1.0f});
+  const runtime::ModulatorId reward = b.add_modulator("reward");
+  kernels::RewardStdpParams r_stdp;
+  r_stdp.stdp = {0.03, 0.03, 10.0, 10.0, 0.0f, 1.0f};
+  r_stdp.tau_eligibility = 40.0;
+  r_stdp.reward = reward;
+  b.set_learning_rule<kernels::RewardStdp>(recurrent, r_stdp);
+  return std::move(b).build();
+}
+
+struct PlasticOutcome {
+  std::vector<std::pair<Tick, NeuronId>> spikes;
+  std::vector<std::vector<float>> final_weights;  // per projection, by synapse id, after finish()
+  std::vector<std::vector<float>> snapshots;      // the weight monitors' values, per projection
+  runtime::Counts counts;
+  std::vector<runtime::Counts> core_counts;
+  runtime::NumericalWarnings warnings;
+  bool operator==(const PlasticOutcome&) const = default;
+};
+
+PlasticOutcome simulate_plastic(runtime::RankExchange* ranks, unsigned threads) {
+  runtime::Network network = make_plastic_network();
+  runtime::Simulator sim(network, {.threads = threads, .ranks = ranks});
+  PlasticOutcome out;
+  sim.add_output_hook([&](runtime::IoPhase& io) {
+    for (NeuronId n : io.spikes()) out.spikes.emplace_back(io.tick(), n);
+  });
+  sim.add_input_hook([](runtime::IoPhase& io) {
+    io.set_modulator(0, static_cast<double>(io.spikes().size() % 3) - 1.0);
+  });
+  runtime::WeightMonitor& drive = sim.add_weight_monitor(0, 25);
+  runtime::WeightMonitor& recurrent = sim.add_weight_monitor(1, 40);
+  sim.run(150);
+  sim.run(100);
+  sim.finish();
+  for (ProjectionId p = 0; p < network.projections().size(); ++p) out.final_weights.push_back(network.weights(p));
+  out.snapshots = {drive.values(), recurrent.values()};
+  out.counts = sim.counts();
+  for (runtime::CoreId c = 0; c < network.cores().size(); ++c) out.core_counts.push_back(sim.core_counts(c));
+  out.warnings = sim.numerical_warnings();
+  return out;
+}
+
+TEST(Ranks, LearningGivesTheSpikesWeightsSnapshotsAndLedgerOfOneProcessOnEveryRank) {
+  const PlasticOutcome one = simulate_plastic(nullptr, 1);
+  ASSERT_GT(one.spikes.size(), 1000u);
+  EXPECT_GT(one.counts.learning_updates, 0u);
+  // Both rules moved weights away from their initial values.
+  runtime::Network initial = make_plastic_network();
+  for (ProjectionId p = 0; p < 2; ++p) {
+    EXPECT_NE(one.final_weights[p], initial.weights(p)) << "projection " << p;
+  }
+  EXPECT_EQ(one.snapshots[0].size(), 10 * initial.weights(0).size());  // ticks 0, 25, ..., 225
+  EXPECT_EQ(one.snapshots[1].size(), 7 * initial.weights(1).size());   // ticks 0, 40, ..., 240
+  for (const auto& [ranks, threads] : {std::pair{2, 1u}, {2, 2u}, {3, 1u}, {4, 2u}, {10, 1u}}) {
+    LocalJob job(ranks);
+    std::vector<PlasticOutcome> outcomes(static_cast<std::size_t>(ranks));
+    std::vector<std::thread> threads_of_ranks;
+    for (int r = 0; r < ranks; ++r) {
+      threads_of_ranks.emplace_back(
+          [&, r] { outcomes[static_cast<std::size_t>(r)] = simulate_plastic(&job.rank(r), threads); });
+    }
+    for (auto& t : threads_of_ranks) t.join();
+    for (int r = 0; r < ranks; ++r) {
+      const PlasticOutcome& got = outcomes[static_cast<std::size_t>(r)];
+      const std::string where = "rank " + std::to_string(r) + " of " + std::to_string(ranks) + " x " +
+                                std::to_string(threads) + " threads";
+      EXPECT_EQ(got.spikes, one.spikes) << where;
+      EXPECT_EQ(got.final_weights, one.final_weights) << where;
+      EXPECT_EQ(got.snapshots, one.snapshots) << where;
+      EXPECT_EQ(got.counts, one.counts) << where;
+      EXPECT_EQ(got.core_counts, one.core_counts) << where;
+      EXPECT_EQ(got.warnings, one.warnings) << where;
+    }
   }
 }
 
