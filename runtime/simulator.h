@@ -167,6 +167,12 @@ class Simulator {
   // The cores this rank simulates: [first, end); all of them in one process.
   CoreId first_local_core() const { return first_core_; }
   CoreId end_local_core() const { return end_core_; }
+  bool simulates(CoreId core) const { return local(core); }
+  // Replaces `values` with their sum over the job's ranks, on every rank: a collective, called by every rank
+  // at the same point between runs. Nothing in one process.
+  void sum_over_ranks(std::span<std::uint64_t> values) {
+    if (ranks_ != nullptr) ranks_->sum(values);
+  }
 
   // The next tick to run.
   Tick tick() const { return tick_; }

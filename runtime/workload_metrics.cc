@@ -52,7 +52,8 @@ nlohmann::json synaptic_operations_json(const SynapticOperations& ops) {
 }  // namespace
 
 SynapticOperationObserver::SynapticOperationObserver(Simulator& simulator)
-    : network_(simulator.network()),
+    : simulator_(simulator),
+      network_(simulator.network()),
       delivered_(network_.neuron_count(), 0),
       plastic_effective_(network_.projections().size(), 0) {
   plastic_begin_.assign(network_.neuron_count() + 1, 0);
@@ -61,7 +62,8 @@ SynapticOperationObserver::SynapticOperationObserver(Simulator& simulator)
       const NeuronId neuron = core.first_global + local;
       for (std::uint32_t r = core.fan_out[local].begin; r < core.fan_out[local + 1].begin; ++r) {
         const RowMessage& m = core.routes[r];
-        if (m.plastic == 0) continue;
+        // Another rank's core learns weights this rank does not see: its owner counts the row.
+        if (m.plastic == 0 || !simulator.simulates(m.core)) continue;
         plastic_rows_.push_back({m.core, m.begin, m.end, network_.cores()[m.core].rows_holding(m.row)->projection});
         ++plastic_begin_[neuron + 1];
       }
@@ -87,6 +89,8 @@ void SynapticOperationObserver::on_io(IoPhase& io) {
   }
   previous_.assign(io.spikes().begin(), io.spikes().end());
 }
+
+void SynapticOperationObserver::combine_ranks() { simulator_.sum_over_ranks(plastic_effective_); }
 
 SynapticOperations& SynapticOperations::operator+=(const SynapticOperations& o) {
   dense += o.dense;

@@ -51,7 +51,10 @@
 // delivered, with the weights the learn step of t − 1 left, which are the weights it sees then. It counts
 // each neuron's delivered spikes, and for plastic projections the non-zero weights of the rows they reached,
 // from a row table made once (no allocation per spike); a static projection's effective operations are
-// found after the run from its fixed weights. Deterministic: the io phase runs on one thread.
+// found after the run from its fixed weights. Deterministic: the io phase runs on one thread. Across MPI
+// ranks (SimulatorOptions::ranks) a rank holds only its own cores' learned weights, so each counts the rows
+// its cores received; combine_ranks(), which every rank calls at the same point once the run is over (after
+// Simulator::finish()), sums the counts over the ranks, giving every rank the one-process figures.
 #pragma once
 
 #include <cstddef>
@@ -78,6 +81,8 @@ class SynapticOperationObserver {
   const std::vector<std::uint64_t>& delivered_spikes() const { return delivered_; }
   // Per projection: effective (non-zero weight) operations of plastic projections; 0 for static ones.
   const std::vector<std::uint64_t>& plastic_effective_operations() const { return plastic_effective_; }
+  // A collective across the simulator's ranks (see above); nothing in one process.
+  void combine_ranks();
 
  private:
   struct PlasticRow {
@@ -87,6 +92,7 @@ class SynapticOperationObserver {
   };
   void on_io(IoPhase& io);
 
+  Simulator& simulator_;
   const Network& network_;
   std::vector<std::uint32_t> plastic_begin_;  // per neuron + 1: its rows in plastic_rows_
   std::vector<PlasticRow> plastic_rows_;

@@ -258,7 +258,7 @@ int run_main(int argc, char** argv, const mpi::Session& mpi) {
     const unsigned threads = o.threads != 0 ? o.threads : runtime::auto_thread_count(*circuit.network);
     runtime::Simulator simulator(*circuit.network, runtime::SimulatorOptions{.threads = threads, .ranks = mpi.exchange()});
     circuit::CircuitSession session(circuit, simulator);
-    const runtime::SynapticOperationObserver observer(simulator);
+    runtime::SynapticOperationObserver observer(simulator);
     runtime::stop_at_tick_boundary(simulator);  // SIGINT/SIGTERM: the ticks run so far are written, as below
     std::unique_ptr<apps::run::CircuitDashboard> dashboard;
     if (o.serve && mpi.is_root()) {
@@ -288,6 +288,7 @@ int run_main(int argc, char** argv, const mpi::Session& mpi) {
       result = simulator.run(o.ticks);
     }
     simulator.finish();
+    observer.combine_ranks();
     if (!mpi.is_root()) return kExitOk;  // rank 0 writes what the run made
     if (dashboard) dashboard->flush(simulator, runtime::stop_signal() != 0 ? "stopped" : "finished");
     const runtime::Counts counts = simulator.counts();

@@ -18,6 +18,19 @@ foreach(shape "2;1" "2;2" "3;1")
   set_tests_properties(mpi.cuba_matches_one_process_at_${name} mpi.circuit_matches_one_process_at_${name}
     PROPERTIES LABELS mpi TIMEOUT 30)
 endforeach()
+# Learning: each rank learns its own cores; rank 0 writes the weight recorders and final_weights.csv with the
+# weights of every core, and energy.json's effective operations count every core's rows.
+set(mpi_plastic_circuit ${PROJECT_SOURCE_DIR}/tests/data/circuits/mpi_plastic_cores.yaml)
+foreach(shape "2;1" "2;2")
+  list(GET shape 0 ranks)
+  list(GET shape 1 threads)
+  set(name ${ranks}_ranks_x_${threads}_threads)
+  add_test(NAME mpi.plastic_circuit_matches_one_process_at_${name}
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/matches_one_process.sh ${GANGLION_MPIRUN} ${ranks} ${threads}
+                   ${CMAKE_CURRENT_BINARY_DIR}/plastic_${name} run $<TARGET_FILE:ganglion_run> ${mpi_plastic_circuit})
+  set_tests_properties(mpi.plastic_circuit_matches_one_process_at_${name} PROPERTIES LABELS mpi TIMEOUT 30
+    PASS_REGULAR_EXPRESSION "identical: printed results and 11 file\\(s\\)")
+endforeach()
 add_test(NAME mpi.rank_failure_ends_the_job_naming_the_rank
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/rank_failure_ends_the_job.sh ${GANGLION_MPIRUN}
                  $<TARGET_FILE:ganglion_run> ${mpi_circuit} ${CMAKE_CURRENT_BINARY_DIR}/rank_failure)
