@@ -69,6 +69,12 @@ class StateProbe {
   const std::vector<double>& values() const { return values_; }
   const std::vector<std::uint32_t>& neurons() const { return neurons_; }
   const std::string& field() const { return field_; }
+  // The last sample's values, one per neuron (empty before the first sample): across MPI ranks the
+  // Simulator replaces those of other ranks' neurons with their owners'.
+  std::span<double> last_sample() {
+    if (ticks_.empty()) return {};
+    return std::span<double>(values_).subspan(values_.size() - neurons_.size());
+  }
 
   void write_csv(const std::filesystem::path& path) const;
   void write_npy(const std::filesystem::path& path) const;

@@ -202,11 +202,14 @@ SpikeMonitor& Simulator::add_spike_monitor(GroupId group, Tick begin, Tick end) 
 
 StateProbe& Simulator::add_state_probe(GroupId group, std::string field, std::vector<std::uint32_t> neurons) {
   GANGLION_CHECK(!running_, "probes are added between runs, not from a hook");
-  if (ranks_ != nullptr) {
-    throw ConfigError("state probe of group '" + network_.group(group).name() + "'", "ranks",
-                      "state probes are not distributed across MPI ranks yet; run this circuit in one process");
-  }
   state_probes_.push_back(std::make_unique<StateProbe>(network_.group(group), std::move(field), std::move(neurons)));
+  if (ranks_ != nullptr) {
+    const StateProbe& probe = *state_probes_.back();
+    const NeuronId first = network_.group(group).first_id();
+    std::vector<std::uint8_t> owned;
+    for (std::uint32_t n : probe.neurons()) owned.push_back(local(network_.core_of(first + n)) ? 1 : 0);
+    probe_shares_.push_back({std::move(owned), std::vector<std::uint64_t>(probe.neurons().size(), 0)});
+  }
   return *state_probes_.back();
 }
 
@@ -603,6 +606,18 @@ void Simulator::share_weights(std::optional<ProjectionId> projection) {
   }
 }
 
+void Simulator::share_probe_sample(std::size_t probe) {
+  // Each value's bits from its owner and zeros from the others: their sum is the owner's bits exactly.
+  ProbeShare& share = probe_shares_[probe];
+  const std::span<double> values = state_probes_[probe]->last_sample();
+  for (std::size_t k = 0; k < values.size(); ++k) {
+    share.bits[k] = 0;
+    if (share.local[k] != 0) std::memcpy(&share.bits[k], &values[k], sizeof(double));
+  }
+  ranks_->sum(share.bits);
+  for (std::size_t k = 0; k < values.size(); ++k) std::memcpy(&values[k], &share.bits[k], sizeof(double));
+}
+
 void Simulator::io_phase() noexcept {
   try {
     if (ranks_ != nullptr) {
@@ -618,7 +633,10 @@ void Simulator::io_phase() noexcept {
     learn_pending_ = true;
     const Tick t = tick_;
     for (auto& m : spike_monitors_) m->record(t, spikes_);
-    for (auto& p : state_probes_) p->sample(t);
+    for (std::size_t p = 0; p < state_probes_.size(); ++p) {
+      state_probes_[p]->sample(t);
+      if (ranks_ != nullptr) share_probe_sample(p);
+    }
     // The learn step of t is still pending here, so these are the weights tick t delivered with.
     for (auto& w : weight_monitors_) {
       if (t % w->every() != 0) continue;

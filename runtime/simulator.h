@@ -262,6 +262,8 @@ class Simulator {
   // Every rank's copy of the weights of plastic projections (one, or all when none is named) becomes
   // their owner's; a collective, called at the same point on every rank.
   void share_weights(std::optional<ProjectionId> projection);
+  // Every rank's last sample of state probe `probe` gets the owners' values of its neurons; a collective.
+  void share_probe_sample(std::size_t probe);
   void worker_loop(unsigned thread);
   std::vector<RowMessage>& outbox(unsigned parity, CoreId from, CoreId to) {
     return outboxes_[(parity * cores_ + from) * cores_ + to];
@@ -286,6 +288,12 @@ class Simulator {
   std::vector<IoHook> input_hooks_;
   std::vector<std::unique_ptr<SpikeMonitor>> spike_monitors_;
   std::vector<std::unique_ptr<StateProbe>> state_probes_;
+  // Across ranks, per state probe: which of its neurons this rank simulates, and room for one sample's bits.
+  struct ProbeShare {
+    std::vector<std::uint8_t> local;
+    std::vector<std::uint64_t> bits;
+  };
+  std::vector<ProbeShare> probe_shares_;
   std::vector<std::unique_ptr<WeightMonitor>> weight_monitors_;
 
   // Ranks: null in one process. The rank block layout (to rank q, and from it): a u32 stop flag, a u32

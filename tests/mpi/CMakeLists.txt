@@ -35,10 +35,10 @@ add_test(NAME mpi.rank_failure_ends_the_job_naming_the_rank
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/rank_failure_ends_the_job.sh ${GANGLION_MPIRUN}
                  $<TARGET_FILE:ganglion_run> ${mpi_circuit} ${CMAKE_CURRENT_BINARY_DIR}/rank_failure)
 set_tests_properties(mpi.rank_failure_ends_the_job_naming_the_rank PROPERTIES LABELS mpi TIMEOUT 40)
-# What is not distributed yet is refused on every rank with the reason, not run with other results.
-add_test(NAME mpi.state_recorder_is_refused_across_ranks
-         COMMAND sh -c "rm -rf '${CMAKE_CURRENT_BINARY_DIR}/refused' && ${GANGLION_MPIRUN} -np 2 --oversubscribe --allow-run-as-root \
-'$<TARGET_FILE:ganglion_run>' '${PROJECT_SOURCE_DIR}/examples/circuits/loihi_chain.yaml' --ticks 10 --threads 1 \
---out '${CMAKE_CURRENT_BINARY_DIR}/refused' 2>&1; echo \"exit=$?\"")
-set_tests_properties(mpi.state_recorder_is_refused_across_ranks PROPERTIES LABELS mpi TIMEOUT 30
-  PASS_REGULAR_EXPRESSION "rank [01]: ganglion-run: state probe of group 'chain': field 'ranks': state probes are not distributed across MPI ranks yet; run this circuit in one process\n.*exit=3\n")
+# State recorders: rank 0 writes the state of every rank's neurons, sampled by their owners.
+add_test(NAME mpi.state_recorder_circuit_matches_one_process_at_2_ranks_x_1_threads
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/matches_one_process.sh ${GANGLION_MPIRUN} 2 1
+                 ${CMAKE_CURRENT_BINARY_DIR}/state_2_ranks run $<TARGET_FILE:ganglion_run>
+                 ${PROJECT_SOURCE_DIR}/examples/circuits/loihi_chain.yaml)
+set_tests_properties(mpi.state_recorder_circuit_matches_one_process_at_2_ranks_x_1_threads PROPERTIES LABELS mpi
+  TIMEOUT 30)

@@ -2,6 +2,8 @@
 // rank builds the same network, simulates its block of cores, and must give what one process gives.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <set>
 #include <string>
 #include <thread>
 #include <vector>
@@ -23,6 +25,8 @@ struct Outcome {
   std::vector<runtime::Counts> core_counts;
   std::uint64_t lif_spikes = 0;
   std::uint64_t lif_updates = 0;
+  std::vector<double> probed;         // lif's v at neurons on several cores, every tick
+  std::vector<std::int32_t> refractory;  // lif's refractory counters at the same neurons
   Tick ticks_run = 0;
   Tick next_tick = 0;
   bool operator==(const Outcome&) const = default;
@@ -39,12 +43,17 @@ Outcome simulate(runtime::RankExchange* ranks, unsigned threads, Tick stop_at = 
     if (io.tick() == stop_at && ranks != nullptr && ranks->rank() == stopper) io.request_stop();
   });
   runtime::SpikeMonitor& monitor = sim.add_spike_monitor(1);
+  const std::vector<std::uint32_t> probed = {0, 7, 45, 120, 161, 230, 299};
+  runtime::StateProbe& v = sim.add_state_probe(1, "v", probed);
+  runtime::StateProbe& refractory = sim.add_state_probe(1, "refractory", probed);
   out.ticks_run = sim.run(120).ticks_run;
   if (stop_at < 0) out.ticks_run += sim.run(80).ticks_run;
   out.next_tick = sim.tick();
   for (const auto& [tick, neuron] : monitor.spikes()) out.monitored.emplace_back(tick, neuron);
   out.counts = sim.counts();
   for (runtime::CoreId c = 0; c < network.cores().size(); ++c) out.core_counts.push_back(sim.core_counts(c));
+  out.probed = v.values();
+  for (double r : refractory.values()) out.refractory.push_back(static_cast<std::int32_t>(r));
   out.lif_spikes = sim.group_activity(1).spikes;
   out.lif_updates = sim.group_activity(1).updates_active + sim.group_activity(1).updates_inactive;
   return out;
@@ -61,9 +70,13 @@ std::vector<Outcome> simulate_on_ranks(int ranks, unsigned threads, Tick stop_at
   return outcomes;
 }
 
-TEST(Ranks, EveryRankSeesTheSpikesLedgerAndActivityOfOneProcessAtAnyRanksAndThreads) {
+TEST(Ranks, EveryRankSeesTheSpikesLedgerActivityAndProbedStateOfOneProcessAtAnyRanksAndThreads) {
   const Outcome one = simulate(nullptr, 1);
   ASSERT_GT(one.spikes.size(), 1000u);
+  ASSERT_EQ(one.probed.size(), 7u * 200u);
+  // The probed neurons move: their potentials take many values and some are refractory at times.
+  EXPECT_GT(std::set<double>(one.probed.begin(), one.probed.end()).size(), 100u);
+  EXPECT_GT(std::count_if(one.refractory.begin(), one.refractory.end(), [](std::int32_t r) { return r > 0; }), 0);
   ASSERT_EQ(one.core_counts.size(), 9u);
   EXPECT_GT(one.counts.routed_messages, 0u);
   EXPECT_EQ(one.ticks_run, 200);
@@ -178,13 +191,12 @@ TEST(Ranks, LearningGivesTheSpikesWeightsSnapshotsAndLedgerOfOneProcessOnEveryRa
   }
 }
 
-TEST(Ranks, RefusesStateProbesCheckpointsAndIngressSourcesAcrossRanks) {
+TEST(Ranks, RefusesCheckpointsAndIngressSourcesAcrossRanks) {
   LocalJob job(2);
   runtime::Network network = make_static_network();
   runtime::Simulator sim(network, {.threads = 1, .ranks = &job.rank(1)});
   EXPECT_EQ(sim.first_local_core(), 4u);  // 9 cores: rank 0 runs [0, 4), rank 1 [4, 9)
   EXPECT_EQ(sim.end_local_core(), 9u);
-  EXPECT_THROW(sim.add_state_probe(1, "v", {0}), ConfigError);
   EXPECT_THROW(sim.save_checkpoint(::testing::TempDir() + "ranks.ckpt"), ConfigError);
   EXPECT_THROW(sim.load_checkpoint_image({}, "ranks.ckpt"), ConfigError);
   sim.ingress().add_source("sensor");
