@@ -52,10 +52,18 @@
 // run() the ranks sum their cores' ledgers, warnings and group activity (integer counts), so counts(),
 // core_counts(), numerical_warnings() and group_activity() give the one-process values on every rank.
 // A stop that a hook, the tick source or a signal asks for on one rank reaches the others with the next
-// tick's exchange: every rank stops after the same tick, one tick after the request. Not distributed yet,
-// and refused with a ConfigError: learning rules, state probes, checkpoints, and ingress sources (their
-// events would reach one rank only). inject() into another rank's core is ignored there (every rank runs
-// the same hooks, and the owner injects it).
+// tick's exchange: every rank stops after the same tick, one tick after the request. Learning is local:
+// the learn step of a core needs the rows delivered to it, its own neurons' spikes and the modulators,
+// which the hooks set alike on every rank, so each rank learns only its own cores and holds their weights
+// and rule state. Whatever reads weights gets the owners' values at the moment it reads them, through
+// RankExchange::broadcast of each core's plastic synapses from its owner: a weight monitor at the ticks it
+// samples, and finish(), which also gathers the last learn step's ledger, so after finish() every rank's
+// Network holds the one-process weights. A state probe's sample takes each neuron's value from its owner
+// (one RankExchange::sum of the values' bits a probe and tick). These collectives need every rank to add
+// the same monitors and probes, in the same order, and to call finish() at the same point, as programs
+// that build the same description do. Not distributed yet, and refused with a ConfigError: checkpoints, and
+// ingress sources (their events would reach one rank only). inject() into another rank's core is ignored
+// there (every rank runs the same hooks, and the owner injects it).
 //
 // Misuse aborts (runtime/check.h): a Simulator over a Network that NetworkBuilder::build() did not
 // make, and, from a hook during a run, run(), finish(), load_checkpoint() or adding a hook, monitor or
@@ -187,7 +195,7 @@ class Simulator {
   RunResult run(Tick ticks);
 
   // Applies the learning step left pending by the last tick. run() does this itself before the
-  // next tick; call it to see final weights.
+  // next tick; call it to see final weights (across ranks, on every rank at the same point: see "Ranks").
   void finish();
 
   // Between runs or from hooks.
