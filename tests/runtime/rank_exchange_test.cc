@@ -11,6 +11,7 @@
 #include "local_ranks_support.h"
 #include "kernels/stdp.h"
 #include "runtime/simulator.h"
+#include "runtime/workload_metrics.h"
 
 namespace ganglion {
 namespace {
@@ -131,6 +132,7 @@ struct PlasticOutcome {
   runtime::Counts counts;
   std::vector<runtime::Counts> core_counts;
   runtime::NumericalWarnings warnings;
+  std::vector<std::uint64_t> effective_operations;  // SynapticOperationObserver's, per projection
   bool operator==(const PlasticOutcome&) const = default;
 };
 
@@ -144,11 +146,14 @@ PlasticOutcome simulate_plastic(runtime::RankExchange* ranks, unsigned threads) 
   sim.add_input_hook([](runtime::IoPhase& io) {
     io.set_modulator(0, static_cast<double>(io.spikes().size() % 3) - 1.0);
   });
+  runtime::SynapticOperationObserver observer(sim);
   runtime::WeightMonitor& drive = sim.add_weight_monitor(0, 25);
   runtime::WeightMonitor& recurrent = sim.add_weight_monitor(1, 40);
   sim.run(150);
   sim.run(100);
   sim.finish();
+  observer.combine_ranks();
+  out.effective_operations = observer.plastic_effective_operations();
   for (ProjectionId p = 0; p < network.projections().size(); ++p) out.final_weights.push_back(network.weights(p));
   out.snapshots = {drive.values(), recurrent.values()};
   out.counts = sim.counts();
@@ -161,6 +166,8 @@ TEST(Ranks, LearningGivesTheSpikesWeightsSnapshotsAndLedgerOfOneProcessOnEveryRa
   const PlasticOutcome one = simulate_plastic(nullptr, 1);
   ASSERT_GT(one.spikes.size(), 1000u);
   EXPECT_GT(one.counts.learning_updates, 0u);
+  EXPECT_GT(one.effective_operations[0], 0u);
+  EXPECT_GT(one.effective_operations[1], 0u);
   // Both rules moved weights away from their initial values.
   runtime::Network initial = make_plastic_network();
   for (ProjectionId p = 0; p < 2; ++p) {
@@ -187,6 +194,7 @@ TEST(Ranks, LearningGivesTheSpikesWeightsSnapshotsAndLedgerOfOneProcessOnEveryRa
       EXPECT_EQ(got.counts, one.counts) << where;
       EXPECT_EQ(got.core_counts, one.core_counts) << where;
       EXPECT_EQ(got.warnings, one.warnings) << where;
+      EXPECT_EQ(got.effective_operations, one.effective_operations) << where;
     }
   }
 }
