@@ -52,10 +52,18 @@
 // run() the ranks sum their cores' ledgers, warnings and group activity (integer counts), so counts(),
 // core_counts(), numerical_warnings() and group_activity() give the one-process values on every rank.
 // A stop that a hook, the tick source or a signal asks for on one rank reaches the others with the next
-// tick's exchange: every rank stops after the same tick, one tick after the request. Not distributed yet,
-// and refused with a ConfigError: learning rules, state probes, checkpoints, and ingress sources (their
-// events would reach one rank only). inject() into another rank's core is ignored there (every rank runs
-// the same hooks, and the owner injects it).
+// tick's exchange: every rank stops after the same tick, one tick after the request. Learning is local:
+// the learn step of a core needs the rows delivered to it, its own neurons' spikes and the modulators,
+// which the hooks set alike on every rank, so each rank learns only its own cores and holds their weights
+// and rule state. Whatever reads weights gets the owners' values at the moment it reads them, through
+// RankExchange::broadcast of each core's plastic synapses from its owner: a weight monitor at the ticks it
+// samples, and finish(), which also gathers the last learn step's ledger, so after finish() every rank's
+// Network holds the one-process weights. A state probe's sample takes each neuron's value from its owner
+// (one RankExchange::sum of the values' bits a probe and tick). These collectives need every rank to add
+// the same monitors and probes, in the same order, and to call finish() at the same point, as programs
+// that build the same description do. Not distributed yet, and refused with a ConfigError: checkpoints, and
+// ingress sources (their events would reach one rank only). inject() into another rank's core is ignored
+// there (every rank runs the same hooks, and the owner injects it).
 //
 // Misuse aborts (runtime/check.h): a Simulator over a Network that NetworkBuilder::build() did not
 // make, and, from a hook during a run, run(), finish(), load_checkpoint() or adding a hook, monitor or
@@ -69,6 +77,7 @@
 #include <filesystem>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <semaphore>
 #include <span>
 #include <thread>
@@ -166,6 +175,12 @@ class Simulator {
   // The cores this rank simulates: [first, end); all of them in one process.
   CoreId first_local_core() const { return first_core_; }
   CoreId end_local_core() const { return end_core_; }
+  bool simulates(CoreId core) const { return local(core); }
+  // Replaces `values` with their sum over the job's ranks, on every rank: a collective, called by every rank
+  // at the same point between runs. Nothing in one process.
+  void sum_over_ranks(std::span<std::uint64_t> values) {
+    if (ranks_ != nullptr) ranks_->sum(values);
+  }
 
   // The next tick to run.
   Tick tick() const { return tick_; }
@@ -180,7 +195,7 @@ class Simulator {
   RunResult run(Tick ticks);
 
   // Applies the learning step left pending by the last tick. run() does this itself before the
-  // next tick; call it to see final weights.
+  // next tick; call it to see final weights (across ranks, on every rank at the same point: see "Ranks").
   void finish();
 
   // Between runs or from hooks.
@@ -252,6 +267,11 @@ class Simulator {
   void plan_exchange();
   void exchange_with_ranks();
   void gather_core_results();
+  // Every rank's copy of the weights of plastic projections (one, or all when none is named) becomes
+  // their owner's; a collective, called at the same point on every rank.
+  void share_weights(std::optional<ProjectionId> projection);
+  // Every rank's last sample of state probe `probe` gets the owners' values of its neurons; a collective.
+  void share_probe_sample(std::size_t probe);
   void worker_loop(unsigned thread);
   std::vector<RowMessage>& outbox(unsigned parity, CoreId from, CoreId to) {
     return outboxes_[(parity * cores_ + from) * cores_ + to];
@@ -276,6 +296,12 @@ class Simulator {
   std::vector<IoHook> input_hooks_;
   std::vector<std::unique_ptr<SpikeMonitor>> spike_monitors_;
   std::vector<std::unique_ptr<StateProbe>> state_probes_;
+  // Across ranks, per state probe: which of its neurons this rank simulates, and room for one sample's bits.
+  struct ProbeShare {
+    std::vector<std::uint8_t> local;
+    std::vector<std::uint64_t> bits;
+  };
+  std::vector<ProbeShare> probe_shares_;
   std::vector<std::unique_ptr<WeightMonitor>> weight_monitors_;
 
   // Ranks: null in one process. The rank block layout (to rank q, and from it): a u32 stop flag, a u32

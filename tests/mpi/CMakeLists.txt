@@ -20,17 +20,30 @@ foreach(shape "2;1" "2;2" "3;1")
   set_tests_properties(mpi.cuba_matches_one_process_at_${name} mpi.circuit_matches_one_process_at_${name}
     PROPERTIES LABELS mpi TIMEOUT 30)
 endforeach()
+# Learning: each rank learns its own cores; rank 0 writes the weight recorders and final_weights.csv with the
+# weights of every core, and energy.json's effective operations count every core's rows.
+set(mpi_plastic_circuit ${PROJECT_SOURCE_DIR}/tests/data/circuits/mpi_plastic_cores.yaml)
+foreach(shape "2;1" "2;2")
+  list(GET shape 0 ranks)
+  list(GET shape 1 threads)
+  set(name ${ranks}_ranks_x_${threads}_threads)
+  add_test(NAME mpi.plastic_circuit_matches_one_process_at_${name}
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/matches_one_process.sh ${GANGLION_MPIRUN} ${ranks} ${threads}
+                   ${CMAKE_CURRENT_BINARY_DIR}/plastic_${name} run $<TARGET_FILE:ganglion_run> ${mpi_plastic_circuit})
+  set_tests_properties(mpi.plastic_circuit_matches_one_process_at_${name} PROPERTIES LABELS mpi TIMEOUT 30
+    PASS_REGULAR_EXPRESSION "identical: printed results and 11 file\\(s\\)")
+endforeach()
 add_test(NAME mpi.rank_failure_ends_the_job_naming_the_rank
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/rank_failure_ends_the_job.sh ${GANGLION_MPIRUN}
                  $<TARGET_FILE:ganglion_run> ${mpi_circuit} ${CMAKE_CURRENT_BINARY_DIR}/rank_failure)
 set_tests_properties(mpi.rank_failure_ends_the_job_naming_the_rank PROPERTIES LABELS mpi TIMEOUT 40)
-# What is not distributed yet is refused on every rank with the reason, not run with other results.
-add_test(NAME mpi.state_recorder_is_refused_across_ranks
-         COMMAND sh -c "rm -rf '${CMAKE_CURRENT_BINARY_DIR}/refused' && ${GANGLION_MPIRUN} -np 2 --oversubscribe --allow-run-as-root \
-'$<TARGET_FILE:ganglion_run>' '${PROJECT_SOURCE_DIR}/examples/circuits/loihi_chain.yaml' --ticks 10 --threads 1 \
---out '${CMAKE_CURRENT_BINARY_DIR}/refused' 2>&1; echo \"exit=$?\"")
-set_tests_properties(mpi.state_recorder_is_refused_across_ranks PROPERTIES LABELS mpi TIMEOUT 30
-  PASS_REGULAR_EXPRESSION "rank [01]: ganglion-run: state probe of group 'chain': field 'ranks': state probes are not distributed across MPI ranks yet; run this circuit in one process\n.*exit=3\n")
+# State recorders: rank 0 writes the state of every rank's neurons, sampled by their owners.
+add_test(NAME mpi.state_recorder_circuit_matches_one_process_at_2_ranks_x_1_threads
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/matches_one_process.sh ${GANGLION_MPIRUN} 2 1
+                 ${CMAKE_CURRENT_BINARY_DIR}/state_2_ranks run $<TARGET_FILE:ganglion_run>
+                 ${PROJECT_SOURCE_DIR}/examples/circuits/loihi_chain.yaml)
+set_tests_properties(mpi.state_recorder_circuit_matches_one_process_at_2_ranks_x_1_threads PROPERTIES LABELS mpi
+  TIMEOUT 30)
 
 # ganglion-hexapod: a sweep shares its runs among the ranks and rank 0 writes the one-process folder; a signal
 # on one rank ends the job with a partial summary; every other command is refused on every rank.
