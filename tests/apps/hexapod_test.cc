@@ -661,7 +661,7 @@ TEST(HexapodCli, StatusSaysWhereAFinishedAndAKilledRunStand) {
 }
 
 // A run folder's JSON without a field it needs is named, file and field, in words (not nlohmann's
-// "[json.exception.out_of_range.403]").
+// "[json.exception.out_of_range.403]"); config.json with the line and column of the map that lacks it.
 TEST(HexapodCli, MalformedRunFolderFilesAreNamedWithTheFieldInWords) {
   const fs::path dir = fresh_dir("malformed-status");
   fs::create_directories(dir);
@@ -673,7 +673,8 @@ TEST(HexapodCli, MalformedRunFolderFilesAreNamedWithTheFieldInWords) {
   std::ofstream(dir / "config.json") << "{\"body\": \"paper\"}";
   std::ostringstream resume_out, resume_err;
   EXPECT_EQ(hexapod_main({"learn", "--quiet", "--resume", dir.string()}, resume_out, resume_err), 1);
-  EXPECT_EQ(resume_err.str(), "ganglion-hexapod learn: " + (dir / "config.json").string() + ": key 'rule' not found\n");
+  EXPECT_EQ(resume_err.str(), "ganglion-hexapod learn: " + (dir / "config.json").string() +
+                                ":1:1: field 'rule': is required (literal, paper or improved)\n");
 }
 
 }  // namespace
