@@ -255,10 +255,11 @@ std::string usage_error(const std::vector<std::string>& args) {
 }
 
 TEST(HexapodFlagBounds, WalkSecondsAreBoundedToASimulatedDay) {
-  EXPECT_EQ(usage_error({"walk", "--seconds", "1e9", "--gait", "tripod", "--body", "mujoco-fast"}),
+  // The range is checked as the flag is read, before the gait and the body (which builds without MuJoCo lack).
+  EXPECT_EQ(usage_error({"walk", "--seconds", "1e9", "--gait", "tripod"}),
             "ganglion-hexapod: --seconds: expected a number in (0, 86400], got '1e9' "
                 "(see ganglion-hexapod walk --help)\n");
-  EXPECT_EQ(usage_error({"walk", "--seconds", "0", "--gait", "tripod", "--body", "mujoco-fast"}),
+  EXPECT_EQ(usage_error({"walk", "--seconds", "0", "--gait", "tripod"}),
             "ganglion-hexapod: --seconds: expected a number in (0, 86400], got '0' "
                 "(see ganglion-hexapod walk --help)\n");
 }

@@ -350,8 +350,9 @@ TEST(HexapodCli, BadFlagsAndParametersAreUsageErrorsNamingTheFlag) {
             "--lr: empty item in list '0.1,,1' (see ganglion-hexapod sweep --help)");
   EXPECT_EQ(usage_error({"sweep", "--lr", "0.1,-1"}),
             "--lr: expected a number > 0, got '-1' (see ganglion-hexapod sweep --help)");
-  EXPECT_EQ(usage_error({"walk"}),
-            "walk needs --weights FILE or --gait tripod|wave|ripple|four|drop (see ganglion-hexapod walk --help)");
+  std::string gaits;  // the reference gaits this build has
+  for (const std::string& gait : gait_names()) gaits += (gaits.empty() ? "" : "|") + gait;
+  EXPECT_EQ(usage_error({"walk"}), "walk needs --weights FILE or --gait " + gaits + " (see ganglion-hexapod walk --help)");
   EXPECT_EQ(usage_error({"replay"}), "DIR is required (see ganglion-hexapod replay --help)");
   EXPECT_EQ(usage_error({"learn", "--set", "x"}),
             "--set: expected NAME=VALUE, got 'x' (see ganglion-hexapod learn --help)");
@@ -369,7 +370,7 @@ TEST(HexapodCli, AFlagOfAnotherCommandIsRefusedNamingIt) {
   EXPECT_EQ(usage_error({"replay", "runs/r", "--ticks", "5"}),
             "unexpected arguments '--ticks' '5' (see ganglion-hexapod replay --help)");
   std::ostringstream out, err;
-  EXPECT_EQ(hexapod_main({"calibrate", "--body", "mujoco-fast", "--ticks", "5"}, out, err), 2);
+  EXPECT_EQ(hexapod_main({"calibrate", "--body", "paper", "--ticks", "5"}, out, err), 2);
   EXPECT_EQ(err.str(), "ganglion-hexapod: unexpected arguments '--ticks' '5' (see ganglion-hexapod calibrate --help)\n");
   EXPECT_EQ(out.str(), "");
 }
