@@ -556,7 +556,7 @@ void Simulator::exchange_with_ranks() {
         // deliver(t) emptied it; reserved to the routes between the two cores, so this never allocates.
         GANGLION_CHECK(box.empty() && messages <= box.capacity(), "a rank sent more messages than routes lead to a core");
         box.resize(messages);
-        std::memcpy(box.data(), at, messages * sizeof(RowMessage));
+        if (messages > 0) std::memcpy(box.data(), at, messages * sizeof(RowMessage));  // data() may be null else
         at += messages * sizeof(RowMessage);
       }
     }
