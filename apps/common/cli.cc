@@ -69,6 +69,26 @@ CLI::Validator not_a_flag() {
       "", "");
 }
 
+CLI::Validator not_empty(std::string what) {
+  return CLI::Validator(
+      [what](std::string& text) -> std::string { return text.empty() ? "expected " + what + ", got ''" : std::string(); },
+      "", "");
+}
+
+CLI::Validator name_value() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        const auto eq = text.find('=');
+        return eq == std::string::npos || eq == 0 ? "expected NAME=VALUE, got '" + text + "'" : std::string();
+      },
+      "", "");
+}
+
+std::pair<std::string, std::string> split_name_value(const std::string& text) {
+  const auto eq = text.find('=');
+  return {text.substr(0, eq), eq == std::string::npos ? std::string() : text.substr(eq + 1)};
+}
+
 CLI::Validator number_in(double min, double max, bool min_open) {
   return CLI::Validator(
       [min, max, min_open](std::string& text) -> std::string {

@@ -26,6 +26,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -62,6 +63,21 @@ CLI::Validator finite_number();
 // as its value whatever it is, so "--out --quiet" would otherwise name a folder "--quiet".
 CLI::Validator not_a_flag();
 CLI::Validator number_in(double min, double max, bool min_open = false);
+// A check refusing an empty value: "expected <what>, got ''".
+CLI::Validator not_empty(std::string what);
+// A check for --set NAME=VALUE: a name, then the first '='. split_name_value() splits a checked value there.
+CLI::Validator name_value();
+std::pair<std::string, std::string> split_name_value(const std::string& text);
+// A check accepting what `accepts(text)` takes (anything testable as a bool, e.g. a parser returning an
+// optional): "expected <expected>, got 'TEXT'" otherwise.
+template <class Accepts>
+CLI::Validator one_of(Accepts accepts, std::string expected) {
+  return CLI::Validator(
+      [accepts, expected](std::string& text) -> std::string {
+        return accepts(text) ? std::string() : "expected " + expected + ", got '" + text + "'";
+      },
+      "", "");
+}
 
 template <std::integral T>
 CLI::Option* add_integer(CLI::App& app, const std::string& name, T& target, T min, T max, const std::string& help) {

@@ -51,12 +51,6 @@ struct Options {
   std::vector<std::string> energy_profiles;
 };
 
-CLI::Validator not_empty(std::string what) {
-  return CLI::Validator(
-      [what](std::string& text) -> std::string { return text.empty() ? "expected " + what + ", got ''" : std::string(); },
-      "", "");
-}
-
 void add_options(CLI::App& app, Options& options) {
   app.set_version_flag("--version", std::string("ganglion-cuba ") + GANGLION_VERSION);
   cli::add_number(app, "--seconds", options.seconds, 0.0, kMaxSeconds, true,
@@ -73,14 +67,16 @@ void add_options(CLI::App& app, Options& options) {
                                   "the whole network on one core, without Loihi's limits")
       ->type_name("C");
   app.add_option("--spikes", options.spikes_file,
-                 "write spikes as CSV: header tick,neuron; neuron is the global id 0..3999")->check(cli::not_a_flag())
-      ->check(not_empty("a file name"))
+                 "write spikes as CSV: header tick,neuron; neuron is the global id 0..3999")
+      ->check(cli::not_a_flag())
+      ->check(cli::not_empty("a file name"))
       ->type_name("FILE");
   app.add_option("--energy", options.energy_profiles,
                  "price the counts with an energy profile (a name such as loihi, truenorth, spinnaker, spinnaker2, "
-                 "paper, or a .json file); may repeat; default loihi")->check(cli::not_a_flag())
+                 "paper, or a .json file); may repeat; default loihi")
+      ->check(cli::not_a_flag())
       ->allow_extra_args(false)
-      ->check(not_empty("a profile name or file"))
+      ->check(cli::not_empty("a profile name or file"))
       ->type_name("PROFILE");
   app.footer(
       "Prints one 'key: value' a line: spikes, mean_rate_hz, synaptic_operations, simulation_seconds (the run "

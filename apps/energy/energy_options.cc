@@ -1,7 +1,6 @@
 // ganglion/apps/energy/energy_options.cc — see energy_options.h.
 #include "apps/energy/energy_options.h"
 
-#include <charconv>
 #include <ostream>
 
 #include "runtime/integer_flag.h"
@@ -20,12 +19,6 @@ CLI::Validator workload_name() {
         if (text.starts_with("circuit:")) return {};
         return "expected hexapod, cuba, random or circuit:FILE, got '" + text + "'";
       },
-      "", "");
-}
-
-CLI::Validator not_empty(std::string what) {
-  return CLI::Validator(
-      [what](std::string& text) -> std::string { return text.empty() ? "expected " + what + ", got ''" : std::string(); },
       "", "");
 }
 
@@ -52,17 +45,20 @@ EnergyCommandLine::EnergyCommandLine()
       ->type_name("K");
   app_.add_option("--profile", options_.profiles,
                   "energy profile name (loihi, truenorth, spinnaker, spinnaker2, paper) or .json file; may repeat; "
-                  "default every shipped profile")->check(cli::not_a_flag())
+                  "default every shipped profile")
+      ->check(cli::not_a_flag())
       ->allow_extra_args(false)
-      ->check(not_empty("a profile name or file"))
+      ->check(cli::not_empty("a profile name or file"))
       ->type_name("P");
   app_.add_option("--data-dir", options_.data_directory,
-                  "shipped data (DIR/profiles) before $GANGLION_DATA_DIR and <exe>/../share/ganglion")->check(cli::not_a_flag())
-      ->check(not_empty("a folder"))
+                  "shipped data (DIR/profiles) before $GANGLION_DATA_DIR and <exe>/../share/ganglion")
+      ->check(cli::not_a_flag())
+      ->check(cli::not_empty("a folder"))
       ->type_name("DIR");
   app_.add_option("--json", options_.json_file,
-                  "write the report as JSON to OUT (plot it with apps/energy/plot_energy.py)")->check(cli::not_a_flag())
-      ->check(not_empty("a file name"))
+                  "write the report as JSON to OUT (plot it with apps/energy/plot_energy.py)")
+      ->check(cli::not_a_flag())
+      ->check(cli::not_empty("a file name"))
       ->type_name("OUT");
   cli::add_integer<Tick>(app_, "--ticks", ticks_, 1, runtime::kMaxTicks,
                          "ticks a run, in [1, 2^40] (default hexapod 1000, cuba 10000, random 100, circuit 1000)")
@@ -75,9 +71,10 @@ EnergyCommandLine::EnergyCommandLine()
       ->type_name("W");
   app_.add_option("--plugin", plugins_,
                   "circuit: load a plug-in library before the file (repeatable); the file's own plugins: are loaded "
-                  "too, relative to it")->check(cli::not_a_flag())
+                  "too, relative to it")
+      ->check(cli::not_a_flag())
       ->allow_extra_args(false)
-      ->check(not_empty("a plug-in library path"))
+      ->check(cli::not_empty("a plug-in library path"))
       ->type_name("PATH");
   app_.footer(
       "Profile energies are estimates from published figures; host energy is measured with Linux powercap/RAPL when "

@@ -150,15 +150,6 @@ CLI::Validator gait_name() {
       "", "");
 }
 
-CLI::Validator name_value() {
-  return CLI::Validator(
-      [](std::string& text) -> std::string {
-        const auto eq = text.find('=');
-        return eq == 0 || eq == std::string::npos ? "expected NAME=VALUE, got '" + text + "'" : std::string();
-      },
-      "", "");
-}
-
 // The flags, each on the commands that take it (the help lists a command's flags in these groups).
 void add_flags(CLI::App& learn, CLI::App& walk, CLI::App& replay, CLI::App& sweep, CLI::App& serve,
                CLI::App& calibrate, HexapodCommand& c) {
@@ -338,14 +329,11 @@ void add_flags(CLI::App& learn, CLI::App& walk, CLI::App& replay, CLI::App& swee
     a.add_option_function<std::vector<std::string>>(
          "--set",
          [&r](const std::vector<std::string>& settings) {
-           for (const std::string& setting : settings) {
-             const auto eq = setting.find('=');
-             r.circuit.overrides.emplace_back(setting.substr(0, eq), setting.substr(eq + 1));
-           }
+           for (const std::string& setting : settings) r.circuit.overrides.push_back(cli::split_name_value(setting));
          },
          "set a circuit parameter (repeatable)")
         ->check(cli::not_a_flag())
-        ->check(name_value())
+        ->check(cli::name_value())
         ->allow_extra_args(false)
         ->type_name("NAME=VALUE")
         ->group(kCircuitGroup);
@@ -670,7 +658,6 @@ json config_json(const HexapodRunConfig& r) {
 HexapodRunConfig config_from_file(const fs::path& file) {
   const runtime::ConfigNode tree = runtime::read_json_file(file, runtime::kRunConfigFileBound);
   runtime::ConfigMap j(tree, "", "a run configuration");
-  constexpr std::int64_t kMaxSeed = std::numeric_limits<std::int64_t>::max();
   HexapodRunConfig r;
   (void)j.integer("format_version", 1, 1, 1);
   (void)j.get("run_id");  // the run's identity (run_folder_identity), checked against the checkpoint

@@ -630,9 +630,13 @@ void add_robot_tool_commands(CLI::App& app, RobotToolCommand& c) {
   cli::add_integer(servo, "--counts", c.counts, 0, kPca9685Counts - 1, "the pulse in PCA9685 counts (centre 300)");
   servo.add_flag("--off", c.off, "all PWM outputs off (servos limp)");
   for (CLI::App* command : {&probe, &servo}) {
-    command->add_option("--bus", c.bus, "the I2C bus (else the config's, /dev/i2c-1)")->check(cli::not_a_flag())->type_name("PATH");
-    command->add_option("--config", c.config, "the robot config (else GANGLION_CONFIG, /etc/ganglion/robot.yaml, "
-                                               "built-in defaults)")->check(cli::not_a_flag())->type_name("FILE");
+    command->add_option("--bus", c.bus, "the I2C bus (else the config's, /dev/i2c-1)")
+        ->check(cli::not_a_flag())
+        ->type_name("PATH");
+    command->add_option("--config", c.config,
+                        "the robot config (else GANGLION_CONFIG, /etc/ganglion/robot.yaml, built-in defaults)")
+        ->check(cli::not_a_flag())
+        ->type_name("FILE");
     command->add_flag("--fake-bus", c.fake_bus, "SIMULATION: the in-process bus with register models, no hardware");
   }
 }

@@ -20,7 +20,6 @@
 // what was expected).
 #include <algorithm>
 #include <cstdio>
-#include <functional>
 #include <iostream>
 #include <string>
 #include <utility>
@@ -104,48 +103,30 @@ struct ConvertOptions {
   std::string reset, current, integration;  // NIR to circuit; empty: not given
 };
 
-CLI::Validator one_of(std::function<bool(const std::string&)> known, std::string expected) {
-  return CLI::Validator(
-      [known, expected](std::string& text) -> std::string {
-        return known(text) ? std::string() : "expected " + expected + ", got '" + text + "'";
-      },
-      "", "");
-}
-
-CLI::Validator name_equals_value() {
-  return CLI::Validator(
-      [](std::string& text) -> std::string {
-        const auto eq = text.find('=');
-        return eq == std::string::npos || eq == 0 ? "expected NAME=VALUE, got '" + text + "'" : std::string();
-      },
-      "", "");
-}
-
 void add_convert_options(CLI::App& convert, ConvertOptions& o) {
   convert.add_option("IN", o.in, "CIRCUIT.yaml or IN.nir")->required()->type_name("");
   convert.add_option("OUT", o.out, "OUT.nir or OUT.yaml")->required()->type_name("");
   cli::add_number(convert, "--dt", o.dt, 0.0, 1e6, true, "the circuit's tick in seconds (the graph's step), in (0, 1000000]")
       ->required()
       ->type_name("SECONDS");
-  convert.add_option("--output", o.outputs, "circuit to NIR: a group whose spikes are an Output node (repeatable)")->check(cli::not_a_flag())
+  convert.add_option("--output", o.outputs, "circuit to NIR: a group whose spikes are an Output node (repeatable)")
+      ->check(cli::not_a_flag())
       ->allow_extra_args(false)
       ->type_name("GROUP");
-  convert.add_option("--set", o.overrides, "circuit to NIR: a circuit parameter (repeatable)")->check(cli::not_a_flag())
+  convert.add_option("--set", o.overrides, "circuit to NIR: a circuit parameter (repeatable)")
+      ->check(cli::not_a_flag())
       ->allow_extra_args(false)
-      ->check(name_equals_value())
+      ->check(cli::name_value())
       ->type_name("NAME=VALUE");
   convert
       .add_option("--reset", o.reset, "NIR to circuit: value (default) or subtract, as ganglion-run's")
-      ->check(one_of([](const std::string& w) { return kernels::NirNeuron::parse_reset(w).has_value(); },
-                     "value or subtract"))
+      ->check(cli::one_of(kernels::NirNeuron::parse_reset, "value or subtract"))
       ->type_name("MODE");
   convert.add_option("--current", o.current, "NIR to circuit: previous (default) or updated")
-      ->check(one_of([](const std::string& w) { return kernels::NirNeuron::parse_current(w).has_value(); },
-                     "previous or updated"))
+      ->check(cli::one_of(kernels::NirNeuron::parse_current, "previous or updated"))
       ->type_name("ORDER");
   convert.add_option("--integration", o.integration, "NIR to circuit: euler (default) or exact")
-      ->check(one_of([](const std::string& w) { return kernels::NirNeuron::parse_integration(w).has_value(); },
-                     "euler or exact"))
+      ->check(cli::one_of(kernels::NirNeuron::parse_integration, "euler or exact"))
       ->type_name("METHOD");
 }
 
@@ -179,10 +160,7 @@ int convert(const ConvertOptions& o) {
         "--reset, --current and --integration apply to converting a NIR file (a circuit's groups carry their own)");
   }
   std::vector<std::pair<std::string, std::string>> overrides;
-  for (const std::string& kv : o.overrides) {
-    const auto eq = kv.find('=');
-    overrides.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
-  }
+  for (const std::string& kv : o.overrides) overrides.push_back(cli::split_name_value(kv));
   runtime::Registry registry;
   kernels::register_builtin_kernels(registry);
   circuit::CircuitOptions options;

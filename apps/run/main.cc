@@ -105,17 +105,6 @@ CLI::Validator period() {
       "", "");
 }
 
-// --set NAME=VALUE: a name before the first '='.
-CLI::Validator name_equals_value() {
-  return CLI::Validator(
-      [](std::string& text) -> std::string {
-        const auto eq = text.find('=');
-        if (eq == std::string::npos || eq == 0) return "expected NAME=VALUE, got '" + text + "'";
-        return {};
-      },
-      "", "");
-}
-
 // The flags of a circuit run (the file's header has them); std::nullopt: go on and run, else the exit code.
 std::optional<int> parse(const std::vector<std::string>& args, Options& o) {
   CLI::App app("Runs a ganglion circuit file (format ganglion-circuit/1, see docs/circuits.md). A MODEL.nir in "
@@ -132,7 +121,8 @@ std::optional<int> parse(const std::vector<std::string>& args, Options& o) {
   cli::add_integer<std::int64_t>(app, "--ticks", o.ticks, 1, runtime::kMaxTicks, "ticks to run, in [1, 2^40]")
       ->required();
   app.add_option("--out", o.out,
-                 "run folder; created if missing, refused (exit 2) if it holds anything. Nothing is written outside it.")->check(cli::not_a_flag())
+                 "run folder; created if missing, refused (exit 2) if it holds anything. Nothing is written outside it.")
+      ->check(cli::not_a_flag())
       ->required()
       ->type_name("DIR");
   CLI::Option* seed_flag =
@@ -147,19 +137,22 @@ std::optional<int> parse(const std::vector<std::string>& args, Options& o) {
                      "pace ticks in real time, e.g. 10ms, 500us, 1s; at most 1 hour (default: free-running)")
           ->transform(period())
           ->type_name("PERIOD");
-  app.add_option("--plugin", plugins, "load a plug-in shared library first (repeatable)")->check(cli::not_a_flag())
+  app.add_option("--plugin", plugins, "load a plug-in shared library first (repeatable)")
+      ->check(cli::not_a_flag())
       ->allow_extra_args(false)
       ->type_name("PATH");
-  app.add_option("--set", overrides, "override a circuit parameter from its params block (repeatable)")->check(cli::not_a_flag())
+  app.add_option("--set", overrides, "override a circuit parameter from its params block (repeatable)")
+      ->check(cli::not_a_flag())
       ->allow_extra_args(false)
-      ->check(name_equals_value())
+      ->check(cli::name_value())
       ->type_name("NAME=VALUE");
   app.add_flag("--force", o.force, "empty an existing --out folder first (a fresh start)");
   CLI::Option* serve_flag =
       app.add_option("--serve", serve,
                      "the live dashboard on http://ADDR:PORT/ (loopback unless ADDR is given; port 0 picks a free "
                      "one): rasters of the recorded groups and the energy ledger; pause, resume and stop with the "
-                     "token in DIR/dashboard_token (docs/dashboard.md)")->check(cli::not_a_flag())
+                     "token in DIR/dashboard_token (docs/dashboard.md)")
+          ->check(cli::not_a_flag())
           ->type_name("[ADDR:]PORT");
   app.add_flag("--quiet", o.quiet, "do not print the energy report");
   app.footer("exit codes: 0 ok, 1 run failed, 2 usage error, 3 circuit/plug-in/profile rejected");
@@ -168,10 +161,7 @@ std::optional<int> parse(const std::vector<std::string>& args, Options& o) {
   if (seed_flag->count() > 0) o.seed = seed;
   if (realtime_flag->count() > 0) o.realtime = std::chrono::nanoseconds(realtime_ns);
   o.plugins.assign(plugins.begin(), plugins.end());
-  for (const std::string& kv : overrides) {
-    const auto eq = kv.find('=');
-    o.overrides.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
-  }
+  for (const std::string& kv : overrides) o.overrides.push_back(cli::split_name_value(kv));
   if (serve_flag->count() > 0) {
     try {
       apps::dashboard::parse_listen_address(serve);

@@ -18,17 +18,6 @@ using kernels::NirNeuron;
 
 constexpr std::int64_t kMaxNirSteps = std::int64_t{1} << 32;  // each step's input and output rows are held
 
-// A transform accepting what `parse` reads; `expected` names the words in the refusal.
-template <class Parse>
-CLI::Validator one_of(Parse parse, std::string expected) {
-  return CLI::Validator(
-      [parse, expected](std::string& text) -> std::string {
-        if (!parse(text)) return "expected " + expected + ", got '" + text + "'";
-        return {};
-      },
-      "", "");
-}
-
 CLI::Validator input_spec() {
   return CLI::Validator(
       [](std::string& text) -> std::string {
@@ -56,13 +45,15 @@ int run_nir_command(const std::vector<std::string>& args, std::ostream& out, std
       ->type_name("SECONDS");
   cli::add_integer<std::int64_t>(app, "--ticks", o.ticks, 1, kMaxNirSteps, "NIR steps to run, in [1, 4294967296]")
       ->required();
-  app.add_option("--out", o.out, "run folder; created if missing, refused (exit 2) if it holds anything")->check(cli::not_a_flag())
+  app.add_option("--out", o.out, "run folder; created if missing, refused (exit 2) if it holds anything")
+      ->check(cli::not_a_flag())
       ->required()
       ->type_name("DIR");
   app.add_flag("--force", o.force, "empty an existing --out folder first (a fresh start)");
   app.add_option("--input", inputs,
                  "FILE.npy: the array for the graph's only Input node, shape (N, *shape), values 0/1; "
-                 "NAME=FILE.npy: the array for the Input node NAME (repeatable)")->check(cli::not_a_flag())
+                 "NAME=FILE.npy: the array for the Input node NAME (repeatable)")
+      ->check(cli::not_a_flag())
       ->allow_extra_args(false)
       ->check(input_spec())
       ->type_name("[NAME=]FILE");
@@ -73,17 +64,18 @@ int run_nir_command(const std::vector<std::string>& args, std::ostream& out, std
                                   "network seed (default 1)")
       ->type_name("S");
   app.add_option("--reset", reset, "value (default: v = v_reset, NIR >= 1.0.6) or subtract (v = v - v_threshold)")
-      ->check(one_of(NirNeuron::parse_reset, "value or subtract"))
+      ->check(cli::one_of(NirNeuron::parse_reset, "value or subtract"))
       ->type_name("MODE");
   app.add_option("--current", current, "previous (default: NIR's reference Euler) or updated (snnTorch, Norse, Lava)")
-      ->check(one_of(NirNeuron::parse_current, "previous or updated"))
+      ->check(cli::one_of(NirNeuron::parse_current, "previous or updated"))
       ->type_name("ORDER");
   app.add_option("--integration", integration,
                  "euler (default, as NIR's reference) or exact (the ODEs solved over each step, input held; LI, LIF, "
                  "CubaLI, CubaLIF; not with --current updated)")
-      ->check(one_of(NirNeuron::parse_integration, "euler or exact"))
+      ->check(cli::one_of(NirNeuron::parse_integration, "euler or exact"))
       ->type_name("METHOD");
-  app.add_option("--energy", o.energy, "energy profile name or path (repeatable; default loihi)")->check(cli::not_a_flag())
+  app.add_option("--energy", o.energy, "energy profile name or path (repeatable; default loihi)")
+      ->check(cli::not_a_flag())
       ->allow_extra_args(false)
       ->type_name("PROFILE");
   app.add_flag("--quiet", o.quiet, "do not print the energy report");
