@@ -5,12 +5,11 @@
 #include <bit>
 #include <cmath>
 #include <mutex>
-#include <stdexcept>
 #include <string_view>
 #include <thread>
 
 #include "apps/hexapod/hexapod_bodies.h"
-#include "runtime/energy_ledger.h"
+#include "runtime/checkpoint_format.h"
 #include "runtime/energy_report.h"
 #include "runtime/stop_signals.h"
 
@@ -25,121 +24,78 @@ double median(std::vector<double> v) {
 
 namespace {
 
-// One rank's runs as bytes for rank 0: per run its index, whether it finished, the signal that stopped it,
-// then (finished runs) every result field in a fixed order. Integers are 8 bytes little-endian, doubles their
-// bits, strings a length and their bytes, JSON its CBOR (exact doubles, NaN included).
-class RecordWriter {
- public:
-  void integer(std::uint64_t v) {
-    for (int b = 0; b < 8; ++b) bytes_.push_back(static_cast<char>((v >> (8 * b)) & 0xff));
-  }
-  void number(double v) { integer(std::bit_cast<std::uint64_t>(v)); }
-  void text(std::string_view t) {
-    integer(t.size());
-    bytes_.append(t);
-  }
-  void json(const nlohmann::json& j) {
-    const std::vector<std::uint8_t> cbor = nlohmann::json::to_cbor(j);
-    text(std::string_view(reinterpret_cast<const char*>(cbor.data()), cbor.size()));
-  }
-  void counts(const runtime::Counts& c) {
-#define GANGLION_WRITE_COUNT(field, kind) integer(c.field);
-    GANGLION_ENERGY_COUNTS(GANGLION_WRITE_COUNT)
-#undef GANGLION_WRITE_COUNT
-  }
-  const std::string& bytes() const { return bytes_; }
+// One rank's runs as bytes for rank 0, in the checkpoint byte format (runtime/checkpoint_format.h: fixed-width
+// little-endian fields, a checksum at the end): the number of runs, then per run its index, whether it finished,
+// the signal that stopped it, and (finished runs) every result field in a fixed order. Doubles are their bits,
+// JSON its CBOR (exact doubles, NaN included).
+void write_number(runtime::CheckpointWriter& w, double v) { w.u64(std::bit_cast<std::uint64_t>(v)); }
+double read_number(runtime::CheckpointReader& r) { return std::bit_cast<double>(r.u64()); }
+void write_json(runtime::CheckpointWriter& w, const nlohmann::json& j) {
+  const std::vector<std::uint8_t> cbor = nlohmann::json::to_cbor(j);
+  w.string(std::string_view(reinterpret_cast<const char*>(cbor.data()), cbor.size()));
+}
+nlohmann::json read_json(runtime::CheckpointReader& r) { return nlohmann::json::from_cbor(r.string()); }
 
- private:
-  std::string bytes_;
-};
-
-class RecordReader {
- public:
-  RecordReader(std::string_view bytes, int rank) : bytes_(bytes), rank_(rank) {}
-  bool done() const { return at_ == bytes_.size(); }
-  std::uint64_t integer() {
-    need(8);
-    std::uint64_t v = 0;
-    for (int b = 0; b < 8; ++b) v |= std::uint64_t{static_cast<unsigned char>(bytes_[at_ + b])} << (8 * b);
-    at_ += 8;
-    return v;
+std::string write_records(const std::vector<std::size_t>& mine, const std::vector<SweepRun>& runs) {
+  runtime::CheckpointWriter w;
+  w.u64(mine.size());
+  for (std::size_t index : mine) {
+    const SweepRun& r = runs[index];
+    w.u64(index);
+    w.u8(r.finished ? 1 : 0);
+    w.u64(static_cast<std::uint64_t>(r.stopped_by));
+    if (!r.finished) continue;
+    const RunOutcome& o = r.outcome;
+    w.u8(o.converged ? 1 : 0);
+    w.i64(o.convergence_tick);
+    w.u64(o.spikes_to_convergence);
+    w.counts(o.counts_to_convergence);
+    w.counts(o.counts);
+    w.u64(o.cpg_spikes);
+    write_number(w, o.cumulative_reward);
+    w.i64(o.ticks);
+    write_json(w, r.physics);
+    w.string(r.fault);
+    write_number(w, r.speed_after_convergence);
+    write_number(w, r.scripted_tripod_speed);
+    write_json(w, r.randomization);
   }
-  double number() { return std::bit_cast<double>(integer()); }
-  std::string text() {
-    const std::uint64_t size = integer();
-    need(size);
-    std::string t(bytes_.substr(at_, size));
-    at_ += size;
-    return t;
-  }
-  nlohmann::json json() { return nlohmann::json::from_cbor(text()); }
-  runtime::Counts counts() {
-    runtime::Counts c;
-#define GANGLION_READ_COUNT(field, kind) c.field = integer();
-    GANGLION_ENERGY_COUNTS(GANGLION_READ_COUNT)
-#undef GANGLION_READ_COUNT
-    return c;
-  }
-
- private:
-  void need(std::uint64_t size) const {
-    // Both ends are this program: a short record is a broken invariant, not bad input.
-    if (size > bytes_.size() - at_) {
-      throw std::logic_error("sweep: the run records from rank " + std::to_string(rank_) + " end early");
-    }
-  }
-  std::string_view bytes_;
-  std::size_t at_ = 0;
-  int rank_;
-};
-
-void write_record(RecordWriter& w, std::size_t index, const SweepRun& r) {
-  w.integer(index);
-  w.integer(r.finished ? 1 : 0);
-  w.integer(static_cast<std::uint64_t>(r.stopped_by));
-  if (!r.finished) return;
-  const RunOutcome& o = r.outcome;
-  w.integer(o.converged ? 1 : 0);
-  w.integer(static_cast<std::uint64_t>(o.convergence_tick));
-  w.integer(o.spikes_to_convergence);
-  w.counts(o.counts_to_convergence);
-  w.counts(o.counts);
-  w.integer(o.cpg_spikes);
-  w.number(o.cumulative_reward);
-  w.integer(static_cast<std::uint64_t>(o.ticks));
-  w.json(r.physics);
-  w.text(r.fault);
-  w.number(r.speed_after_convergence);
-  w.number(r.scripted_tripod_speed);
-  w.json(r.randomization);
+  const std::vector<std::byte>& bytes = w.finish();
+  return std::string(reinterpret_cast<const char*>(bytes.data()), bytes.size());
 }
 
-void read_records(RecordReader& reader, int rank, int ranks, std::vector<SweepRun>& runs) {
-  while (!reader.done()) {
-    const std::uint64_t index = reader.integer();
+// Both ends are this program: a record that does not read back is a broken invariant, reported as the
+// reader's ConfigError naming the rank.
+void read_records(const std::string& bytes, int rank, int ranks, std::vector<SweepRun>& runs) {
+  const auto* first = reinterpret_cast<const std::byte*>(bytes.data());
+  runtime::CheckpointReader reader(std::vector<std::byte>(first, first + bytes.size()),
+                                   "sweep records of rank " + std::to_string(rank));
+  const std::uint64_t count = reader.u64();
+  for (std::uint64_t n = 0; n < count; ++n) {
+    const std::uint64_t index = reader.u64();
     if (index >= runs.size() || index % static_cast<std::uint64_t>(ranks) != static_cast<std::uint64_t>(rank)) {
-      throw std::logic_error("sweep: rank " + std::to_string(rank) + " sent run " + std::to_string(index) +
-                             ", which is not one of its runs");
+      reader.fail("run " + std::to_string(index) + " is not one of this rank's runs");
     }
     SweepRun& r = runs[index];
-    r.finished = reader.integer() != 0;
-    r.stopped_by = static_cast<int>(reader.integer());
+    r.finished = reader.u8() != 0;
+    r.stopped_by = static_cast<int>(reader.u64());
     if (!r.finished) continue;
     RunOutcome& o = r.outcome;
-    o.converged = reader.integer() != 0;
-    o.convergence_tick = static_cast<Tick>(reader.integer());
-    o.spikes_to_convergence = reader.integer();
+    o.converged = reader.u8() != 0;
+    o.convergence_tick = reader.i64();
+    o.spikes_to_convergence = reader.u64();
     o.counts_to_convergence = reader.counts();
     o.counts = reader.counts();
-    o.cpg_spikes = reader.integer();
-    o.cumulative_reward = reader.number();
-    o.ticks = static_cast<Tick>(reader.integer());
-    r.physics = reader.json();
-    r.fault = reader.text();
-    r.speed_after_convergence = reader.number();
-    r.scripted_tripod_speed = reader.number();
-    r.randomization = reader.json();
+    o.cpg_spikes = reader.u64();
+    o.cumulative_reward = read_number(reader);
+    o.ticks = reader.i64();
+    r.physics = read_json(reader);
+    r.fault = reader.string();
+    r.speed_after_convergence = read_number(reader);
+    r.scripted_tripod_speed = read_number(reader);
+    r.randomization = read_json(reader);
   }
+  reader.finish();
 }
 
 }  // namespace
@@ -248,13 +204,8 @@ std::vector<SweepRun> run_sweep(const SweepSpec& spec, const std::function<void(
     if (!runs[i].finished) runs[i].stopped_by = runtime::stop_signal();
   }
   if (rank_count < 2) return runs;
-  RecordWriter writer;
-  for (std::size_t i : mine) write_record(writer, i, runs[i]);
-  const std::vector<std::string> records = ranks->gather_to_root(writer.bytes());
-  for (int q = 1; q < static_cast<int>(records.size()); ++q) {
-    RecordReader reader(records[static_cast<std::size_t>(q)], q);
-    read_records(reader, q, rank_count, runs);
-  }
+  const std::vector<std::string> records = ranks->gather_to_root(write_records(mine, runs));
+  for (int q = 1; q < static_cast<int>(records.size()); ++q) read_records(records[static_cast<std::size_t>(q)], q, rank_count, runs);
   return runs;
 }
 
