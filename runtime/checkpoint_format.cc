@@ -15,9 +15,13 @@ std::uint64_t fnv1a(std::span<const std::byte> bytes) {
   return h;
 }
 
-CheckpointWriter::CheckpointWriter() {
-  raw(kCheckpointMagic, sizeof kCheckpointMagic);
-  const std::uint32_t version = kCheckpointVersion;
+bool has_magic(std::span<const std::byte> image, const CheckpointKind& kind) {
+  return image.size() >= sizeof kind.magic && std::memcmp(image.data(), kind.magic, sizeof kind.magic) == 0;
+}
+
+CheckpointWriter::CheckpointWriter(const CheckpointKind& kind) {
+  raw(kind.magic, sizeof kind.magic);
+  const std::uint32_t version = kind.version;
   raw(&version, sizeof version);
 }
 
@@ -38,15 +42,15 @@ const std::vector<std::byte>& CheckpointWriter::finish() {
   return out_;
 }
 
-CheckpointReader::CheckpointReader(std::vector<std::byte> image, std::string name)
+CheckpointReader::CheckpointReader(std::vector<std::byte> image, std::string name, const CheckpointKind& kind)
     : image_(std::move(image)), name_(std::move(name)) {
-  constexpr std::size_t header = sizeof kCheckpointMagic + sizeof(std::uint32_t);
-  if (image_.size() < header + sizeof(std::uint64_t)) fail("too short to be a checkpoint");
-  if (std::memcmp(image_.data(), kCheckpointMagic, sizeof kCheckpointMagic) != 0) fail("not a ganglion checkpoint");
+  constexpr std::size_t header = sizeof kind.magic + sizeof(std::uint32_t);
+  if (image_.size() < header + sizeof(std::uint64_t)) fail(std::string("too short to be a ") + kind.noun);
+  if (!has_magic(image_, kind)) fail(std::string("not a ganglion ") + kind.noun);
   std::uint32_t version;
-  std::memcpy(&version, image_.data() + sizeof kCheckpointMagic, sizeof version);
-  if (version != kCheckpointVersion) {
-    fail("format version " + std::to_string(version) + ", this build reads " + std::to_string(kCheckpointVersion));
+  std::memcpy(&version, image_.data() + sizeof kind.magic, sizeof version);
+  if (version != kind.version) {
+    fail("format version " + std::to_string(version) + ", this build reads " + std::to_string(kind.version));
   }
   end_ = image_.size() - sizeof(std::uint64_t);
   std::uint64_t stored;

@@ -6,6 +6,8 @@
 // length before it allocates, so a truncated, corrupt or foreign file is a clear error, never a crash.
 // The checksum only catches damage; the Simulator checks what every field means (docs/reliability.md).
 // Version 2 added the run identity (RunIdentity) after the structure hash.
+// A checkpoint saved across ranks is a manifest ("GNGLMNFT") naming one part per rank ("GNGLPART"), both
+// in this framing with magics and versions of their own (CheckpointKind; runtime/simulator.h, "Ranks").
 #pragma once
 
 #include <cstdint>
@@ -26,6 +28,18 @@ inline constexpr std::uint32_t kCheckpointVersion = 2;
 
 // The largest tick a checkpoint may hold (2^40 ticks: 35 years at 1 kHz); flags that set a run's length
 // are bounded by it too.
+// Which file of a checkpoint an image is: its magic, format version and name in errors.
+struct CheckpointKind {
+  char magic[8];
+  std::uint32_t version;
+  const char* noun;
+};
+inline constexpr CheckpointKind kCheckpointImage{{'G', 'N', 'G', 'L', 'C', 'K', 'P', 'T'}, kCheckpointVersion, "checkpoint"};
+inline constexpr CheckpointKind kCheckpointManifest{{'G', 'N', 'G', 'L', 'M', 'N', 'F', 'T'}, 1, "checkpoint manifest"};
+inline constexpr CheckpointKind kCheckpointPart{{'G', 'N', 'G', 'L', 'P', 'A', 'R', 'T'}, 1, "checkpoint part"};
+// Whether `image` starts with `kind`'s magic.
+bool has_magic(std::span<const std::byte> image, const CheckpointKind& kind);
+
 inline constexpr Tick kMaxCheckpointTick = Tick{1} << 40;
 
 // Which run a checkpoint belongs to. A resume refuses a checkpoint whose identity differs, naming the
@@ -47,7 +61,7 @@ std::uint64_t fnv1a(std::span<const std::byte> bytes);
 
 class CheckpointWriter {
  public:
-  CheckpointWriter();
+  explicit CheckpointWriter(const CheckpointKind& kind = kCheckpointImage);
   void u8(std::uint8_t v) { raw(&v, 1); }
   void u64(std::uint64_t v) { raw(&v, sizeof v); }
   void i64(std::int64_t v) { raw(&v, sizeof v); }
@@ -57,6 +71,11 @@ class CheckpointWriter {
   }
   template <class T>
   void vector(const std::vector<T>& v) {
+    values(std::span<const T>(v));
+  }
+  // The same bytes as vector() of a vector holding these values.
+  template <class T>
+  void values(std::span<const T> v) {
     static_assert(std::is_trivially_copyable_v<T>);
     u64(v.size());
     raw(v.data(), v.size() * sizeof(T));
@@ -77,7 +96,7 @@ class CheckpointWriter {
 class CheckpointReader {
  public:
   // Validates magic, version and checksum; `name` is used in error messages.
-  CheckpointReader(std::vector<std::byte> image, std::string name);
+  CheckpointReader(std::vector<std::byte> image, std::string name, const CheckpointKind& kind = kCheckpointImage);
 
   std::uint8_t u8() { return scalar<std::uint8_t>(); }
   std::uint64_t u64() { return scalar<std::uint64_t>(); }

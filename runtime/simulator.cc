@@ -799,56 +799,56 @@ std::uint64_t structure_hash(const Network& net) {
   return h;
 }
 
-}  // namespace
 
-void Simulator::save_checkpoint(const std::filesystem::path& path, std::span<const std::byte> user,
-                                const RunIdentity& identity) const {
-  GANGLION_CHECK(!damaged_, "Simulator::save_checkpoint() after a refused checkpoint left the state partly overwritten");
-  if (ranks_ != nullptr) throw ConfigError(path.string(), "ranks", "checkpoints are not distributed across MPI ranks yet");
-  CheckpointWriter out;
-  out.u64(structure_hash(network_));
-  out.u64(identity.seed);
-  out.u64(identity.config_digest);
-  out.string(identity.run_id);
-  out.i64(tick_);
-  out.u8(learn_pending_ ? 1 : 0);
-  out.u64(barriers_);
-  out.vector(modulators_);
-  for (std::size_t g = 0; g < network_.group_count(); ++g) {
-    StateWriter writer(out);
-    std::as_const(network_).group(static_cast<GroupId>(g)).visit_state(writer);
+// One group's per-neuron fields, neurons [begin, end) of the group only (a rank's part holds the neurons
+// of its cores). Every field of a model's state has one value per neuron (runtime/neuron_model.h).
+class StateSliceWriter final : public ConstFieldVisitor {
+ public:
+  StateSliceWriter(CheckpointWriter& out, std::size_t size, std::size_t begin, std::size_t end)
+      : out_(out), size_(size), begin_(begin), end_(end) {}
+  void field(std::string_view name, const std::vector<float>& v) override { put(name, v); }
+  void field(std::string_view name, const std::vector<double>& v) override { put(name, v); }
+  void field(std::string_view name, const std::vector<std::int32_t>& v) override { put(name, v); }
+  void field(std::string_view name, const std::vector<std::uint8_t>& v) override { put(name, v); }
+
+ private:
+  template <class T>
+  void put(std::string_view name, const std::vector<T>& v) {
+    GANGLION_CHECK(v.size() == size_, "a neuron model's state field does not hold one value per neuron");
+    out_.string(name);
+    out_.values(std::span<const T>(v).subspan(begin_, end_ - begin_));
   }
-  for (CoreId c = 0; c < cores_; ++c) {
-    const Core& core = network_.cores()[c];
-    const CoreState& state = core_state_[c];
-    out.vector(core.weight);
-    out.vector(state.accumulators);
-    out.vector(state.spiked);
-    out.vector(state.spiked_flag);
-    out.vector(state.arrived_rows);
-    if (state_stride_ > 0) out.vector(state.synapse_state);
-    out.counts(state.counts);
-    const unsigned parity = static_cast<unsigned>((tick_ - 1) & 1);
-    // In-flight messages are saved as their rows; load_checkpoint() rebuilds the rest from the network.
-    for (CoreId to = 0; to < cores_; ++to) {
-      std::vector<std::uint32_t> rows;
-      rows.reserve(outbox(parity, c, to).size());
-      for (const RowMessage& m : outbox(parity, c, to)) rows.push_back(m.row);
-      out.vector(rows);
-    }
+  CheckpointWriter& out_;
+  std::size_t size_, begin_, end_;
+};
+
+// Reads what StateSliceWriter wrote for neurons [begin, end) and keeps neurons [keep_begin, keep_end) of them.
+class StateSliceReader final : public FieldVisitor {
+ public:
+  StateSliceReader(CheckpointReader& in, const std::string& group, std::size_t begin, std::size_t end,
+                   std::size_t keep_begin, std::size_t keep_end)
+      : in_(in), group_(group), begin_(begin), end_(end), keep_begin_(keep_begin), keep_end_(keep_end) {}
+  void field(std::string_view name, std::vector<float>& v) override { get(name, v); }
+  void field(std::string_view name, std::vector<double>& v) override { get(name, v); }
+  void field(std::string_view name, std::vector<std::int32_t>& v) override { get(name, v); }
+  void field(std::string_view name, std::vector<std::uint8_t>& v) override { get(name, v); }
+
+ private:
+  template <class T>
+  void get(std::string_view name, std::vector<T>& v) {
+    const std::string stored = in_.string();
+    const std::string what = "group '" + group_ + "' field '" + std::string(name) + "'";
+    if (stored != name) in_.fail(what + " expected, found '" + stored + "'");
+    std::vector<T> values(end_ - begin_);
+    in_.vector_exact(values, what + " (neurons " + std::to_string(begin_) + " to " + std::to_string(end_) + ")");
+    std::copy(values.begin() + static_cast<std::ptrdiff_t>(keep_begin_ - begin_),
+              values.begin() + static_cast<std::ptrdiff_t>(keep_end_ - begin_),
+              v.begin() + static_cast<std::ptrdiff_t>(keep_begin_));
   }
-  out.i64(ingress_.entry_tick());
-  out.vector(ingress_.sequence_numbers());
-  out.bytes(user);
-  write_file_atomically(path, out.finish());
-}
-
-std::vector<std::byte> Simulator::load_checkpoint(const std::filesystem::path& path, const CheckpointExpectation& expected) {
-  GANGLION_CHECK(!running_, "Simulator::load_checkpoint() called during a run (from a hook)");
-  return load_checkpoint_image(read_bounded_bytes(path, kCheckpointFileBound), path.string(), expected);
-}
-
-namespace {
+  CheckpointReader& in_;
+  const std::string& group_;
+  std::size_t begin_, end_, keep_begin_, keep_end_;
+};
 
 // The first element of `values` that is not finite, as "<what>[i] = nan"; empty when all are.
 template <class T>
@@ -869,16 +869,16 @@ void refuse_identity(const CheckpointReader& in, const RunIdentity& stored, cons
   if (stored.run_id != expected.run_id) differs("run_id", "'" + stored.run_id + "'", "'" + expected.run_id + "'");
 }
 
-}  // namespace
+void write_identity(CheckpointWriter& out, std::uint64_t structure, const RunIdentity& identity) {
+  out.u64(structure);
+  out.u64(identity.seed);
+  out.u64(identity.config_digest);
+  out.string(identity.run_id);
+}
 
-std::vector<std::byte> Simulator::load_checkpoint_image(std::vector<std::byte> image, const std::string& name,
-                                                        const CheckpointExpectation& expected) {
-  GANGLION_CHECK(!running_, "Simulator::load_checkpoint() called during a run (from a hook)");
-  if (ranks_ != nullptr) throw ConfigError(name, "ranks", "checkpoints are not distributed across MPI ranks yet");
-  CheckpointReader in(std::move(image), name);
-  if (in.u64() != structure_hash(network_)) {
-    in.fail("it was saved from a different network (structure hash differs)");
-  }
+// Reads and checks what every image starts with: the structure hash, the identity and the tick.
+Tick read_identity_and_tick(CheckpointReader& in, std::uint64_t structure, const CheckpointExpectation& expected) {
+  if (in.u64() != structure) in.fail("it was saved from a different network (structure hash differs)");
   RunIdentity identity;
   identity.seed = in.u64();
   identity.config_digest = in.u64();
@@ -886,19 +886,374 @@ std::vector<std::byte> Simulator::load_checkpoint_image(std::vector<std::byte> i
   if (identity != expected.identity) refuse_identity(in, identity, expected.identity);
   const Tick tick = in.i64();
   if (tick < 0 || tick > expected.max_tick) {
-    in.fail("tick", std::to_string(tick) + " is outside the run's ticks [0, " +
-            std::to_string(expected.max_tick) + "]");
+    in.fail("tick", std::to_string(tick) + " is outside the run's ticks [0, " + std::to_string(expected.max_tick) + "]");
   }
+  return tick;
+}
+
+std::uint8_t read_learn_pending(CheckpointReader& in, Tick tick) {
   const std::uint8_t pending = in.u8();
   if (pending > 1 || (pending == 1 && tick == 0)) {
     in.fail("learn_pending", std::to_string(pending) + " at tick " + std::to_string(tick) + " (0 or 1, and 0 at tick 0)");
   }
+  return pending;
+}
+
+std::uint64_t read_barriers(CheckpointReader& in, Tick tick) {
   const std::uint64_t barriers = in.u64();
   if (barriers != static_cast<std::uint64_t>(tick)) {
     in.fail("barriers", std::to_string(barriers) + ", but the tick is " + std::to_string(tick));
   }
+  return barriers;
+}
+
+// The io phase drains the ingress, which moves its tick on to the next; a hook that ended the run before
+// the drain leaves it one behind.
+Tick read_ingress_tick(CheckpointReader& in, Tick tick) {
+  const Tick entry_tick = in.i64();
+  if (entry_tick != tick && entry_tick != std::max<Tick>(tick - 1, 0)) {
+    in.fail("ingress_tick", std::to_string(entry_tick) + ", but the tick is " + std::to_string(tick));
+  }
+  return entry_tick;
+}
+
+// The neurons of the cores [first, end): cores hold contiguous global ranges in core order.
+std::pair<NeuronId, NeuronId> neurons_of_cores(const Network& net, CoreId first, CoreId end) {
+  const auto start = [&](CoreId c) {
+    return c < net.cores().size() ? net.cores()[c].first_global : static_cast<NeuronId>(net.neuron_count());
+  };
+  return {start(first), start(std::max(first, end))};
+}
+
+// Neurons [begin, end) of group g that lie in the global range `neurons`, as indices into the group.
+std::pair<std::size_t, std::size_t> group_slice(const GroupBase& group, std::pair<NeuronId, NeuronId> neurons) {
+  const std::size_t first = group.first_id();
+  const std::size_t begin = std::clamp<std::size_t>(neurons.first, first, first + group.size()) - first;
+  const std::size_t end = std::clamp<std::size_t>(neurons.second, first, first + group.size()) - first;
+  return {begin, std::max(begin, end)};
+}
+
+std::size_t plastic_row_count(const Core& core, const std::vector<bool>& plastic) {
+  std::size_t rows = 0;
+  for (const Core::ProjectionRows& r : core.projection_rows) {
+    if (plastic[r.projection]) rows += r.end_row - r.first_row;
+  }
+  return rows;
+}
+
+// Part files of the checkpoint at `path`: "<file name of path>.g<generation>.t<tick>.part<rank>", beside it.
+std::string part_file_name(const std::filesystem::path& path, std::uint64_t generation, Tick tick, std::size_t rank) {
+  return path.filename().string() + ".g" + std::to_string(generation) + ".t" + std::to_string(tick) + ".part" +
+         std::to_string(rank);
+}
+
+// The generation in `name` if it is a part file name of the checkpoint named `checkpoint`.
+std::optional<std::uint64_t> part_generation(const std::string& name, const std::string& checkpoint) {
+  std::size_t at = 0;
+  const auto literal = [&](std::string_view text) {
+    if (name.compare(at, text.size(), text) != 0) return false;
+    at += text.size();
+    return true;
+  };
+  const auto number = [&]() -> std::optional<std::uint64_t> {
+    std::uint64_t value = 0;
+    const std::size_t start = at;
+    while (at < name.size() && at - start < 19 && name[at] >= '0' && name[at] <= '9') value = value * 10 + (name[at++] - '0');
+    if (at == start) return std::nullopt;
+    return value;
+  };
+  if (!literal(checkpoint) || !literal(".g")) return std::nullopt;
+  const std::optional<std::uint64_t> generation = number();
+  if (!generation || !literal(".t") || !number() || !literal(".part") || !number() || at != name.size()) return std::nullopt;
+  return generation;
+}
+
+std::filesystem::path folder_of(const std::filesystem::path& path) {
+  return path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
+}
+
+}  // namespace
+
+void Simulator::write_core(CheckpointWriter& out, CoreId c) const {
+  const CoreState& state = core_state_[c];
+  out.vector(network_.cores()[c].weight);
+  out.vector(state.accumulators);
+  out.vector(state.spiked);
+  out.vector(state.spiked_flag);
+  out.vector(state.arrived_rows);
+  if (state_stride_ > 0) out.vector(state.synapse_state);
+  out.counts(state.counts);
+}
+
+void Simulator::write_in_flight(CheckpointWriter& out, CoreId from, CoreId to) const {
+  // In-flight messages are saved as their rows; load_checkpoint() rebuilds the rest from the network.
+  const unsigned parity = static_cast<unsigned>((tick_ - 1) & 1);
+  std::vector<std::uint32_t> rows;
+  rows.reserve(outbox(parity, from, to).size());
+  for (const RowMessage& m : outbox(parity, from, to)) rows.push_back(m.row);
+  out.vector(rows);
+}
+
+void Simulator::save_checkpoint(const std::filesystem::path& path, std::span<const std::byte> user,
+                                const RunIdentity& identity) const {
+  GANGLION_CHECK(!damaged_, "Simulator::save_checkpoint() after a refused checkpoint left the state partly overwritten");
+  if (ranks_ != nullptr) return save_part_and_manifest(path, user, identity);
+  CheckpointWriter out;
+  write_identity(out, structure_hash(network_), identity);
+  out.i64(tick_);
+  out.u8(learn_pending_ ? 1 : 0);
+  out.u64(barriers_);
+  out.vector(modulators_);
+  for (std::size_t g = 0; g < network_.group_count(); ++g) {
+    StateWriter writer(out);
+    std::as_const(network_).group(static_cast<GroupId>(g)).visit_state(writer);
+  }
+  for (CoreId c = 0; c < cores_; ++c) {
+    write_core(out, c);
+    for (CoreId to = 0; to < cores_; ++to) write_in_flight(out, c, to);
+  }
+  out.i64(ingress_.entry_tick());
+  out.vector(ingress_.sequence_numbers());
+  out.bytes(user);
+  write_file_atomically(path, out.finish());
+}
+
+// A rank's part: what it owns. The neurons of its cores, then per core its section and the rows in flight
+// to it from every core (the ones its next deliver reads; a rank keeps no rows it has sent to another).
+std::vector<std::byte> Simulator::part_image(std::uint64_t generation, const RunIdentity& identity) const {
+  CheckpointWriter out(kCheckpointPart);
+  write_identity(out, structure_hash(network_), identity);
+  out.i64(tick_);
+  out.u64(generation);
+  out.u64(static_cast<std::uint64_t>(ranks_->rank()));
+  out.u64(static_cast<std::uint64_t>(ranks_->ranks()));
+  out.u64(first_core_);
+  out.u64(end_core_);
+  const auto neurons = neurons_of_cores(network_, first_core_, end_core_);
+  for (std::size_t g = 0; g < network_.group_count(); ++g) {
+    const GroupBase& group = std::as_const(network_).group(static_cast<GroupId>(g));
+    const auto [begin, end] = group_slice(group, neurons);
+    StateSliceWriter writer(out, group.size(), begin, end);
+    group.visit_state(writer);
+  }
+  for (CoreId c = first_core_; c < end_core_; ++c) {
+    write_core(out, c);
+    for (CoreId from = 0; from < cores_; ++from) write_in_flight(out, from, c);
+  }
+  return out.finish();
+}
+
+void Simulator::save_part_and_manifest(const std::filesystem::path& path, std::span<const std::byte> user,
+                                       const RunIdentity& identity) const {
+  namespace fs = std::filesystem;
+  const auto ranks = static_cast<std::size_t>(ranks_->ranks());
+  const auto me = static_cast<std::size_t>(ranks_->rank());
+  const fs::path folder = folder_of(path);
+  const std::string checkpoint = path.filename().string();
+  // A generation no part file beside `path` carries yet, so this save overwrites no file of an earlier one.
+  std::uint64_t generation = 1;
+  if (me == 0) {
+    std::error_code error;
+    for (fs::directory_iterator it(folder, error), end; !error && it != end; it.increment(error)) {
+      if (const auto g = part_generation(it->path().filename().string(), checkpoint)) generation = std::max(generation, *g + 1);
+    }
+  }
+  ranks_->broadcast(reinterpret_cast<std::byte*>(&generation), sizeof generation, 0);
+  // Per rank: 1 once its part is durable, then its part's checksum (the others add zeros).
+  std::vector<std::uint64_t> written(2 * ranks, 0);
+  std::string failure;
+  try {
+    const std::vector<std::byte> image = part_image(generation, identity);
+    write_file_atomically(folder / part_file_name(path, generation, tick_, me), image);
+    written[me] = 1;
+    written[ranks + me] = fnv1a(image);
+  } catch (const std::exception& e) {
+    failure = e.what();
+  }
+  ranks_->sum(written);
+  for (std::size_t q = 0; q < ranks; ++q) {
+    if (written[q] == 1) continue;
+    throw ConfigError(path.string(), "parts",
+                      "rank " + std::to_string(q) + " could not write its part" + (q == me ? ": " + failure : std::string()) +
+                          "; the last complete checkpoint is kept");
+  }
+  std::uint64_t manifest_written = 0;
+  std::vector<std::string> parts;
+  if (me == 0) {
+    try {
+      CheckpointWriter out(kCheckpointManifest);
+      write_identity(out, structure_hash(network_), identity);
+      out.i64(tick_);
+      out.u8(learn_pending_ ? 1 : 0);
+      out.u64(barriers_);
+      out.vector(modulators_);
+      out.u64(generation);
+      out.u64(ranks);
+      for (std::size_t q = 0; q < ranks; ++q) {
+        parts.push_back(part_file_name(path, generation, tick_, q));
+        out.string(parts.back());
+        out.u64(rank_first_core_[q]);
+        out.u64(rank_first_core_[q + 1]);
+        out.u64(written[ranks + q]);
+      }
+      out.i64(ingress_.entry_tick());
+      out.vector(ingress_.sequence_numbers());
+      out.bytes(user);
+      write_file_atomically(path, out.finish());
+      manifest_written = 1;
+    } catch (const std::exception& e) {
+      failure = e.what();
+    }
+  }
+  ranks_->sum(std::span(&manifest_written, 1));
+  if (manifest_written != 1) {
+    throw ConfigError(path.string(), "manifest",
+                      "rank 0 could not write it" + (me == 0 ? ": " + failure : std::string()) +
+                          "; the last complete checkpoint is kept");
+  }
+  if (me != 0) return;
+  // The new manifest is in place: the parts of earlier saves (and of failed ones) are no longer named.
+  std::error_code error;
+  std::vector<fs::path> stale;
+  for (fs::directory_iterator it(folder, error), end; !error && it != end; it.increment(error)) {
+    const std::string name = it->path().filename().string();
+    if (part_generation(name, checkpoint) && std::find(parts.begin(), parts.end(), name) == parts.end()) {
+      stale.push_back(it->path());
+    }
+  }
+  for (const fs::path& file : stale) fs::remove(file, error);
+}
+
+std::vector<std::byte> Simulator::load_checkpoint(const std::filesystem::path& path, const CheckpointExpectation& expected) {
+  GANGLION_CHECK(!running_, "Simulator::load_checkpoint() called during a run (from a hook)");
+  return load_collectively(path.string(), [&] {
+    return load_any(read_bounded_bytes(path, kCheckpointFileBound), path.string(), expected);
+  });
+}
+
+std::vector<std::byte> Simulator::load_checkpoint_image(std::vector<std::byte> image, const std::string& name,
+                                                        const CheckpointExpectation& expected) {
+  GANGLION_CHECK(!running_, "Simulator::load_checkpoint() called during a run (from a hook)");
+  return load_collectively(name, [&] { return load_any(std::move(image), name, expected); });
+}
+
+std::vector<std::byte> Simulator::load_collectively(const std::string& name,
+                                                    const std::function<std::vector<std::byte>()>& load) {
+  if (ranks_ == nullptr) return load();
+  const auto ranks = static_cast<std::size_t>(ranks_->ranks());
+  const auto me = static_cast<std::size_t>(ranks_->rank());
+  std::vector<std::byte> user;
+  std::exception_ptr error;
+  try {
+    user = load();
+  } catch (const std::exception&) {
+    error = std::current_exception();
+  }
+  // Per rank: whether it refused, then whether its state is partly overwritten.
+  std::vector<std::uint64_t> refused(2 * ranks, 0);
+  refused[me] = error ? 1 : 0;
+  refused[ranks + me] = damaged_ ? 1 : 0;
+  ranks_->sum(refused);
+  // One rank's damage is the job's: no rank may run on with the others' state from another checkpoint.
+  if (std::any_of(refused.begin() + static_cast<std::ptrdiff_t>(ranks), refused.end(), [](std::uint64_t d) { return d != 0; })) {
+    damaged_ = true;
+  }
+  if (error) std::rethrow_exception(error);
+  for (std::size_t q = 0; q < ranks; ++q) {
+    if (refused[q] != 0) {
+      throw ConfigError("checkpoint " + name, "ranks",
+                        "rank " + std::to_string(q) + " refused it (its error names the field), so every rank does");
+    }
+  }
+  // Every rank's copy of the other cores' ledgers and learned weights becomes the owners' (as after finish()).
+  gather_core_results();
+  share_weights(std::nullopt);
+  return user;
+}
+
+std::vector<std::byte> Simulator::load_any(std::vector<std::byte> image, const std::string& name,
+                                           const CheckpointExpectation& expected) {
+  if (has_magic(image, kCheckpointManifest)) return load_manifest(std::move(image), name, expected);
+  return load_image(std::move(image), name, expected);
+}
+
+void Simulator::read_core(CheckpointReader& in, CoreId c, CoreState& scratch) {
+  Core& core = network_.mutable_cores()[c];
+  CoreState* kept = &core_state_[c];
+  if (!local(c)) {
+    scratch.accumulators.assign(slots_ * core.local_count * core.receptors, 0.0f);
+    scratch.spiked_flag.assign(core.local_count, 0);
+    scratch.synapse_state.assign(core.synapses() * state_stride_, 0.0);
+    kept = &scratch;
+  }
+  CoreState& state = *kept;
+  const std::string where = "core " + std::to_string(c);
+  in.vector_exact(core.weight, where + " weights");
+  if (std::string bad = network_.weight_violation(c); !bad.empty()) in.fail("weights", where + ": " + bad);
+  in.vector_exact(state.accumulators, where + " accumulators");
+  in.vector_bounded(state.spiked, core.local_count, where + " spikes");
+  in.vector_exact(state.spiked_flag, where + " spike flags");
+  // update() clears only the flags of the listed spikes: the two must agree exactly.
+  bool flags_agree = static_cast<std::size_t>(std::count(state.spiked_flag.begin(), state.spiked_flag.end(), 1)) ==
+                         state.spiked.size() &&
+                     std::all_of(state.spiked_flag.begin(), state.spiked_flag.end(), [](std::uint8_t f) { return f <= 1; });
+  for (std::uint32_t local : state.spiked) flags_agree = flags_agree && local < core.local_count && state.spiked_flag[local] == 1;
+  if (!flags_agree) in.fail(where + " spikes and spike flags disagree");
+  in.vector_bounded(state.arrived_rows, plastic_row_count(core, plastic_), where + " rows");
+  for (std::uint32_t row : state.arrived_rows) {
+    const Core::ProjectionRows* held = core.rows_holding(row);
+    if (held == nullptr || !plastic_[held->projection]) {
+      in.fail(where + " rows: row " + std::to_string(row) + " is not a plastic row of the core");
+    }
+  }
+  if (state_stride_ > 0) {
+    in.vector_exact(state.synapse_state, where + " rule state");
+    if (std::string bad = first_non_finite(state.synapse_state, where + " rule state"); !bad.empty()) {
+      in.fail("rule_state", bad);
+    }
+  }
+  state.counts = in.counts();
+}
+
+void Simulator::read_in_flight(CheckpointReader& in, CoreId from, CoreId to, unsigned parity,
+                               std::vector<std::vector<std::uint32_t>>& routes_by_row, std::vector<std::uint32_t>& rows) {
+  const Core& core = network_.cores()[from];
+  const std::string where = "core " + std::to_string(from) + " outbox to core " + std::to_string(to);
+  in.vector_bounded(rows, core.routes_to_core[to], where);
+  // A message in an outbox of core `from` is one of its routes: it is found by (destination, row) among
+  // the routes sorted so, once the checkpoint holds any message of the core.
+  const auto destination_row = [&](std::uint32_t k) {
+    return std::pair<CoreId, std::uint32_t>(core.routes[k].core, core.routes[k].row);
+  };
+  std::vector<std::uint32_t>& sorted = routes_by_row[from];
+  if (!rows.empty() && sorted.empty()) {
+    sorted.resize(core.routes.size());
+    std::iota(sorted.begin(), sorted.end(), 0u);
+    std::sort(sorted.begin(), sorted.end(), [&](std::uint32_t a, std::uint32_t b) { return destination_row(a) < destination_row(b); });
+  }
+  for (std::uint32_t row : rows) {
+    if (row >= network_.cores()[to].rows()) in.fail(where + ": no row " + std::to_string(row));
+    const auto it = std::lower_bound(sorted.begin(), sorted.end(), std::pair(to, row),
+                                     [&](std::uint32_t k, const std::pair<CoreId, std::uint32_t>& wanted) {
+                                       return destination_row(k) < wanted;
+                                     });
+    if (it == sorted.end() || destination_row(*it) != std::pair(to, row)) {
+      in.fail(where + ": row " + std::to_string(row) + " is not fed from core " + std::to_string(from));
+    }
+    if (local(to)) outbox(parity, from, to).push_back(core.routes[*it]);
+  }
+}
+
+std::vector<std::byte> Simulator::load_image(std::vector<std::byte> image, const std::string& name,
+                                             const CheckpointExpectation& expected) {
+  CheckpointReader in(std::move(image), name);
+  const Tick tick = read_identity_and_tick(in, structure_hash(network_), expected);
+  const std::uint8_t pending = read_learn_pending(in, tick);
+  const std::uint64_t barriers = read_barriers(in, tick);
   // From here on the live state is overwritten; a refusal leaves it damaged until a checkpoint loads.
   damaged_ = true;
+  for (std::vector<RowMessage>& box : outboxes_) box.clear();
+  for (CoreState& state : core_state_) state.segment_activity.assign(state.segment_activity.size(), GroupActivity{});
   in.vector_exact(modulators_, "modulators");
   if (std::string bad = first_non_finite(modulators_, "modulator"); !bad.empty()) in.fail("modulators", bad);
   for (std::size_t g = 0; g < network_.group_count(); ++g) {
@@ -906,80 +1261,145 @@ std::vector<std::byte> Simulator::load_checkpoint_image(std::vector<std::byte> i
     StateReader reader(in, group.name());
     group.visit_state(reader);
   }
+  // Across ranks every rank reads the whole image and keeps its cores and the rows in flight to them.
+  const unsigned parity = static_cast<unsigned>((tick - 1) & 1);
+  std::vector<std::vector<std::uint32_t>> routes_by_row(cores_);
   std::vector<std::uint32_t> rows;
-  std::vector<std::uint32_t> routes_by_row;  // indices of core c's routes
+  CoreState scratch;
   for (CoreId c = 0; c < cores_; ++c) {
-    Core& core = network_.mutable_cores()[c];
-    CoreState& state = core_state_[c];
-    const std::string where = "core " + std::to_string(c);
-    in.vector_exact(core.weight, where + " weights");
-    if (std::string bad = network_.weight_violation(c); !bad.empty()) in.fail("weights", where + ": " + bad);
-    in.vector_exact(state.accumulators, where + " accumulators");
-    in.vector_bounded(state.spiked, core.local_count, where + " spikes");
-    in.vector_exact(state.spiked_flag, where + " spike flags");
-    // update() clears only the flags of the listed spikes: the two must agree exactly.
-    bool flags_agree = static_cast<std::size_t>(std::count(state.spiked_flag.begin(), state.spiked_flag.end(), 1)) ==
-                           state.spiked.size() &&
-                       std::all_of(state.spiked_flag.begin(), state.spiked_flag.end(), [](std::uint8_t f) { return f <= 1; });
-    for (std::uint32_t local : state.spiked) flags_agree = flags_agree && local < core.local_count && state.spiked_flag[local] == 1;
-    if (!flags_agree) in.fail(where + " spikes and spike flags disagree");
-    in.vector_bounded(state.arrived_rows, state.arrived_rows.capacity(), where + " rows");
-    for (std::uint32_t row : state.arrived_rows) {
-      const Core::ProjectionRows* held = core.rows_holding(row);
-      if (held == nullptr || !plastic_[held->projection]) {
-        in.fail(where + " rows: row " + std::to_string(row) + " is not a plastic row of the core");
-      }
-    }
-    if (state_stride_ > 0) {
-      in.vector_exact(state.synapse_state, where + " rule state");
-      if (std::string bad = first_non_finite(state.synapse_state, where + " rule state"); !bad.empty()) {
-        in.fail("rule_state", bad);
-      }
-    }
-    state.counts = in.counts();
-    state.segment_activity.assign(state.segment_activity.size(), GroupActivity{});
-    const unsigned parity = static_cast<unsigned>((tick - 1) & 1);
-    // A message in an outbox of core c is one of core c's routes: it is found by (destination, row)
-    // among the routes sorted so, once the checkpoint holds any message of the core.
-    const auto destination_row = [&](std::uint32_t k) {
-      return std::pair<CoreId, std::uint32_t>(core.routes[k].core, core.routes[k].row);
-    };
-    routes_by_row.clear();
-    for (CoreId to = 0; to < cores_; ++to) {
-      const std::string box_where = where + " outbox to core " + std::to_string(to);
-      in.vector_bounded(rows, core.routes_to_core[to], box_where);
-      outbox(parity ^ 1u, c, to).clear();
-      auto& box = outbox(parity, c, to);
-      box.clear();
-      if (!rows.empty() && routes_by_row.empty()) {
-        routes_by_row.resize(core.routes.size());
-        std::iota(routes_by_row.begin(), routes_by_row.end(), 0u);
-        std::sort(routes_by_row.begin(), routes_by_row.end(),
-                  [&](std::uint32_t a, std::uint32_t b) { return destination_row(a) < destination_row(b); });
-      }
-      for (std::uint32_t row : rows) {
-        if (row >= network_.cores()[to].rows()) in.fail(box_where + ": no row " + std::to_string(row));
-        const auto it = std::lower_bound(routes_by_row.begin(), routes_by_row.end(), std::pair(to, row),
-                                         [&](std::uint32_t k, const std::pair<CoreId, std::uint32_t>& wanted) {
-                                           return destination_row(k) < wanted;
-                                         });
-        if (it == routes_by_row.end() || destination_row(*it) != std::pair(to, row)) {
-          in.fail(box_where + ": row " + std::to_string(row) + " is not fed from core " + std::to_string(c));
-        }
-        box.push_back(core.routes[*it]);
-      }
-    }
+    read_core(in, c, scratch);
+    for (CoreId to = 0; to < cores_; ++to) read_in_flight(in, c, to, parity, routes_by_row, rows);
   }
-  // The io phase drains the ingress, which moves its tick on to the next; a hook that ended the run before
-  // the drain leaves it one behind.
-  const Tick entry_tick = in.i64();
-  if (entry_tick != tick && entry_tick != std::max<Tick>(tick - 1, 0)) {
-    in.fail("ingress_tick", std::to_string(entry_tick) + ", but the tick is " + std::to_string(tick));
-  }
+  const Tick entry_tick = read_ingress_tick(in, tick);
   std::vector<std::uint64_t> sequences;
   in.vector_bounded(sequences, ingress_.source_count(), "ingress sequence numbers");
   std::vector<std::byte> user = in.bytes();
   in.finish();
+  ingress_.set_entry_tick(entry_tick);
+  ingress_.restore_sequence_numbers(sequences);
+  tick_ = tick;
+  learn_pending_ = pending == 1;
+  barriers_ = barriers;
+  damaged_ = false;
+  return user;
+}
+
+std::vector<std::byte> Simulator::load_manifest(std::vector<std::byte> image, const std::string& name,
+                                                const CheckpointExpectation& expected) {
+  namespace fs = std::filesystem;
+  const std::uint64_t structure = structure_hash(network_);
+  CheckpointReader in(std::move(image), name, kCheckpointManifest);
+  const Tick tick = read_identity_and_tick(in, structure, expected);
+  const std::uint8_t pending = read_learn_pending(in, tick);
+  const std::uint64_t barriers = read_barriers(in, tick);
+  std::vector<double> modulators(modulators_.size());
+  in.vector_exact(modulators, "modulators");
+  if (std::string bad = first_non_finite(modulators, "modulator"); !bad.empty()) in.fail("modulators", bad);
+  const std::uint64_t generation = in.u64();
+  const std::uint64_t ranks = in.u64();
+  if (ranks == 0 || ranks > kMaxCores) {
+    in.fail("ranks", std::to_string(ranks) + " parts (1 to " + std::to_string(kMaxCores) + ")");
+  }
+  struct Part {
+    std::string file;
+    CoreId first = 0, end = 0;
+    std::uint64_t checksum = 0;
+    std::vector<std::byte> image;
+  };
+  std::vector<Part> parts(ranks);
+  CoreId covered = 0;  // the parts' core ranges cover [0, C) in rank order, without gap or overlap
+  for (std::size_t q = 0; q < ranks; ++q) {
+    Part& part = parts[q];
+    const std::string field = "parts[" + std::to_string(q) + "].";
+    part.file = in.string();
+    if (part.file.empty() || part.file == "." || part.file == ".." || part.file.find('/') != std::string::npos) {
+      in.fail(field + "file", "'" + part.file + "' is not the name of a file beside the manifest");
+    }
+    const std::uint64_t first = in.u64();
+    const std::uint64_t end = in.u64();
+    part.checksum = in.u64();
+    if (first != covered) {
+      in.fail(field + "first_core", std::to_string(first) + ", but the parts before it end at core " + std::to_string(covered) +
+                                        ": the parts' core ranges must cover the cores in order, without gap or overlap");
+    }
+    if (end < first || end > cores_) {
+      in.fail(field + "end_core", std::to_string(end) + " is outside cores [" + std::to_string(first) + ", " +
+                                      std::to_string(cores_) + "]");
+    }
+    part.first = static_cast<CoreId>(first);
+    part.end = static_cast<CoreId>(end);
+    covered = part.end;
+  }
+  if (covered != cores_) {
+    in.fail("parts[" + std::to_string(ranks - 1) + "].end_core",
+            std::to_string(covered) + ", but the network has " + std::to_string(cores_) + " cores: the parts miss cores");
+  }
+  const Tick entry_tick = read_ingress_tick(in, tick);
+  std::vector<std::uint64_t> sequences;
+  in.vector_bounded(sequences, ingress_.source_count(), "ingress sequence numbers");
+  std::vector<std::byte> user = in.bytes();
+  in.finish();
+  // The parts that hold this rank's cores, checked against the manifest before any state is overwritten.
+  const fs::path folder = fs::path(name).parent_path();
+  const auto needed = [&](const Part& part) { return part.first < part.end && part.first < end_core_ && first_core_ < part.end; };
+  for (std::size_t q = 0; q < ranks; ++q) {
+    Part& part = parts[q];
+    if (!needed(part)) continue;
+    const std::string field = "parts[" + std::to_string(q) + "].";
+    const fs::path file = folder / part.file;
+    try {
+      part.image = read_bounded_bytes(file, kCheckpointFileBound);
+    } catch (const std::exception& e) {
+      in.fail(field + "file", "part '" + file.string() + "' cannot be read: " + e.what());
+    }
+    if (const std::uint64_t sum = fnv1a(part.image); sum != part.checksum) {
+      in.fail(field + "checksum", "part '" + file.string() + "' has checksum " + std::to_string(sum) + ", the manifest names " +
+                                      std::to_string(part.checksum) + " (the part is damaged or belongs to another save)");
+    }
+  }
+  damaged_ = true;
+  for (std::vector<RowMessage>& box : outboxes_) box.clear();
+  for (CoreState& state : core_state_) state.segment_activity.assign(state.segment_activity.size(), GroupActivity{});
+  modulators_ = modulators;
+  const auto mine = neurons_of_cores(network_, first_core_, end_core_);
+  const unsigned parity = static_cast<unsigned>((tick - 1) & 1);
+  std::vector<std::vector<std::uint32_t>> routes_by_row(cores_);
+  std::vector<std::uint32_t> rows;
+  CoreState scratch;
+  for (std::size_t q = 0; q < ranks; ++q) {
+    Part& part = parts[q];
+    if (!needed(part)) continue;
+    CheckpointReader in_part(std::move(part.image), (folder / part.file).string(), kCheckpointPart);
+    if (read_identity_and_tick(in_part, structure, expected) != tick) {
+      in_part.fail("tick", "differs from manifest '" + name + "''s tick " + std::to_string(tick));
+    }
+    const auto expect = [&](const char* field, std::uint64_t wanted) {
+      const std::uint64_t stored = in_part.u64();
+      if (stored != wanted) {
+        in_part.fail(field, std::to_string(stored) + ", but manifest '" + name + "' names " + std::to_string(wanted) +
+                                " for it (a part of another save)");
+      }
+    };
+    expect("generation", generation);
+    expect("rank", q);
+    expect("ranks", ranks);
+    expect("first_core", part.first);
+    expect("end_core", part.end);
+    const auto held = neurons_of_cores(network_, part.first, part.end);
+    const std::pair<NeuronId, NeuronId> kept{std::max(held.first, mine.first), std::max(std::max(held.first, mine.first), std::min(held.second, mine.second))};
+    for (std::size_t g = 0; g < network_.group_count(); ++g) {
+      auto& group = network_.group(static_cast<GroupId>(g));
+      const auto [begin, end] = group_slice(group, held);
+      const auto [keep_begin, keep_end] = group_slice(group, kept);
+      StateSliceReader reader(in_part, group.name(), begin, end, keep_begin, keep_end);
+      group.visit_state(reader);
+    }
+    for (CoreId c = part.first; c < part.end; ++c) {
+      read_core(in_part, c, scratch);
+      for (CoreId from = 0; from < cores_; ++from) read_in_flight(in_part, from, c, parity, routes_by_row, rows);
+    }
+    in_part.finish();
+  }
   ingress_.set_entry_tick(entry_tick);
   ingress_.restore_sequence_numbers(sequences);
   tick_ = tick;

@@ -273,6 +273,28 @@ class Simulator {
   // Every rank's last sample of state probe `probe` gets the owners' values of its neurons; a collective.
   void share_probe_sample(std::size_t probe);
   void worker_loop(unsigned thread);
+
+  // Checkpoints (simulator.cc). A core's section, and the rows in flight from core `from` to core `to`.
+  void write_core(CheckpointWriter& out, CoreId c) const;
+  void write_in_flight(CheckpointWriter& out, CoreId from, CoreId to) const;
+  // Reads core c's section into its state, or into `scratch` when another rank owns c (checked, then
+  // dropped); `scratch` is only sized here.
+  void read_core(CheckpointReader& in, CoreId c, CoreState& scratch);
+  // Reads the rows in flight from `from` to `to` at `parity` and, if this rank owns `to`, restores them.
+  // `routes_by_row[from]` is filled on first use: `from`'s routes sorted by (destination, row).
+  void read_in_flight(CheckpointReader& in, CoreId from, CoreId to, unsigned parity,
+                      std::vector<std::vector<std::uint32_t>>& routes_by_row, std::vector<std::uint32_t>& rows);
+  void save_part_and_manifest(const std::filesystem::path& path, std::span<const std::byte> user,
+                              const RunIdentity& identity) const;
+  std::vector<std::byte> part_image(std::uint64_t generation, const RunIdentity& identity) const;
+  // Loads a one-process image or a manifest and its parts, on this rank alone.
+  std::vector<std::byte> load_any(std::vector<std::byte> image, const std::string& name, const CheckpointExpectation& expected);
+  std::vector<std::byte> load_image(std::vector<std::byte> image, const std::string& name, const CheckpointExpectation& expected);
+  std::vector<std::byte> load_manifest(std::vector<std::byte> image, const std::string& name,
+                                       const CheckpointExpectation& expected);
+  // Across ranks: runs `load` on every rank, and succeeds on all or fails on all (a collective).
+  std::vector<std::byte> load_collectively(const std::string& name, const std::function<std::vector<std::byte>()>& load);
+
   std::vector<RowMessage>& outbox(unsigned parity, CoreId from, CoreId to) {
     return outboxes_[(parity * cores_ + from) * cores_ + to];
   }

@@ -2,7 +2,11 @@
 // rank builds the same network, simulates its block of cores, and must give what one process gives.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <filesystem>
+#include <functional>
 #include <set>
 #include <string>
 #include <thread>
@@ -10,6 +14,8 @@
 
 #include "local_ranks_support.h"
 #include "kernels/stdp.h"
+#include "runtime/atomic_file.h"
+#include "runtime/bounded_file.h"
 #include "runtime/simulator.h"
 #include "runtime/workload_metrics.h"
 
@@ -199,14 +205,12 @@ TEST(Ranks, LearningGivesTheSpikesWeightsSnapshotsAndLedgerOfOneProcessOnEveryRa
   }
 }
 
-TEST(Ranks, RefusesCheckpointsAndIngressSourcesAcrossRanks) {
+TEST(Ranks, RefusesIngressSourcesAcrossRanks) {
   LocalJob job(2);
   runtime::Network network = make_static_network();
   runtime::Simulator sim(network, {.threads = 1, .ranks = &job.rank(1)});
   EXPECT_EQ(sim.first_local_core(), 4u);  // 9 cores: rank 0 runs [0, 4), rank 1 [4, 9)
   EXPECT_EQ(sim.end_local_core(), 9u);
-  EXPECT_THROW(sim.save_checkpoint(::testing::TempDir() + "ranks.ckpt"), ConfigError);
-  EXPECT_THROW(sim.load_checkpoint_image({}, "ranks.ckpt"), ConfigError);
   sim.ingress().add_source("sensor");
   try {
     sim.run(10);
@@ -216,6 +220,221 @@ TEST(Ranks, RefusesCheckpointsAndIngressSourcesAcrossRanks) {
                  "simulator: field 'ingress': 1 event source(s) feed this rank alone; event input is not distributed "
                  "across MPI ranks yet");
   }
+}
+
+// ---- checkpoints across ranks ---------------------------------------------------------------------
+
+namespace fs = std::filesystem;
+
+const runtime::RunIdentity kIdentity{23, 0xfeed, "ranks-resume"};
+constexpr Tick kSaveTick = 150;
+constexpr Tick kResumeTicks = 100;
+const std::vector<std::uint32_t> kProbed = {0, 37, 99, 150, 201, 299};  // lif neurons on several cores
+
+// What a run of the plastic network shows from the checkpoint tick on.
+struct ResumedOutcome {
+  std::vector<std::pair<Tick, NeuronId>> spikes;
+  std::vector<std::vector<float>> final_weights;
+  std::vector<float> snapshots;  // projection 1's weights every 25 ticks
+  std::vector<double> probed;    // lif's v at kProbed, every tick
+  runtime::Counts counts;
+  std::vector<runtime::Counts> core_counts;
+  std::vector<std::byte> user;
+  bool operator==(const ResumedOutcome&) const = default;
+};
+
+// Runs `job` as rank r of `ranks` threads (or in this process alone when ranks is 1); returns each rank's result.
+template <class Result>
+std::vector<Result> on_ranks(int ranks, const std::function<Result(runtime::RankExchange*)>& job) {
+  if (ranks == 1) return {job(nullptr)};
+  LocalJob local(ranks);
+  std::vector<Result> results(static_cast<std::size_t>(ranks));
+  std::vector<std::thread> threads;
+  for (int r = 0; r < ranks; ++r) {
+    threads.emplace_back([&, r] { results[static_cast<std::size_t>(r)] = job(&local.rank(r)); });
+  }
+  for (auto& t : threads) t.join();
+  return results;
+}
+
+// The plastic network's hooks: every spike from `from` on is recorded, and the reward follows the spikes.
+void add_plastic_hooks(runtime::Simulator& sim, ResumedOutcome& out, Tick from) {
+  sim.add_output_hook([&out, from](runtime::IoPhase& io) {
+    if (io.tick() < from) return;
+    for (NeuronId n : io.spikes()) out.spikes.emplace_back(io.tick(), n);
+  });
+  sim.add_input_hook([](runtime::IoPhase& io) {
+    io.set_modulator(0, static_cast<double>(io.spikes().size() % 3) - 1.0);
+  });
+}
+
+void finish_outcome(runtime::Simulator& sim, ResumedOutcome& out, const runtime::WeightMonitor& monitor,
+                    const runtime::StateProbe& probe, Tick from) {
+  sim.finish();
+  const runtime::Network& network = sim.network();
+  for (ProjectionId p = 0; p < network.projections().size(); ++p) out.final_weights.push_back(network.weights(p));
+  for (std::size_t k = 0; k < monitor.ticks().size(); ++k) {
+    if (monitor.ticks()[k] < from) continue;
+    const auto first = monitor.values().begin() + static_cast<std::ptrdiff_t>(k * monitor.synapses());
+    out.snapshots.insert(out.snapshots.end(), first, first + static_cast<std::ptrdiff_t>(monitor.synapses()));
+  }
+  for (std::size_t k = 0; k < probe.ticks().size(); ++k) {
+    if (probe.ticks()[k] < from) continue;
+    const auto first = probe.values().begin() + static_cast<std::ptrdiff_t>(k * kProbed.size());
+    out.probed.insert(out.probed.end(), first, first + static_cast<std::ptrdiff_t>(kProbed.size()));
+  }
+  out.counts = sim.counts();
+  for (runtime::CoreId c = 0; c < network.cores().size(); ++c) out.core_counts.push_back(sim.core_counts(c));
+}
+
+// One process, no checkpoint: kSaveTick + kResumeTicks ticks, seen from kSaveTick on.
+ResumedOutcome uninterrupted() {
+  runtime::Network network = make_plastic_network();
+  runtime::Simulator sim(network);
+  ResumedOutcome out;
+  add_plastic_hooks(sim, out, kSaveTick);
+  runtime::WeightMonitor& monitor = sim.add_weight_monitor(1, 25);
+  runtime::StateProbe& probe = sim.add_state_probe(1, "v", kProbed);
+  sim.run(kSaveTick);
+  sim.run(kResumeTicks);
+  finish_outcome(sim, out, monitor, probe, kSaveTick);
+  return out;
+}
+
+// The user section rank r saves: rank 0's is the one a resume returns.
+std::vector<std::byte> user_of(runtime::RankExchange* ranks) {
+  const int r = ranks == nullptr ? 0 : ranks->rank();
+  return std::vector<std::byte>(static_cast<std::size_t>(r) + 3, static_cast<std::byte>(0x40 + r));
+}
+
+// Runs kSaveTick ticks and saves at `path` (a collective across ranks). Returns the spikes at the last tick.
+std::size_t run_and_save(runtime::RankExchange* ranks, const fs::path& path, Tick ticks = kSaveTick) {
+  runtime::Network network = make_plastic_network();
+  runtime::Simulator sim(network, {.threads = 1, .ranks = ranks});
+  ResumedOutcome ignored;
+  add_plastic_hooks(sim, ignored, 0);
+  sim.run(ticks);
+  sim.save_checkpoint(path, user_of(ranks), kIdentity);
+  return sim.last_spikes().size();
+}
+
+ResumedOutcome resume(runtime::RankExchange* ranks, const fs::path& path, unsigned threads = 1) {
+  runtime::Network network = make_plastic_network();
+  runtime::Simulator sim(network, {.threads = threads, .ranks = ranks});
+  ResumedOutcome out;
+  add_plastic_hooks(sim, out, kSaveTick);
+  runtime::WeightMonitor& monitor = sim.add_weight_monitor(1, 25);
+  runtime::StateProbe& probe = sim.add_state_probe(1, "v", kProbed);
+  out.user = sim.load_checkpoint(path, {kIdentity, runtime::kMaxCheckpointTick});
+  EXPECT_EQ(sim.tick(), kSaveTick);
+  sim.run(kResumeTicks);
+  finish_outcome(sim, out, monitor, probe, kSaveTick);
+  return out;
+}
+
+class RankCheckpoints : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::path(::testing::TempDir()) / ("ganglion_rank_ckpt_" + std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::set<std::string> files(const fs::path& folder) const {
+    std::set<std::string> names;
+    for (const auto& entry : fs::directory_iterator(folder)) names.insert(entry.path().filename().string());
+    return names;
+  }
+  fs::path dir_;
+};
+
+TEST_F(RankCheckpoints, ASaveOnRanksResumesBitIdenticallyAtTheSameRanksInOneProcessAndAtOtherRanks) {
+  ResumedOutcome one = uninterrupted();
+  ASSERT_GT(one.spikes.size(), 500u);
+  EXPECT_GT(one.counts.learning_updates, 0u);
+  EXPECT_EQ(one.snapshots.size(), 4 * make_plastic_network().weights(1).size());  // ticks 150, 175, 200, 225
+  EXPECT_EQ(one.probed.size(), kProbed.size() * kResumeTicks);
+  one.user = user_of(nullptr);
+  for (int saved : {2, 3}) {
+    const fs::path folder = dir_ / ("saved_on_" + std::to_string(saved));
+    fs::create_directories(folder);
+    const fs::path path = folder / "state.ckpt";
+    const std::vector<std::size_t> last_spikes =
+        on_ranks<std::size_t>(saved, [&](runtime::RankExchange* ranks) { return run_and_save(ranks, path); });
+    // Spikes of the last tick before the save are rows in flight (delays 2 and 3) and the pending learn step.
+    ASSERT_GT(last_spikes[0], 0u);
+    std::set<std::string> expected = {"state.ckpt"};
+    for (int r = 0; r < saved; ++r) expected.insert("state.ckpt.g1.t150.part" + std::to_string(r));
+    EXPECT_EQ(files(folder), expected);
+    for (const auto& [resumed, threads] : {std::pair{saved, 1u}, {1, 1u}, {1, 2u}, {5 - saved, 1u}, {4, 2u}}) {
+      const std::vector<ResumedOutcome> outcomes = on_ranks<ResumedOutcome>(
+          resumed, [&](runtime::RankExchange* ranks) { return resume(ranks, path, threads); });
+      for (std::size_t r = 0; r < outcomes.size(); ++r) {
+        EXPECT_EQ(outcomes[r], one) << "saved on " << saved << " ranks, resumed on rank " << r << " of " << resumed
+                                    << " x " << threads << " threads";
+      }
+    }
+  }
+}
+
+TEST_F(RankCheckpoints, AOneProcessCheckpointResumesBitIdenticallyOnRanks) {
+  ResumedOutcome one = uninterrupted();
+  one.user = user_of(nullptr);
+  const fs::path path = dir_ / "one.ckpt";
+  run_and_save(nullptr, path);
+  for (int resumed : {2, 3}) {
+    const std::vector<ResumedOutcome> outcomes =
+        on_ranks<ResumedOutcome>(resumed, [&](runtime::RankExchange* ranks) { return resume(ranks, path); });
+    for (std::size_t r = 0; r < outcomes.size(); ++r) {
+      EXPECT_EQ(outcomes[r], one) << "rank " << r << " of " << resumed;
+    }
+  }
+}
+
+TEST_F(RankCheckpoints, ASaveThatNeverCompletedLeavesTheLastCompleteCheckpointAndTheNextSaveRemovesItsParts) {
+  ResumedOutcome one = uninterrupted();
+  one.user = user_of(nullptr);
+  const fs::path path = dir_ / "state.ckpt";
+  on_ranks<std::size_t>(2, [&](runtime::RankExchange* ranks) { return run_and_save(ranks, path); });
+  // A later save that ended between its parts and its manifest: parts of generation 2 that no manifest names.
+  const fs::path elsewhere = dir_ / "elsewhere";
+  fs::create_directories(elsewhere);
+  on_ranks<std::size_t>(2, [&](runtime::RankExchange* ranks) { return run_and_save(ranks, elsewhere / "state.ckpt", 200); });
+  for (int r = 0; r < 2; ++r) {
+    fs::copy_file(elsewhere / ("state.ckpt.g1.t200.part" + std::to_string(r)),
+                  dir_ / ("state.ckpt.g2.t200.part" + std::to_string(r)));
+  }
+  // Files that only look alike are not the checkpoint's.
+  for (const char* name : {"other.ckpt.g1.t150.part0", "state.ckpt.g1.t150.part0.bak", "state.ckpt.notes"}) {
+    runtime::write_file_atomically(dir_ / name, std::string_view("kept"));
+  }
+  for (int resumed : {2, 1}) {
+    for (const ResumedOutcome& outcome :
+         on_ranks<ResumedOutcome>(resumed, [&](runtime::RankExchange* ranks) { return resume(ranks, path); })) {
+      EXPECT_EQ(outcome, one) << "resumed on " << resumed;
+    }
+  }
+  // The next save takes a generation no file beside it carries, and then removes every part it does not name.
+  on_ranks<std::size_t>(3, [&](runtime::RankExchange* ranks) { return run_and_save(ranks, path, 180); });
+  EXPECT_EQ(files(dir_), (std::set<std::string>{"elsewhere", "other.ckpt.g1.t150.part0", "state.ckpt",
+                                                "state.ckpt.g1.t150.part0.bak", "state.ckpt.notes",
+                                                "state.ckpt.g3.t180.part0", "state.ckpt.g3.t180.part1",
+                                                "state.ckpt.g3.t180.part2"}));
+  runtime::Network network = make_plastic_network();
+  runtime::Simulator sim(network);
+  EXPECT_EQ(sim.load_checkpoint(path, {kIdentity, runtime::kMaxCheckpointTick}), user_of(nullptr));
+  EXPECT_EQ(sim.tick(), 180);
+}
+
+TEST_F(RankCheckpoints, OneProcessSavesTheSameBytesWithOrWithoutAJobOfOne) {
+  const fs::path alone = dir_ / "alone.ckpt";
+  const fs::path job_of_one = dir_ / "job.ckpt";
+  run_and_save(nullptr, alone);
+  LocalJob job(1);
+  run_and_save(&job.rank(0), job_of_one);
+  EXPECT_EQ(runtime::read_bounded_bytes(alone, runtime::kCheckpointFileBound),
+            runtime::read_bounded_bytes(job_of_one, runtime::kCheckpointFileBound));
+  EXPECT_EQ(files(dir_), (std::set<std::string>{"alone.ckpt", "job.ckpt"}));
 }
 
 }  // namespace
