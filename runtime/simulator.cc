@@ -1149,15 +1149,15 @@ std::vector<std::byte> Simulator::load_collectively(const std::string& name,
   } catch (const std::exception&) {
     error = std::current_exception();
   }
-  // Per rank: whether it refused, then whether its state is partly overwritten.
+  // Per rank: whether it refused, then whether its state changed (loaded, or partly overwritten).
   std::vector<std::uint64_t> refused(2 * ranks, 0);
   refused[me] = error ? 1 : 0;
-  refused[ranks + me] = damaged_ ? 1 : 0;
+  refused[ranks + me] = !error || damaged_ ? 1 : 0;
   ranks_->sum(refused);
-  // One rank's damage is the job's: no rank may run on with the others' state from another checkpoint.
-  if (std::any_of(refused.begin() + static_cast<std::ptrdiff_t>(ranks), refused.end(), [](std::uint64_t d) { return d != 0; })) {
-    damaged_ = true;
-  }
+  const auto any = [](auto first, auto last) { return std::any_of(first, last, [](std::uint64_t v) { return v != 0; }); };
+  const auto middle = refused.begin() + static_cast<std::ptrdiff_t>(ranks);
+  // A refusal anywhere after a change anywhere leaves the job's state mixed: no rank may run on.
+  if (any(refused.begin(), middle) && any(middle, refused.end())) damaged_ = true;
   if (error) std::rethrow_exception(error);
   for (std::size_t q = 0; q < ranks; ++q) {
     if (refused[q] != 0) {

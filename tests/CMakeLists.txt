@@ -50,6 +50,7 @@ ganglion_test_suite(runtime
     network_test.cc
     numerical_warnings_test.cc
     random_test.cc
+    rank_checkpoint_validation_test.cc
     rank_exchange_test.cc
     recording_test.cc
     registry_test.cc
