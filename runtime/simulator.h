@@ -61,9 +61,31 @@
 // Network holds the one-process weights. A state probe's sample takes each neuron's value from its owner
 // (one RankExchange::sum of the values' bits a probe and tick). These collectives need every rank to add
 // the same monitors and probes, in the same order, and to call finish() at the same point, as programs
-// that build the same description do. Not distributed yet, and refused with a ConfigError: checkpoints, and
-// ingress sources (their events would reach one rank only). inject() into another rank's core is ignored
-// there (every rank runs the same hooks, and the owner injects it).
+// that build the same description do. Not distributed yet, and refused with a ConfigError: ingress sources
+// (their events would reach one rank only). inject() into another rank's core is ignored there (every rank
+// runs the same hooks, and the owner injects it).
+//
+// Checkpoints across ranks. save_checkpoint is a collective. Each rank writes a part, "<name>.g<G>.t<T>.part<R>"
+// beside `path` (G: a generation no file there carries yet, T: the tick), holding what it owns: its cores'
+// sections (weights, accumulators, spikes and flags, delivered rows, rule state, ledger), the rows in flight
+// to its cores from every core (what its next deliver reads), and its neurons' values of every group's state
+// fields (the slice of each field on its cores; a group that spans ranks has a slice in each part). Once the
+// sum of the ranks' "written" flags says every part is durable, rank 0 writes `path` itself as a manifest:
+// the identity, the tick, what every rank holds alike (the pending learn step, barriers, modulators, the
+// ingress tick and sequence numbers), rank 0's user section, and per part its file name, core range and
+// FNV-1a checksum. A save that fails or is cut off before the manifest is renamed into place leaves the
+// previous manifest and its parts as they were: the last complete checkpoint is kept. After the new manifest,
+// rank 0 removes the part files of `path` that it does not name (those matching the pattern, nothing else).
+// Parts and manifest are found through a shared folder: every rank must see `path`'s folder.
+// load_checkpoint takes a manifest or a one-process image, in one process or on any number of ranks: a rank
+// reads the manifest and the parts holding any of its cores (one process reads all), and keeps its cores and
+// its neurons' values; from a one-process image each rank keeps its cores. Every check of a one-process load
+// applies to each part; the manifest's own (its identity and tick, a rank count of 0, core ranges that do not
+// cover the cores in order, a part that is missing or whose checksum differs, checked before any state is
+// overwritten) and a part's (another save's generation, rank or core range than the manifest names) are
+// ConfigErrors naming the file and field. If any rank refuses, every rank throws, and if any rank's state
+// changed, every rank is damaged (it aborts on run or save until a checkpoint loads), so no rank runs on
+// alone. After a load every rank holds the owners' weights and ledgers, as after finish().
 //
 // Misuse aborts (runtime/check.h): a Simulator over a Network that NetworkBuilder::build() did not
 // make, and, from a hook during a run, run(), finish(), load_checkpoint() or adding a hook, monitor or
@@ -219,10 +241,13 @@ class Simulator {
 
   // Whole-state checkpoint; `user` is an opaque section the app saves beside it (its own loop state), and
   // `identity` names the run it belongs to. The bytes are a function of the state alone (no padding, no
-  // time), so the same state always gives the same file.
+  // time), so the same state always gives the same file. Across ranks a collective writing a part per rank
+  // and a manifest at `path` (see "Checkpoints across ranks"); a failure on any rank is a ConfigError on
+  // every rank, and the last complete checkpoint is kept.
   void save_checkpoint(const std::filesystem::path& path, std::span<const std::byte> user = {},
                        const RunIdentity& identity = {}) const;
-  // Restores a checkpoint made from the same network description and run; returns the user section.
+  // Restores a checkpoint made from the same network description and run, one process's or a manifest of
+  // any number of ranks' parts (across ranks, a collective); returns the user section (rank 0's).
   // The file is read through read_bounded_file (kCheckpointFileBound) and every field is checked: the
   // identity equals `expected.identity`; 0 <= tick <= expected.max_tick, the barrier count equals the tick and
   // the ingress tick is the tick or the one before; modulators, weights and rule state are finite, weights inside their rule's clip
@@ -230,7 +255,8 @@ class Simulator {
   // ConfigError naming the file and the field; it leaves the state partly overwritten, so the Simulator
   // then refuses to run or save (an abort) until a checkpoint loads.
   std::vector<std::byte> load_checkpoint(const std::filesystem::path& path, const CheckpointExpectation& expected = {});
-  // The same from a checkpoint image in memory; `name` stands in for the file name in errors.
+  // The same from a checkpoint image in memory; `name` stands in for the file name in errors (and a
+  // manifest's parts are read from its folder).
   std::vector<std::byte> load_checkpoint_image(std::vector<std::byte> image, const std::string& name,
                                                const CheckpointExpectation& expected = {});
 
