@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "runtime/atomic_file.h"
+#include "runtime/bounded_file.h"
 
 namespace ganglion::runtime {
 namespace {
@@ -37,6 +38,24 @@ void write_npy_array(const std::filesystem::path& path, std::span<const T> data,
   bytes += header;
   bytes.append(reinterpret_cast<const char*>(data.data()), data.size() * sizeof(T));
   write_file_atomically(path, bytes);
+}
+
+// Reads a vector of at most `bound` elements, and never more than a checkpoint file could hold.
+template <class T>
+void read_vector(CheckpointReader& in, std::vector<T>& v, std::uint64_t bound, const std::string& field) {
+  const std::uint64_t most = std::min<std::uint64_t>(bound, kCheckpointFileBound.max_bytes / sizeof(T));
+  in.vector_bounded(v, static_cast<std::size_t>(most), field);
+}
+
+// Ticks in [0, next_tick), strictly ascending.
+void check_sample_ticks(const CheckpointReader& in, const std::vector<Tick>& ticks, Tick next_tick,
+                        const std::string& field) {
+  for (std::size_t s = 0; s < ticks.size(); ++s) {
+    if (ticks[s] < 0 || ticks[s] >= next_tick || (s > 0 && ticks[s] <= ticks[s - 1])) {
+      in.fail(field, "sample " + std::to_string(s) + " is at tick " + std::to_string(ticks[s]) +
+                         ", not after the one before and before tick " + std::to_string(next_tick));
+    }
+  }
 }
 
 }  // namespace
@@ -79,6 +98,37 @@ void SpikeMonitor::record(Tick tick, std::span<const NeuronId> spikes) {
   auto lo = std::lower_bound(spikes.begin(), spikes.end(), first);
   auto hi = std::lower_bound(lo, spikes.end(), last);
   for (auto it = lo; it != hi; ++it) spikes_.push_back({tick, *it - first});
+}
+
+void SpikeMonitor::save(CheckpointWriter& out) const {
+  out.u64(spikes_.size());
+  for (const SpikeRecord& r : spikes_) {
+    out.i64(r.tick);
+    out.u64(r.neuron);
+  }
+}
+
+void SpikeMonitor::restore(CheckpointReader& in, Tick next_tick, const std::string& field) {
+  const std::uint64_t count = in.u64();
+  const Tick window = std::max<Tick>(0, std::min(end_, next_tick) - begin_);
+  if (count > static_cast<std::uint64_t>(window) * group_.size() || count > kCheckpointFileBound.max_bytes / 16) {
+    in.fail(field + ".spikes", std::to_string(count) + " spikes, more than " + std::to_string(group_.size()) +
+                                   " neurons can fire in the " + std::to_string(window) + " ticks recorded");
+  }
+  std::vector<SpikeRecord> spikes(count);
+  for (std::uint64_t k = 0; k < count; ++k) {
+    const Tick tick = in.i64();
+    const std::uint64_t neuron = in.u64();
+    if (tick < begin_ || tick >= std::min(end_, next_tick) || neuron >= group_.size() ||
+        (k > 0 && (tick < spikes[k - 1].tick || (tick == spikes[k - 1].tick && neuron <= spikes[k - 1].neuron)))) {
+      in.fail(field + ".spikes", "spike " + std::to_string(k) + " (tick " + std::to_string(tick) + ", neuron " +
+                                     std::to_string(neuron) + ") is out of order or outside the group of " +
+                                     std::to_string(group_.size()) + " and the ticks [" + std::to_string(begin_) +
+                                     ", " + std::to_string(std::min(end_, next_tick)) + ")");
+    }
+    spikes[k] = {tick, static_cast<std::uint32_t>(neuron)};
+  }
+  spikes_ = std::move(spikes);
 }
 
 void SpikeMonitor::write_csv(const std::filesystem::path& path) const {
@@ -172,6 +222,27 @@ void StateProbe::sample(Tick tick) {
       ref_);
 }
 
+void StateProbe::save(CheckpointWriter& out) const {
+  out.vector(ticks_);
+  out.vector(values_);
+}
+
+void StateProbe::restore(CheckpointReader& in, Tick next_tick, const std::string& field) {
+  std::vector<Tick> ticks;
+  std::vector<double> values;
+  read_vector(in, ticks, static_cast<std::uint64_t>(std::max<Tick>(next_tick, 0)), field + ".ticks");
+  check_sample_ticks(in, ticks, next_tick, field + ".ticks");
+  read_vector(in, values, ticks.size() * neurons_.size(), field + ".values");
+  if (values.size() != ticks.size() * neurons_.size()) {
+    in.fail(field + ".values", std::to_string(values.size()) + " values, " +
+                                   std::to_string(ticks.size() * neurons_.size()) + " expected (" +
+                                   std::to_string(ticks.size()) + " samples of " + std::to_string(neurons_.size()) +
+                                   " neurons)");
+  }
+  ticks_ = std::move(ticks);
+  values_ = std::move(values);
+}
+
 void StateProbe::write_csv(const std::filesystem::path& path) const {
   std::string text = "tick";
   for (auto n : neurons_) text += "," + field_ + "[" + std::to_string(n) + "]";
@@ -222,6 +293,30 @@ void WeightMonitor::sample(Tick tick) {
   ticks_.push_back(tick);
   const std::vector<Core>& cores = network_.cores();
   for (const Network::SynapseSlot& slot : where_) values_.push_back(cores[slot.core].weight[slot.index]);
+}
+
+void WeightMonitor::save(CheckpointWriter& out) const {
+  out.vector(ticks_);
+  out.vector(values_);
+}
+
+void WeightMonitor::restore(CheckpointReader& in, Tick next_tick, const std::string& field) {
+  std::vector<Tick> ticks;
+  std::vector<float> values;
+  read_vector(in, ticks, static_cast<std::uint64_t>(std::max<Tick>(next_tick, 0)), field + ".ticks");
+  check_sample_ticks(in, ticks, next_tick, field + ".ticks");
+  for (const Tick t : ticks) {
+    if (t % every_ != 0) in.fail(field + ".ticks", "snapshot at tick " + std::to_string(t) + ", not a multiple of every " + std::to_string(every_));
+  }
+  read_vector(in, values, ticks.size() * where_.size(), field + ".values");
+  if (values.size() != ticks.size() * where_.size()) {
+    in.fail(field + ".values", std::to_string(values.size()) + " weights, " +
+                                   std::to_string(ticks.size() * where_.size()) + " expected (" +
+                                   std::to_string(ticks.size()) + " snapshots of " + std::to_string(where_.size()) +
+                                   " synapses)");
+  }
+  ticks_ = std::move(ticks);
+  values_ = std::move(values);
 }
 
 nlohmann::json WeightMonitor::sidecar(const char* format) const {

@@ -15,6 +15,14 @@
 // A weight snapshot labelled tick t is taken in the io phase of t: the weights tick t delivered with, after
 // the learn steps of every tick before t (so the snapshot at tick 0 is the initial weights). Final weights,
 // after the last learn step, are Network::weights() after Simulator::finish().
+//
+// Checkpoints. save(out) writes what a monitor or probe holds into a checkpoint's user section
+// (runtime/checkpoint_format.h); restore(in, next_tick, field) replaces it with what save() wrote, so a resumed
+// run's files are those of an uninterrupted one. restore() checks what it reads against the recorder it
+// restores, before it keeps any of it: every tick is below next_tick (the tick the checkpoint resumes at) and
+// the ticks are in order (a spike monitor's inside its window, a weight monitor's multiples of its every),
+// neurons are inside the group, and there is one value per sample and neuron (or synapse). A refusal is the
+// reader's ConfigError, "checkpoint <file>: field '<field>.<part>': <what>".
 #pragma once
 
 #include <cstdint>
@@ -26,6 +34,7 @@
 #include <variant>
 #include <vector>
 
+#include "runtime/checkpoint_format.h"
 #include "runtime/network.h"
 #include "runtime/neuron_model.h"
 #include "runtime/types.h"
@@ -47,6 +56,8 @@ class SpikeMonitor {
   const std::vector<SpikeRecord>& spikes() const { return spikes_; }
   const GroupBase& group() const { return group_; }
   void clear() { spikes_.clear(); }
+  void save(CheckpointWriter& out) const;
+  void restore(CheckpointReader& in, Tick next_tick, const std::string& field);
 
   void write_csv(const std::filesystem::path& path) const;
   void write_npy(const std::filesystem::path& path) const;
@@ -69,6 +80,8 @@ class StateProbe {
   const std::vector<double>& values() const { return values_; }
   const std::vector<std::uint32_t>& neurons() const { return neurons_; }
   const std::string& field() const { return field_; }
+  void save(CheckpointWriter& out) const;
+  void restore(CheckpointReader& in, Tick next_tick, const std::string& field);
   // The last sample's values, one per neuron (empty before the first sample): across MPI ranks the
   // Simulator replaces those of other ranks' neurons with their owners'.
   std::span<double> last_sample() {
@@ -105,6 +118,8 @@ class WeightMonitor {
   std::size_t synapses() const { return where_.size(); }
   ProjectionId projection() const { return projection_; }
   Tick every() const { return every_; }
+  void save(CheckpointWriter& out) const;
+  void restore(CheckpointReader& in, Tick next_tick, const std::string& field);
 
   void write_csv(const std::filesystem::path& path) const;
   void write_npy(const std::filesystem::path& path) const;

@@ -1,5 +1,7 @@
 #include "runtime/run_folder.h"
 
+#include <cstdio>
+#include <span>
 #include <string>
 #include <system_error>
 
@@ -66,6 +68,27 @@ void open_run_folder(const std::filesystem::path& dir, ExistingFolder existing, 
   fs::create_directories(dir);
   const nlohmann::json marker = {{"format", kOwnerFormat}, {"program", owner.program}, {"command", owner.command}};
   write_file_atomically(dir / kOwnerFile, marker.dump(2) + "\n");
+}
+
+std::string new_run_id(std::string_view text) {
+  char id[17];
+  std::snprintf(id, sizeof id, "%016llx",
+                static_cast<unsigned long long>(fnv1a(std::as_bytes(std::span(text.data(), text.size())))));
+  return id;
+}
+
+RunIdentity run_identity(nlohmann::json identifying, const std::filesystem::path& file, std::string_view program) {
+  if (!identifying.contains("run_id") || !identifying["run_id"].is_string()) {
+    throw ConfigError(file.string(), "run_id",
+                      "missing: the folder was made by an older " + std::string(program) + "; start a new run");
+  }
+  RunIdentity identity;
+  identity.run_id = identifying["run_id"].get<std::string>();
+  identifying.erase("run_id");
+  identity.seed = identifying.at("seed").get<std::uint64_t>();
+  const std::string text = identifying.dump();
+  identity.config_digest = fnv1a(std::as_bytes(std::span(text.data(), text.size())));
+  return identity;
 }
 
 }  // namespace ganglion::runtime

@@ -20,12 +20,23 @@
 //   when made_by.json is unreadable or malformed: a ConfigError at FILE:LINE:COL naming the field
 //   ("made_by.json:3:14: field 'program': expected a string, found a list"). The file is read with
 //   read_json_file (runtime/config_tree.h) within kRunConfigFileBound.
+//   new_run_id(text) is a run folder's run_id: the 16 hex digits of fnv1a(text), where `text` is what the run
+//   is (its configuration), with no time and no path, so the same command gives the same id.
+//   run_identity(identifying, file, program) is what the folder's checkpoints must carry
+//   (runtime/checkpoint_format.h): `identifying` is the run's configuration as a JSON object with its "seed"
+//   and "run_id"; the identity is that seed, the fnv1a of the object's compact dump without run_id, and the
+//   run_id. An object without a string run_id is a ConfigError naming `file` and the field: "missing: the
+//   folder was made by an older PROGRAM; start a new run".
 #pragma once
 
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <string_view>
 
+#include <nlohmann/json_fwd.hpp>
+
+#include "runtime/checkpoint_format.h"
 #include "runtime/types.h"
 
 namespace ganglion::runtime {
@@ -50,5 +61,8 @@ void open_run_folder(const std::filesystem::path& dir, ExistingFolder existing, 
 // The folder's recorded owner; nullopt when it has no made_by.json.
 std::optional<RunFolderOwner> run_folder_owner(const std::filesystem::path& dir);
 void check_run_folder_owner(const std::filesystem::path& dir, const std::string& program);
+
+std::string new_run_id(std::string_view text);
+RunIdentity run_identity(nlohmann::json identifying, const std::filesystem::path& file, std::string_view program);
 
 }  // namespace ganglion::runtime

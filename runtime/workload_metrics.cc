@@ -92,6 +92,53 @@ void SynapticOperationObserver::on_io(IoPhase& io) {
 
 void SynapticOperationObserver::combine_ranks() { simulator_.sum_over_ranks(plastic_effective_); }
 
+void SynapticOperationObserver::save(CheckpointWriter& out) const {
+  std::vector<std::uint64_t> plastic = plastic_effective_;
+  simulator_.sum_over_ranks(plastic);
+  out.vector(delivered_);
+  out.vector(plastic);
+  out.vector(previous_);
+  out.u64(network_.group_count());
+  for (GroupId g = 0; g < network_.group_count(); ++g) {
+    const GroupActivity now = simulator_.group_activity(g);
+    const GroupActivity before = carried_activity(g);
+    out.u64(now.spikes + before.spikes);
+    out.u64(now.updates_active + before.updates_active);
+    out.u64(now.updates_inactive + before.updates_inactive);
+  }
+}
+
+void SynapticOperationObserver::restore(CheckpointReader& in) {
+  std::vector<std::uint64_t> delivered(delivered_.size()), plastic(plastic_effective_.size());
+  in.vector_exact(delivered, "metrics.delivered");
+  in.vector_exact(plastic, "metrics.plastic_effective");
+  std::vector<NeuronId> previous;
+  in.vector_bounded(previous, network_.neuron_count(), "metrics.last_spikes");
+  for (std::size_t k = 0; k < previous.size(); ++k) {
+    if (previous[k] >= network_.neuron_count() || (k > 0 && previous[k] <= previous[k - 1])) {
+      in.fail("metrics.last_spikes", "spike " + std::to_string(k) + " names neuron " + std::to_string(previous[k]) +
+                                         ", out of order or outside the " + std::to_string(network_.neuron_count()) +
+                                         " neurons");
+    }
+  }
+  const std::uint64_t groups = in.u64();
+  if (groups != network_.group_count()) {
+    in.fail("metrics.groups", std::to_string(groups) + " stored, the network has " +
+                                  std::to_string(network_.group_count()));
+  }
+  std::vector<GroupActivity> carried(groups);
+  for (GroupActivity& a : carried) {
+    a.spikes = in.u64();
+    a.updates_active = in.u64();
+    a.updates_inactive = in.u64();
+  }
+  delivered_ = std::move(delivered);
+  plastic_effective_ = simulator_.simulates(0) ? std::move(plastic)
+                                                          : std::vector<std::uint64_t>(plastic_effective_.size(), 0);
+  previous_ = std::move(previous);
+  carried_activity_ = std::move(carried);
+}
+
 SynapticOperations& SynapticOperations::operator+=(const SynapticOperations& o) {
   dense += o.dense;
   effective_macs += o.effective_macs;
@@ -117,7 +164,11 @@ WorkloadMetrics workload_metrics(Network& network, const Simulator& simulator,
   std::uint64_t activations = 0, active_spikes = 0;
   for (GroupId g = 0; g < network.group_count(); ++g) {
     GroupBase& group = network.group(g);
-    const GroupActivity activity = simulator.group_activity(g);
+    GroupActivity activity = simulator.group_activity(g);
+    const GroupActivity carried = observer.carried_activity(g);
+    activity.spikes += carried.spikes;
+    activity.updates_active += carried.updates_active;
+    activity.updates_inactive += carried.updates_inactive;
     GroupMetrics gm;
     gm.name = group.name();
     gm.model = std::string(group.model());

@@ -55,6 +55,14 @@
 // ranks (SimulatorOptions::ranks) a rank holds only its own cores' learned weights, so each counts the rows
 // its cores received; combine_ranks(), which every rank calls at the same point once the run is over (after
 // Simulator::finish()), sums the counts over the ranks, giving every rank the one-process figures.
+// Checkpoints: save(out) writes, into a checkpoint user section being made (runtime/checkpoint_format.h), what
+// the observer counted so far and each group's activity (Simulator::group_activity, which a checkpoint does
+// not hold) with what a restore carried before; across ranks it is a collective, called at the same point on
+// every rank between runs, and sums the plastic counts first, so every rank writes the same. restore(in)
+// reads it back after Simulator::load_checkpoint, checking every count against the network (one per neuron,
+// projection and group; the last tick's spikes ascending neuron ids); the rank that simulates core 0 holds
+// the carried plastic counts, so combine_ranks() still gives the job's totals. carried_activity(g) is group
+// g's activity before the restore (zero without one); workload_metrics() adds it to Simulator::group_activity.
 #pragma once
 
 #include <cstddef>
@@ -83,6 +91,11 @@ class SynapticOperationObserver {
   const std::vector<std::uint64_t>& plastic_effective_operations() const { return plastic_effective_; }
   // A collective across the simulator's ranks (see above); nothing in one process.
   void combine_ranks();
+  void save(CheckpointWriter& out) const;
+  void restore(CheckpointReader& in);
+  GroupActivity carried_activity(GroupId group) const {
+    return carried_activity_.empty() ? GroupActivity{} : carried_activity_.at(group);
+  }
 
  private:
   struct PlasticRow {
@@ -99,6 +112,7 @@ class SynapticOperationObserver {
   std::vector<NeuronId> previous_;            // spikes of the last tick, delivered by the next
   std::vector<std::uint64_t> delivered_;
   std::vector<std::uint64_t> plastic_effective_;
+  std::vector<GroupActivity> carried_activity_;  // per group, from a restore; empty without one
 };
 
 // NeuroBench's split of synaptic operations, plus the ledger's count (`delivered`).

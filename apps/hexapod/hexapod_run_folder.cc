@@ -10,6 +10,7 @@
 #include "runtime/bounded_file.h"
 #include "runtime/config_tree.h"
 #include "runtime/energy_report.h"
+#include "runtime/run_folder.h"
 #include "runtime/stop_signals.h"
 
 namespace ganglion::apps::hexapod {
@@ -43,24 +44,11 @@ json energy_json(const runtime::Counts& counts, const std::vector<runtime::Energ
 }
 
 std::string new_run_id(const json& config_file, const json& calibration) {
-  const std::string text = config_file.dump() + "\n" + calibration.dump();
-  char id[17];
-  std::snprintf(id, sizeof id, "%016llx",
-                static_cast<unsigned long long>(runtime::fnv1a(std::as_bytes(std::span(text.data(), text.size())))));
-  return id;
+  return runtime::new_run_id(config_file.dump() + "\n" + calibration.dump());
 }
 
 runtime::RunIdentity run_identity(json config_file, const fs::path& file) {
-  if (!config_file.contains("run_id") || !config_file["run_id"].is_string()) {
-    throw ConfigError(file.string(), "run_id", "missing: the folder was made by an older ganglion-hexapod; start a new run");
-  }
-  runtime::RunIdentity identity;
-  identity.run_id = config_file["run_id"].get<std::string>();
-  config_file.erase("run_id");
-  identity.seed = config_file.at("seed").get<std::uint64_t>();
-  const std::string text = config_file.dump();
-  identity.config_digest = runtime::fnv1a(std::as_bytes(std::span(text.data(), text.size())));
-  return identity;
+  return runtime::run_identity(std::move(config_file), file, "ganglion-hexapod");
 }
 
 LogOffsets read_offsets(std::span<const std::byte> extra, const fs::path& dir) {

@@ -9,10 +9,10 @@
 //   read_run_state(file)  status.json's "state", read as a located tree (runtime/config_tree.h): a damaged file,
 //                       or a state that is not one of the three, is a ConfigError at FILE:LINE:COL naming it.
 //   energy_json(counts, profiles)  the energy report of `counts` priced with each profile.
-//   new_run_id(config, calibration)  a digest of the configuration and of what the body measured when it was
-//                       calibrated: no time and no path, so the same command gives the same folder.
-//   run_identity(config, file)  what the folder's checkpoints must carry: seed, digest of config.json
-//                       without its run_id, and the run_id (ConfigError naming `file` when it has none).
+//   new_run_id(config, calibration)  runtime::new_run_id (runtime/run_folder.h) of the configuration and of
+//                       what the body measured when it was calibrated.
+//   run_identity(config, file)  runtime::run_identity of config.json: seed, digest of config.json without its
+//                       run_id, and the run_id (ConfigError naming `file` when it has none).
 //   RunFolderLog(dir, resume, offsets, ...)  ticks.csv and spikes.csv. A new run writes their headers; a
 //                       resume cuts them at the checkpoint's byte offsets (read_offsets checks that each
 //                       lies within its file, so a forged offset cannot pad a file with NUL bytes) and

@@ -2,16 +2,30 @@
 // A model file ending in .nir is a NIR graph instead: apps/run/nir_command.h has its flags (docs/nir.md).
 //
 //   ganglion-run CIRCUIT --ticks N --out DIR [--seed S] [--threads T|auto] [--realtime PERIOD]
-//                [--plugin PATH]... [--set NAME=VALUE]... [--force] [--serve [ADDR:]PORT] [--quiet]
+//                [--plugin PATH]... [--set NAME=VALUE]... [--checkpoint-every TICKS] [--force]
+//                [--serve [ADDR:]PORT] [--quiet]
+//   ganglion-run CIRCUIT --resume DIR [--threads T|auto] [--realtime PERIOD] [--serve [ADDR:]PORT] [--quiet]
 //
 // Writes into DIR: what the circuit's recorders name, actuators.csv when it binds actuators,
 // final_weights.csv when it has plastic connections (kernels/circuit/session.h), energy.json
 // (runtime/energy_report.h, with NeuroBench's "metrics" of runtime/workload_metrics.h), config.json (the
-// resolved circuit and the run's flags), and with --serve the dashboard's control token, dashboard_token
-// (apps/run/run_dashboard.h).
+// resolved circuit, the run's flags, its run_id and state: running, stopped or finished), and with --serve
+// the dashboard's control token, dashboard_token (apps/run/run_dashboard.h).
+// Checkpoints. With --checkpoint-every TICKS, config.json is written before the first tick, and
+// DIR/checkpoint.bin (Simulator::save_checkpoint, atomic) after every TICKS ticks and when a stop (a signal,
+// the dashboard) ends the run early; its user section is CircuitSession::save_state, the recorders' data so
+// far, and its identity (RunIdentity) is the seed, a digest of what makes the run's results (the resolved
+// circuit, the seed, --ticks and the plug-ins' names and versions) and the run_id. `--resume DIR` takes the
+// flags from DIR/config.json, refuses a circuit whose resolved form differs from the one recorded there
+// (naming the first field that does), loads the checkpoint (refusing one of another run, naming the field)
+// and runs on to the recorded --ticks: the files it writes are byte for byte those of an uninterrupted run,
+// config.json aside (its state, and resumed_at, the ticks it resumed at). The user section also carries
+// what energy.json's metrics count (SynapticOperationObserver::save). Every rank saves and loads the
+// checkpoint (collectives); rank 0 alone writes the other files.
 // Prints the energy report. Exit codes: 0 success; 1 the run failed (I/O, a runtime error);
-// 2 usage error (flags, printed as apps/common/cli.h does, or a busy --out folder); 3 the circuit, a plug-in
-// or an energy profile was rejected.
+// 2 usage error (flags, printed as apps/common/cli.h does, a busy --out folder, or a --resume folder that
+// cannot go on); 3 the circuit, a plug-in, an energy profile or a checkpoint was rejected; after a
+// SIGINT/SIGTERM stop, 130/143 (runtime/stop_signals.h).
 #include <algorithm>
 #include <charconv>
 #include <chrono>
@@ -31,6 +45,8 @@
 #include "kernels/builtin_registry.h"
 #include "kernels/circuit/circuit.h"
 #include "kernels/circuit/plugin_loader.h"
+#include "runtime/atomic_file.h"
+#include "runtime/bounded_file.h"
 #include "runtime/energy_profile.h"
 #include "runtime/energy_report.h"
 #include "runtime/integer_flag.h"
@@ -68,7 +84,12 @@ struct Options {
   bool quiet = false;
   bool force = false;  // --force: empty an existing --out folder instead of refusing it
   std::optional<std::string> serve;  // --serve [ADDR:]PORT
+  std::int64_t checkpoint_every = 0;  // 0: no checkpoints
+  fs::path resume;                    // --resume DIR, or empty for a new run
 };
+
+constexpr const char* kCheckpointFile = "checkpoint.bin";
+constexpr const char* kUserSectionTag = "ganglion-run circuit 1";  // the first field of the checkpoint's user section
 
 constexpr double kMaxPeriodNs = 3.6e12;  // an hour a tick
 
@@ -118,13 +139,25 @@ std::optional<int> parse(const std::vector<std::string>& args, Options& o) {
   std::vector<std::string> plugins, overrides;
   std::string serve;
   app.add_option("CIRCUIT", o.circuit, "the circuit file (YAML)")->required()->type_name("");
-  cli::add_integer<std::int64_t>(app, "--ticks", o.ticks, 1, runtime::kMaxTicks, "ticks to run, in [1, 2^40]")
-      ->required();
-  app.add_option("--out", o.out,
-                 "run folder; created if missing, refused (exit 2) if it holds anything. Nothing is written outside it.")
-      ->check(cli::not_a_flag())
-      ->required()
-      ->type_name("DIR");
+  CLI::Option* ticks_flag =
+      cli::add_integer<std::int64_t>(app, "--ticks", o.ticks, 1, runtime::kMaxTicks, "ticks to run, in [1, 2^40]");
+  CLI::Option* out_flag =
+      app.add_option("--out", o.out,
+                     "run folder; created if missing, refused (exit 2) if it holds anything. Nothing is written "
+                     "outside it.")
+          ->check(cli::not_a_flag())
+          ->type_name("DIR");
+  CLI::Option* every_flag =
+      cli::add_integer<std::int64_t>(app, "--checkpoint-every", o.checkpoint_every, 1, runtime::kMaxTicks,
+                                     "save DIR/checkpoint.bin every TICKS ticks, in [1, 2^40], and when a stop ends "
+                                     "the run early, so that --resume DIR can go on")
+          ->type_name("TICKS");
+  CLI::Option* resume_flag =
+      app.add_option("--resume", o.resume,
+                     "go on with the run in DIR from its checkpoint, to its --ticks, with the flags of "
+                     "DIR/config.json; the circuit must be the one it started with")
+          ->check(cli::not_a_flag())
+          ->type_name("DIR");
   CLI::Option* seed_flag =
       cli::add_integer<std::uint64_t>(app, "--seed", seed, 0, std::numeric_limits<std::int64_t>::max(),
                                       "network seed, in [0, 2^63 - 1] (overrides the circuit's network.seed)")
@@ -137,16 +170,16 @@ std::optional<int> parse(const std::vector<std::string>& args, Options& o) {
                      "pace ticks in real time, e.g. 10ms, 500us, 1s; at most 1 hour (default: free-running)")
           ->transform(period())
           ->type_name("PERIOD");
-  app.add_option("--plugin", plugins, "load a plug-in shared library first (repeatable)")
+  CLI::Option* plugin_flag = app.add_option("--plugin", plugins, "load a plug-in shared library first (repeatable)")
       ->check(cli::not_a_flag())
       ->allow_extra_args(false)
       ->type_name("PATH");
-  app.add_option("--set", overrides, "override a circuit parameter from its params block (repeatable)")
+  CLI::Option* set_flag = app.add_option("--set", overrides, "override a circuit parameter from its params block (repeatable)")
       ->check(cli::not_a_flag())
       ->allow_extra_args(false)
       ->check(cli::name_value())
       ->type_name("NAME=VALUE");
-  app.add_flag("--force", o.force, "empty an existing --out folder first (a fresh start)");
+  CLI::Option* force_flag = app.add_flag("--force", o.force, "empty an existing --out folder first (a fresh start)");
   CLI::Option* serve_flag =
       app.add_option("--serve", serve,
                      "the live dashboard on http://ADDR:PORT/ (loopback unless ADDR is given; port 0 picks a free "
@@ -155,8 +188,20 @@ std::optional<int> parse(const std::vector<std::string>& args, Options& o) {
           ->check(cli::not_a_flag())
           ->type_name("[ADDR:]PORT");
   app.add_flag("--quiet", o.quiet, "do not print the energy report");
-  app.footer("exit codes: 0 ok, 1 run failed, 2 usage error, 3 circuit/plug-in/profile rejected");
+  // --resume takes these from the run folder's config.json.
+  for (CLI::Option* flag : {ticks_flag, out_flag, every_flag, seed_flag, plugin_flag, set_flag, force_flag}) {
+    flag->excludes(resume_flag);
+  }
+  app.footer("exit codes: 0 ok, 1 run failed, 2 usage error, 3 circuit/plug-in/profile/checkpoint rejected, "
+             "130/143 stopped by SIGINT/SIGTERM");
   if (const auto exit = cli::parse_command_line(app, args, std::cout, std::cerr)) return exit;
+  if (resume_flag->count() == 0) {
+    for (const CLI::Option* flag : {ticks_flag, out_flag}) {
+      if (flag->count() == 0) {
+        return cli::report_usage_error(app, flag->get_name() + " is required (or --resume DIR)", std::cerr);
+      }
+    }
+  }
 
   if (seed_flag->count() > 0) o.seed = seed;
   if (realtime_flag->count() > 0) o.realtime = std::chrono::nanoseconds(realtime_ns);
@@ -174,9 +219,90 @@ std::optional<int> parse(const std::vector<std::string>& args, Options& o) {
 }
 
 void write_json(const fs::path& path, const nlohmann::json& json) {
-  std::ofstream out(path);
-  out << json.dump(2) << '\n';
-  if (!out) throw std::runtime_error("cannot write " + path.string());
+  runtime::write_file_atomically(path, json.dump(2) + "\n");
+}
+
+// A resume's refusal of its folder: exit 2, "ganglion-run: --resume DIR: WHAT".
+struct FolderCannotGoOn : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// config.json's value at `pointer` ("/run/flags/ticks"), as T; a ConfigError naming the file and the field
+// ("run.flags.ticks") when it is missing or of another type.
+template <class T>
+T recorded(const nlohmann::json& config, const std::string& pointer, const fs::path& file) {
+  std::string field = pointer.substr(1);
+  std::replace(field.begin(), field.end(), '/', '.');
+  const nlohmann::json::json_pointer at(pointer);
+  if (!config.contains(at)) throw ConfigError(file.string(), field, "missing");
+  try {
+    return config[at].get<T>();
+  } catch (const nlohmann::json::exception&) {
+    throw ConfigError(file.string(), field, std::string("has the wrong type (") + config[at].type_name() + ")");
+  }
+}
+
+// What --resume DIR takes from DIR/config.json: the run's flags into `o`, and the run as it was recorded.
+nlohmann::json read_recorded_run(Options& o) {
+  const fs::path dir = o.resume;
+  try {
+    runtime::check_run_folder_owner(dir, "ganglion-run");
+  } catch (const runtime::RunFolderInUse& e) {
+    throw FolderCannotGoOn(e.what());
+  }
+  const std::optional<runtime::RunFolderOwner> owner = runtime::run_folder_owner(dir);
+  if (owner && owner->command != "circuit") {
+    throw FolderCannotGoOn("the folder is a ganglion-run " + owner->command + " run; only circuit runs resume");
+  }
+  const fs::path file = dir / "config.json";
+  if (!fs::exists(file)) throw FolderCannotGoOn("no config.json: not a ganglion-run run folder, or its run never began");
+  const nlohmann::json config = runtime::read_bounded_json(file, runtime::kRunConfigFileBound);
+  const auto flags = recorded<nlohmann::json>(config, "/run/flags", file);
+  o.out = dir;
+  o.ticks = recorded<std::int64_t>(config, "/run/flags/ticks", file);
+  if (o.ticks < 1 || o.ticks > runtime::kMaxTicks) throw ConfigError(file.string(), "run.flags.ticks", "out of range");
+  if (!flags.contains("seed") || !flags["seed"].is_null()) o.seed = recorded<std::uint64_t>(config, "/run/flags/seed", file);
+  for (const auto& kv : recorded<std::vector<std::string>>(config, "/run/flags/set", file)) {
+    if (kv.find('=') == std::string::npos) throw ConfigError(file.string(), "run.flags.set", "'" + kv + "' is not NAME=VALUE");
+    o.overrides.push_back(cli::split_name_value(kv));
+  }
+  for (const auto& path : recorded<std::vector<std::string>>(config, "/run/flags/plugins", file)) o.plugins.emplace_back(path);
+  if (!flags.contains("checkpoint_every") || !flags["checkpoint_every"].is_null()) {
+    o.checkpoint_every = recorded<std::int64_t>(config, "/run/flags/checkpoint_every", file);
+  }
+  const auto state = recorded<std::string>(config, "/run/state", file);
+  const auto ticks_run = recorded<std::int64_t>(config, "/run/ticks_run", file);
+  if (state == "finished") {
+    throw FolderCannotGoOn("the run finished its " + std::to_string(ticks_run) + " ticks; there is nothing to resume");
+  }
+  if (!fs::exists(dir / kCheckpointFile)) {
+    throw FolderCannotGoOn("no " + std::string(kCheckpointFile) + " to resume from: the run " +
+                           (state == "stopped" ? "stopped after " + std::to_string(ticks_run) + " ticks" : "ended") +
+                           " before its first checkpoint (--checkpoint-every " + std::to_string(o.checkpoint_every) +
+                           "); start it again with --force --out " + dir.string());
+  }
+  return config;
+}
+
+// Refuses a circuit whose resolved form is not the one the run began with, naming the first field that differs.
+void check_same_circuit(const nlohmann::json& recorded_circuit, const nlohmann::json& circuit, const Options& o) {
+  if (recorded_circuit == circuit) return;
+  const nlohmann::json patch = nlohmann::json::diff(recorded_circuit, circuit);
+  const std::string pointer = patch.at(0).at("path").get<std::string>();
+  const nlohmann::json::json_pointer at(pointer);
+  const auto value = [&](const nlohmann::json& j) { return j.contains(at) ? j[at].dump() : std::string("absent"); };
+  throw ConfigError(o.circuit.string() + ": not the circuit the run in " + o.resume.string() + " began with (" +
+                    (o.resume / "config.json").string() + "): " + pointer + " is " + value(circuit) + ", was " +
+                    value(recorded_circuit) + "; resume with that circuit, or start afresh with --force --out " +
+                    o.resume.string());
+}
+
+// What a checkpoint of this run must carry: what makes its results (runtime/run_folder.h, run_identity).
+nlohmann::json identifying(const circuit::Circuit& circuit, const nlohmann::json& plugins, std::int64_t ticks) {
+  nlohmann::json names = nlohmann::json::array();
+  for (const auto& p : plugins) names.push_back({{"name", p.at("name")}, {"version", p.at("version")}});
+  return {{"seed", circuit.network->config().seed}, {"ticks", ticks}, {"circuit", circuit.resolved_json()},
+          {"plugins", names}};
 }
 
 }  // namespace
@@ -201,6 +327,19 @@ int run_main(int argc, char** argv, const mpi::Session& mpi) {
   }
   Options o;
   if (const auto exit = parse(args, o)) return *exit;
+  nlohmann::json previous;  // a resumed run's config.json
+  if (!o.resume.empty()) {
+    try {
+      previous = read_recorded_run(o);
+    } catch (const FolderCannotGoOn& e) {
+      std::cerr << "ganglion-run: --resume " << o.resume.string() << ": " << e.what() << '\n';
+      return kExitUsage;
+    } catch (const ConfigError& e) {
+      std::cerr << "ganglion-run: --resume " << o.resume.string() << ": " << e.what() << '\n';
+      return kExitUsage;
+    }
+  }
+  const bool resume = !o.resume.empty();
 
   runtime::Registry registry;
   circuit::Circuit circuit;
@@ -220,7 +359,7 @@ int run_main(int argc, char** argv, const mpi::Session& mpi) {
     copts.seed = o.seed;
     const std::string final_weights = circuit::CircuitSession::kFinalWeightsFile;
     copts.reserved_files = {"config.json", "energy.json", final_weights, final_weights + ".json", "dashboard_token",
-                           runtime::kOwnerFile};
+                           runtime::kOwnerFile, kCheckpointFile};
     circuit = circuit::load_circuit(o.circuit, registry, copts);
     // The circuit's own `plugins:` are loaded by now; list those --plugin did not name.
     for (const auto& path : circuit.plugins) {
@@ -232,14 +371,18 @@ int run_main(int argc, char** argv, const mpi::Session& mpi) {
       plugins.push_back({{"path", info.path}, {"name", info.name}, {"version", info.plugin_version}, {"from", "circuit"}});
     }
     for (const auto& name : circuit.energy_profiles) profiles.push_back(runtime::find_energy_profile(name));
+    if (resume) check_same_circuit(previous.at("circuit"), circuit.resolved_json(), o);
   } catch (const ConfigError& e) {
     std::cerr << "ganglion-run: " << e.what() << '\n';
     return kExitRejected;
   }
 
   try {
-    if (mpi.is_root()) runtime::open_run_folder(o.out, o.force ? runtime::ExistingFolder::kReplace : runtime::ExistingFolder::kRefuse,
-                             false, {"ganglion-run", "circuit"});
+    if (mpi.is_root() && !resume) {
+      runtime::open_run_folder(o.out, o.force ? runtime::ExistingFolder::kReplace : runtime::ExistingFolder::kRefuse,
+                               fs::exists(o.out / kCheckpointFile), {"ganglion-run", "circuit"});
+    }
+    if (mpi.is_root() && resume) runtime::remove_stale_temporaries(o.out);  // what a killed run left half-written
   } catch (const runtime::RunFolderInUse& e) {
     std::cerr << "ganglion-run: " << e.what() << '\n';
     return kExitUsage;
@@ -261,21 +404,86 @@ int run_main(int argc, char** argv, const mpi::Session& mpi) {
       }
       dashboard->attach(simulator);
     }
-    runtime::RunResult result;
+    // The run's identity, and config.json as the run goes (rank 0 writes it).
+    nlohmann::json identity_json = identifying(circuit, plugins, o.ticks);
+    const std::string run_id = resume ? recorded<std::string>(previous, "/run_id", o.out / "config.json")
+                                      : runtime::new_run_id(identity_json.dump());
+    identity_json["run_id"] = run_id;
+    const runtime::RunIdentity identity = runtime::run_identity(identity_json, o.out / "config.json", "ganglion-run");
+    nlohmann::json resumed_at = resume && previous.at("run").contains("resumed_at") ? previous["run"]["resumed_at"]
+                                                                                    : nlohmann::json::array();
+    const fs::path checkpoint = o.out / kCheckpointFile;
+    if (resume) {
+      runtime::CheckpointReader user(simulator.load_checkpoint(checkpoint, {identity, o.ticks}), checkpoint.string());
+      if (user.string() != kUserSectionTag) user.fail("user", "not a ganglion-run circuit run's section");
+      session.restore_state(user);
+      observer.restore(user);
+      user.finish();
+      resumed_at.push_back(simulator.tick());
+    }
     nlohmann::json pacing = {{"mode", "free_running"}};
-    if (o.realtime) {
-      runtime::RealTimeTickSource source(simulator.io_context(), *o.realtime);
-      result = simulator.run(o.ticks, source);
+    nlohmann::json plugin_paths = nlohmann::json::array();
+    for (const auto& path : o.plugins) plugin_paths.push_back(fs::absolute(path).string());
+    std::vector<std::string> files;
+    const auto config_json = [&](const char* state) {
+      nlohmann::json set = nlohmann::json::array();
+      for (const auto& [name, value] : o.overrides) set.push_back(name + "=" + value);
+      nlohmann::json config = {
+          {"ganglion_version", GANGLION_VERSION},
+          {"circuit_file", o.circuit.string()},
+          {"circuit", circuit.resolved_json()},
+          {"parameters", circuit.document.params},
+          {"run_id", run_id},
+          {"run", {{"state", state}, {"ticks_requested", o.ticks}, {"ticks_run", simulator.tick()},
+                   {"seed", circuit.network->config().seed}, {"threads", threads},
+                   {"threads_requested", o.threads != 0 ? nlohmann::json(o.threads) : "auto"}, {"pacing", pacing},
+                   {"flags", {{"ticks", o.ticks},
+                              {"seed", o.seed ? nlohmann::json(*o.seed) : nlohmann::json()},
+                              {"set", set},
+                              {"plugins", plugin_paths},
+                              {"checkpoint_every", o.checkpoint_every != 0 ? nlohmann::json(o.checkpoint_every)
+                                                                           : nlohmann::json()}}}}},
+          {"plugins", plugins},
+          {"loihi_weights", {{"clipped", circuit.loihi_weights_clipped}, {"truncated", circuit.loihi_weights_truncated}}},
+          {"files", files}};
+      if (!resumed_at.empty()) config["run"]["resumed_at"] = resumed_at;
+      return config;
+    };
+    // A folder that can resume says what it holds before the first tick.
+    if (o.checkpoint_every != 0 && mpi.is_root()) write_json(o.out / "config.json", config_json("running"));
+
+    // Runs to the next checkpoint (or the end) at a time; every rank saves the checkpoint at the same tick.
+    std::optional<runtime::RealTimeTickSource> source;
+    if (o.realtime) source.emplace(simulator.io_context(), *o.realtime);
+    bool stopped_early = false;
+    while (simulator.tick() < o.ticks) {
+      Tick chunk = o.ticks - simulator.tick();
+      if (o.checkpoint_every != 0) chunk = std::min(chunk, o.checkpoint_every - simulator.tick() % o.checkpoint_every);
+      const Tick end = simulator.tick() + chunk;
+      if (source) {
+        simulator.run(chunk, *source);
+      } else {
+        simulator.run(chunk);
+      }
+      stopped_early = simulator.tick() < end;
+      if (o.checkpoint_every != 0 && (stopped_early || simulator.tick() < o.ticks)) {
+        runtime::CheckpointWriter user;
+        user.string(kUserSectionTag);
+        session.save_state(user);
+        observer.save(user);
+        simulator.save_checkpoint(checkpoint, user.finish(), identity);
+      }
+      if (stopped_early) break;
+    }
+    if (source) {
       pacing = {{"mode", "realtime"},
                 {"period_ns", o.realtime->count()},
-                {"overruns", source.stats().overruns},
-                {"missed_periods", source.stats().missed_periods}};
-      if (source.stats().overruns > 0) {
-        std::cerr << "ganglion-run: " << source.stats().overruns << " tick(s) overran the " << o.realtime->count()
+                {"overruns", source->stats().overruns},
+                {"missed_periods", source->stats().missed_periods}};
+      if (source->stats().overruns > 0) {
+        std::cerr << "ganglion-run: " << source->stats().overruns << " tick(s) overran the " << o.realtime->count()
                   << " ns period\n";
       }
-    } else {
-      result = simulator.run(o.ticks);
     }
     simulator.finish();
     observer.combine_ranks();
@@ -288,31 +496,25 @@ int run_main(int argc, char** argv, const mpi::Session& mpi) {
     energy["metrics"] = runtime::workload_metrics_json(
         runtime::workload_metrics(*circuit.network, simulator, observer, registry));
     write_json(o.out / "energy.json", energy);
-    std::vector<std::string> files = session.write_outputs(o.out);
+    files = session.write_outputs(o.out);
     if (session.write_final_weights(o.out)) files.push_back(circuit::CircuitSession::kFinalWeightsFile);
     files.push_back("energy.json");
     files.push_back("config.json");
-    nlohmann::json config = {
-        {"ganglion_version", GANGLION_VERSION},
-        {"circuit_file", o.circuit.string()},
-        {"circuit", circuit.resolved_json()},
-        {"parameters", circuit.document.params},
-        {"run", {{"ticks_requested", o.ticks}, {"ticks_run", result.ticks_run}, {"seed", circuit.network->config().seed},
-                 {"threads", threads}, {"threads_requested", o.threads != 0 ? nlohmann::json(o.threads) : "auto"},
-                 {"pacing", pacing}}},
-        {"plugins", plugins},
-        {"loihi_weights", {{"clipped", circuit.loihi_weights_clipped}, {"truncated", circuit.loihi_weights_truncated}}},
-        {"files", files}};
     const int stop = runtime::stop_signal();
+    nlohmann::json config = config_json(stopped_early ? "stopped" : "finished");
     if (stop != 0) config["run"]["stopped_by"] = runtime::signal_name(stop);
     write_json(o.out / "config.json", config);
     if (stop != 0) {
-      std::cerr << "ganglion-run: " << runtime::signal_name(stop) << ": stopped after " << result.ticks_run << " of "
-                << o.ticks << " ticks; what they recorded is in " << o.out.string() << "\n";
+      std::cerr << "ganglion-run: " << runtime::signal_name(stop) << ": stopped after " << simulator.tick() << " of "
+                << o.ticks << " ticks; what they recorded is in " << o.out.string();
+      if (o.checkpoint_every != 0) {
+        std::cerr << "; go on with: ganglion-run " << o.circuit.string() << " --resume " << o.out.string();
+      }
+      std::cerr << "\n";
       return runtime::signal_exit_code(stop);
     }
     if (!o.quiet) {
-      std::cout << "circuit " << (circuit.name.empty() ? o.circuit.string() : circuit.name) << ": " << result.ticks_run
+      std::cout << "circuit " << (circuit.name.empty() ? o.circuit.string() : circuit.name) << ": " << simulator.tick()
                 << " ticks, " << counts.spikes << " spikes, " << counts.synaptic_operations << " synaptic operations\n"
                 << runtime::format_energy_report(counts, reports);
     }

@@ -47,6 +47,25 @@ std::string csv_field(const std::string& text) {
   return out + "\"";
 }
 
+// The first field of a session's checkpoint section.
+constexpr const char* kSessionTag = "ganglion circuit session 1";
+
+template <class Recorder>
+void save_recorders(runtime::CheckpointWriter& out, const std::vector<Recorder*>& recorders) {
+  out.u64(recorders.size());
+  for (const Recorder* r : recorders) r->save(out);
+}
+
+template <class Recorder>
+void restore_recorders(runtime::CheckpointReader& in, const std::vector<Recorder*>& recorders, Tick next_tick,
+                       const std::string& kind) {
+  const std::uint64_t count = in.u64();
+  if (count != recorders.size()) {
+    in.fail(kind, std::to_string(count) + " stored, the circuit has " + std::to_string(recorders.size()));
+  }
+  for (std::size_t i = 0; i < recorders.size(); ++i) recorders[i]->restore(in, next_tick, kind + "[" + std::to_string(i) + "]");
+}
+
 }  // namespace
 
 CircuitSession::CircuitSession(Circuit& circuit, runtime::Simulator& simulator)
@@ -148,6 +167,47 @@ std::vector<std::string> CircuitSession::write_outputs(const fs::path& dir) cons
     written.push_back("actuators.csv");
   }
   return written;
+}
+
+void CircuitSession::save_state(runtime::CheckpointWriter& out) const {
+  out.string(kSessionTag);
+  save_recorders(out, spike_monitors_);
+  save_recorders(out, state_probes_);
+  save_recorders(out, weight_monitors_);
+  out.u64(commands_.size());
+  for (const ActuatorCommand& c : commands_) {
+    out.i64(c.tick);
+    out.u64(c.binding);
+    out.u64(c.channel);
+  }
+}
+
+void CircuitSession::restore_state(runtime::CheckpointReader& in) {
+  if (in.string() != kSessionTag) in.fail("user", "not a circuit session's section (made by another program?)");
+  const Tick next_tick = simulator_.tick();
+  restore_recorders(in, spike_monitors_, next_tick, "spike_recorders");
+  restore_recorders(in, state_probes_, next_tick, "state_recorders");
+  restore_recorders(in, weight_monitors_, next_tick, "weight_recorders");
+  const std::uint64_t count = in.u64();
+  std::vector<ActuatorCommand> commands;
+  for (std::uint64_t k = 0; k < count; ++k) {
+    const Tick tick = in.i64();
+    const std::uint64_t binding = in.u64();
+    const std::uint64_t channel = in.u64();
+    const bool known = binding < circuit_.actuators.size() &&
+                       std::find(circuit_.actuators[binding].channels.begin(), circuit_.actuators[binding].channels.end(),
+                                 channel) != circuit_.actuators[binding].channels.end();
+    const bool ordered = commands.empty() || tick > commands.back().tick ||
+                         (tick == commands.back().tick && binding >= commands.back().binding);
+    if (tick < 0 || tick >= next_tick || !known || !ordered) {
+      in.fail("actuator_commands", "command " + std::to_string(k) + " (tick " + std::to_string(tick) + ", binding " +
+                                       std::to_string(binding) + ", channel " + std::to_string(channel) +
+                                       ") is out of order, after tick " + std::to_string(next_tick - 1) +
+                                       " or names no binding's channel");
+    }
+    commands.push_back({tick, static_cast<std::uint32_t>(binding), static_cast<std::uint32_t>(channel)});
+  }
+  commands_ = std::move(commands);
 }
 
 bool CircuitSession::write_final_weights(const fs::path& dir) const {

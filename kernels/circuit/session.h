@@ -13,6 +13,17 @@
 //     synapses by id, pre and post group-local, weight with 9 significant digits (a float exactly);
 //     sidecar kFinalWeightsFile.json: kind "final_weights", tick (the next tick to run), and per
 //     projection its name, pre and post groups, rule and synapse count.
+//   save_state(out) writes what a checkpoint must carry beside the Simulator's state for write_outputs() to
+//   write, after a resume, the files an uninterrupted run writes: every recorder's data and the actuator
+//   commands so far, into a checkpoint user section being made (runtime/checkpoint_format.h).
+//   restore_state(in) reads it back after Simulator::load_checkpoint: it checks that it was made by a session
+//   of the same circuit (a section tag and the number of recorders of each kind) and what each recorder holds
+//   (runtime/recording.h, "Checkpoints"), and that every actuator command is before the checkpoint's tick, in
+//   order, and names a binding and one of its channels. A refusal is the reader's ConfigError
+//   "checkpoint FILE: field 'FIELD': WHAT" (FIELD e.g. spike_recorders[0].spikes, actuator_commands); it may
+//   leave the recorders partly restored, so a program that gets one writes no outputs. Under MPI ranks every
+//   rank holds the same data (hooks and recorders see the whole network's spikes and the owners' values), so
+//   every rank saves the same section.
 #pragma once
 
 #include <cstdint>
@@ -21,6 +32,7 @@
 #include <string>
 #include <vector>
 
+#include "runtime/checkpoint_format.h"
 #include "runtime/recording.h"
 #include "runtime/simulator.h"
 #include "runtime/types.h"
@@ -53,6 +65,9 @@ class CircuitSession {
   // Returns false, and writes nothing, when the network has no plastic projection.
   bool write_final_weights(const std::filesystem::path& dir) const;
   static constexpr const char* kFinalWeightsFile = "final_weights.csv";
+
+  void save_state(runtime::CheckpointWriter& out) const;
+  void restore_state(runtime::CheckpointReader& in);
 
   const std::vector<runtime::SpikeMonitor*>& spike_monitors() const { return spike_monitors_; }
   const std::vector<runtime::StateProbe*>& state_probes() const { return state_probes_; }
