@@ -276,16 +276,27 @@ nlohmann::json read_recorded_run(Options& o) {
     throw FolderCannotGoOn("the run finished its " + std::to_string(ticks_run) + " ticks; there is nothing to resume");
   }
   if (!fs::exists(dir / kCheckpointFile)) {
-    throw FolderCannotGoOn("no " + std::string(kCheckpointFile) + " to resume from: the run " +
-                           (state == "stopped" ? "stopped after " + std::to_string(ticks_run) + " ticks" : "ended") +
-                           " before its first checkpoint (--checkpoint-every " + std::to_string(o.checkpoint_every) +
-                           "); start it again with --force --out " + dir.string());
+    const std::string ended = state == "stopped" ? "stopped after " + std::to_string(ticks_run) + " of " +
+                                                       std::to_string(o.ticks) + " ticks"
+                                                 : "ended";
+    throw FolderCannotGoOn(
+        "no " + std::string(kCheckpointFile) + " to resume from: the run " + ended +
+        (o.checkpoint_every == 0 ? " and made no checkpoints (it ran without --checkpoint-every)"
+                                 : " before its first checkpoint (--checkpoint-every " + std::to_string(o.checkpoint_every) + ")") +
+        "; start it again with --force --out " + dir.string());
   }
   return config;
 }
 
+// The resolved circuit less the paths of the files it was read from: what makes the run's results.
+nlohmann::json circuit_content(nlohmann::json resolved) {
+  resolved.erase("files");
+  return resolved;
+}
+
 // Refuses a circuit whose resolved form is not the one the run began with, naming the first field that differs.
-void check_same_circuit(const nlohmann::json& recorded_circuit, const nlohmann::json& circuit, const Options& o) {
+void check_same_circuit(const nlohmann::json& recorded, const nlohmann::json& resolved, const Options& o) {
+  const nlohmann::json recorded_circuit = circuit_content(recorded), circuit = circuit_content(resolved);
   if (recorded_circuit == circuit) return;
   const nlohmann::json patch = nlohmann::json::diff(recorded_circuit, circuit);
   const std::string pointer = patch.at(0).at("path").get<std::string>();
@@ -301,7 +312,7 @@ void check_same_circuit(const nlohmann::json& recorded_circuit, const nlohmann::
 nlohmann::json identifying(const circuit::Circuit& circuit, const nlohmann::json& plugins, std::int64_t ticks) {
   nlohmann::json names = nlohmann::json::array();
   for (const auto& p : plugins) names.push_back({{"name", p.at("name")}, {"version", p.at("version")}});
-  return {{"seed", circuit.network->config().seed}, {"ticks", ticks}, {"circuit", circuit.resolved_json()},
+  return {{"seed", circuit.network->config().seed}, {"ticks", ticks}, {"circuit", circuit_content(circuit.resolved_json())},
           {"plugins", names}};
 }
 

@@ -1,4 +1,4 @@
-# Tests of the hexapod app and the simulated bodies: one GoogleTest executable over the tests/apps files listed.
+# Tests of the hexapod app and the simulated bodies, and of ganglion-run's checkpoints: one GoogleTest executable over the tests/apps files listed.
 if(NOT TARGET ganglion_hexapod_app OR NOT TARGET ganglion::devices_sim)
   return()
 endif()
@@ -12,6 +12,7 @@ add_executable(ganglion_apps_tests
   hexapod_test.cc
   resume_fuzz_seeds_test.cc
   robot_test.cc
+  run_checkpoint_test.cc
 )
 target_link_libraries(ganglion_apps_tests PRIVATE ganglion_hexapod_app ganglion::devices_sim ganglion::kernels
   ganglion::runtime GTest::gtest GTest::gtest_main ganglion_warnings)
