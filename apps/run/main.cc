@@ -12,8 +12,8 @@
 // resolved circuit, the run's flags, its run_id and state: running, stopped or finished), and with --serve
 // the dashboard's control token, dashboard_token (apps/run/run_dashboard.h).
 // Checkpoints. With --checkpoint-every TICKS, config.json is written before the first tick, and
-// DIR/checkpoint.bin (Simulator::save_checkpoint, atomic) after every TICKS ticks and when a stop (a signal,
-// the dashboard) ends the run early; its user section is CircuitSession::save_state, the recorders' data so
+// DIR/checkpoint.bin (Simulator::save_checkpoint, atomic) before it, after every TICKS ticks and when a stop
+// (a signal, the dashboard) ends the run early; its user section is CircuitSession::save_state, the recorders' data so
 // far, and its identity (RunIdentity) is the seed, a digest of what makes the run's results (the resolved
 // circuit, the seed, --ticks and the plug-ins' names and versions) and the run_id. `--resume DIR` takes the
 // flags from DIR/config.json, refuses a circuit whose resolved form differs from the one recorded there
@@ -462,6 +462,16 @@ int run_main(int argc, char** argv, const mpi::Session& mpi) {
     };
     // A folder that can resume says what it holds before the first tick.
     if (o.checkpoint_every != 0 && mpi.is_root()) write_json(o.out / "config.json", config_json("running"));
+    const auto save_checkpoint = [&] {
+      runtime::CheckpointWriter user;
+      user.string(kUserSectionTag);
+      session.save_state(user);
+      observer.save(user);
+      simulator.save_checkpoint(checkpoint, user.finish(), identity);
+    };
+    // A new run's first checkpoint is its tick 0: a job stopped before the first period resumes too, and a
+    // build that cannot save (checkpoints across ranks) refuses before the run rather than after TICKS ticks.
+    if (o.checkpoint_every != 0 && !resume) save_checkpoint();
 
     // Runs to the next checkpoint (or the end) at a time; every rank saves the checkpoint at the same tick.
     std::optional<runtime::RealTimeTickSource> source;
@@ -478,11 +488,7 @@ int run_main(int argc, char** argv, const mpi::Session& mpi) {
       }
       stopped_early = simulator.tick() < end;
       if (o.checkpoint_every != 0 && (stopped_early || simulator.tick() < o.ticks)) {
-        runtime::CheckpointWriter user;
-        user.string(kUserSectionTag);
-        session.save_state(user);
-        observer.save(user);
-        simulator.save_checkpoint(checkpoint, user.finish(), identity);
+        save_checkpoint();
       }
       if (stopped_early) break;
     }
