@@ -54,9 +54,9 @@ if(GANGLION_BUILD_TESTS)
     [[^ganglion-run: --realtime: expected a positive period with a unit \(ns, us, ms, s\) of at most 1 hour, e\.g\. 10ms, got '10' \(see ganglion-run --help\)]]
     x.yaml --ticks 3 --out x --realtime 10)
   ganglion_exit_test(ganglion_run.requires_the_run_folder ganglion_run 2 stderr
-    [[^ganglion-run: --out is required \(see ganglion-run --help\)]] x.yaml --ticks 3)
+    [[^ganglion-run: --out is required \(or --resume DIR\) \(see ganglion-run --help\)]] x.yaml --ticks 3)
   ganglion_exit_test(ganglion_run.help_is_exit_0_on_stdout ganglion_run 0 stdout
-    "^Runs a ganglion circuit file .*\nUsage: ganglion-run \\[OPTIONS\\] CIRCUIT\n.*--ticks N REQUIRED .*--threads T\\|auto .*--set NAME=VALUE .*exit codes: 0 ok, 1 run failed, 2 usage error, 3 circuit/plug-in/profile rejected"
+    "^Runs a ganglion circuit file .*\nUsage: ganglion-run \\[OPTIONS\\] CIRCUIT\n.*--ticks N .*\\(required, unless --resume\\).*--checkpoint-every TICKS .*--resume DIR .*--threads T\\|auto .*--set NAME=VALUE .*exit codes: 0 ok, 1 run failed, 2 usage error, 3 circuit/plug-in/profile/checkpoint rejected, 130/143 stopped by SIGINT/SIGTERM"
     --help)
   if(TARGET ganglion::nir)
     ganglion_exit_test(ganglion_run.nir_rejects_ticks_past_the_bound ganglion_run 2 stderr

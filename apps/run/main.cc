@@ -27,6 +27,8 @@
 // cannot go on); 3 the circuit, a plug-in, an energy profile or a checkpoint was rejected; after a
 // SIGINT/SIGTERM stop, 130/143 (runtime/stop_signals.h).
 #include <algorithm>
+#include <array>
+#include <csignal>
 #include <charconv>
 #include <chrono>
 #include <cstdlib>
@@ -140,11 +142,12 @@ std::optional<int> parse(const std::vector<std::string>& args, Options& o) {
   std::string serve;
   app.add_option("CIRCUIT", o.circuit, "the circuit file (YAML)")->required()->type_name("");
   CLI::Option* ticks_flag =
-      cli::add_integer<std::int64_t>(app, "--ticks", o.ticks, 1, runtime::kMaxTicks, "ticks to run, in [1, 2^40]");
+      cli::add_integer<std::int64_t>(app, "--ticks", o.ticks, 1, runtime::kMaxTicks,
+                                     "ticks to run, in [1, 2^40] (required, unless --resume)");
   CLI::Option* out_flag =
       app.add_option("--out", o.out,
-                     "run folder; created if missing, refused (exit 2) if it holds anything. Nothing is written "
-                     "outside it.")
+                     "run folder (required, unless --resume); created if missing, refused (exit 2) if it holds "
+                     "anything. Nothing is written outside it.")
           ->check(cli::not_a_flag())
           ->type_name("DIR");
   CLI::Option* every_flag =
@@ -504,8 +507,13 @@ int run_main(int argc, char** argv, const mpi::Session& mpi) {
     }
     simulator.finish();
     observer.combine_ranks();
+    // A signal on any rank stopped every rank: rank 0 reports it (SIGTERM when both kinds came).
+    std::array<std::uint64_t, 2> signals{runtime::stop_signal() == SIGINT ? 1u : 0u,
+                                         runtime::stop_signal() == SIGTERM ? 1u : 0u};
+    simulator.sum_over_ranks(signals);
+    const int stop = signals[1] != 0 ? SIGTERM : signals[0] != 0 ? SIGINT : runtime::stop_signal();
     if (!mpi.is_root()) return kExitOk;  // rank 0 writes what the run made
-    if (dashboard) dashboard->flush(simulator, runtime::stop_signal() != 0 ? "stopped" : "finished");
+    if (dashboard) dashboard->flush(simulator, stop != 0 ? "stopped" : "finished");
     const runtime::Counts counts = simulator.counts();
     std::vector<runtime::EnergyReport> reports;
     for (const auto& profile : profiles) reports.push_back(runtime::price_counts(counts, profile));
@@ -517,7 +525,6 @@ int run_main(int argc, char** argv, const mpi::Session& mpi) {
     if (session.write_final_weights(o.out)) files.push_back(circuit::CircuitSession::kFinalWeightsFile);
     files.push_back("energy.json");
     files.push_back("config.json");
-    const int stop = runtime::stop_signal();
     nlohmann::json config = config_json(stopped_early ? "stopped" : "finished");
     if (stop != 0) config["run"]["stopped_by"] = runtime::signal_name(stop);
     write_json(o.out / "config.json", config);
