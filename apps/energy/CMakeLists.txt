@@ -62,5 +62,5 @@ if(GANGLION_BUILD_TESTS)
   add_test(NAME plot_energy.draws_equal_work_figures
            COMMAND ${GANGLION_PYTHON3} ${PROJECT_SOURCE_DIR}/tests/plot/plot_energy_test.py ${energy_command}
                    ${CMAKE_CURRENT_SOURCE_DIR}/plot_energy.py ${CMAKE_CURRENT_BINARY_DIR}/plot_test)
-  set_tests_properties(plot_energy.draws_equal_work_figures PROPERTIES LABELS apps ENVIRONMENT MPLBACKEND=Agg)
+  set_tests_properties(plot_energy.draws_equal_work_figures PROPERTIES LABELS "apps;plots" ENVIRONMENT MPLBACKEND=Agg)
 endif()

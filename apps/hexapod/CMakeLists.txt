@@ -75,5 +75,5 @@ if(GANGLION_BUILD_TESTS)
   add_test(NAME hexapod_plots.draws_run_and_sweep_folders
            COMMAND ${GANGLION_PYTHON3} ${PROJECT_SOURCE_DIR}/tests/plot/hexapod_plots_test.py ${hexapod_command}
                    ${CMAKE_CURRENT_SOURCE_DIR}/plots.py ${CMAKE_CURRENT_BINARY_DIR}/plot_test)
-  set_tests_properties(hexapod_plots.draws_run_and_sweep_folders PROPERTIES LABELS apps ENVIRONMENT MPLBACKEND=Agg)
+  set_tests_properties(hexapod_plots.draws_run_and_sweep_folders PROPERTIES LABELS "apps;plots" ENVIRONMENT MPLBACKEND=Agg)
 endif()

@@ -40,7 +40,7 @@ if(GANGLION_BUILD_TESTS)
   add_test(NAME ganglion_plot.draws_run_folders
            COMMAND ${GANGLION_PYTHON3} ${PROJECT_SOURCE_DIR}/tests/plot/ganglion_plot_test.py ${run_command}
                    ${CMAKE_CURRENT_SOURCE_DIR}/ganglion-plot ${CMAKE_CURRENT_BINARY_DIR}/plot_test)
-  set_tests_properties(ganglion_plot.draws_run_folders PROPERTIES LABELS apps ENVIRONMENT MPLBACKEND=Agg)
+  set_tests_properties(ganglion_plot.draws_run_folders PROPERTIES LABELS "apps;plots" ENVIRONMENT MPLBACKEND=Agg)
   # Usage errors: exit 2, the one refusal form (apps/common/cli.h) on stderr; --help: exit 0 on stdout.
   ganglion_exit_test(ganglion_run.rejects_unknown_flag ganglion_run 2 stderr
     [[^ganglion-run: unexpected arguments '--tick' '3' \(see ganglion-run --help\)]] x.yaml --ticks 3 --out x --tick 3)
