@@ -13,6 +13,25 @@ if(GANGLION_BUILD_TESTS)
   set_tests_properties(ganglion_cuba.runs_50_ms PROPERTIES
     LABELS apps
     PASS_REGULAR_EXPRESSION "spikes: [0-9]+\nmean_rate_hz: [0-9.]+\nsynaptic_operations: [0-9]+\nsimulation_seconds: ")
+  # Scale 1 keeps the Loihi layout and its spikes; scale 2 is 8000 neurons on 2 cores of 4000, the same spikes
+  # at 1 and 2 threads (seed 1, 50 ms).
+  add_test(NAME ganglion_cuba.scale_1_is_the_loihi_layout_of_4000_neurons
+           COMMAND ganglion_cuba --seconds 0.05 --threads 1 --scale 1)
+  set_tests_properties(ganglion_cuba.scale_1_is_the_loihi_layout_of_4000_neurons PROPERTIES
+    LABELS apps
+    PASS_REGULAR_EXPRESSION "^spikes: 1273\n.*\nneurons: 4000\nsynapses: 320115\n.*\ncores: 5\n")
+  foreach(threads 1 2)
+    add_test(NAME ganglion_cuba.scale_2_runs_8000_neurons_at_${threads}_threads
+             COMMAND ganglion_cuba --seconds 0.05 --threads ${threads} --scale 2)
+    set_tests_properties(ganglion_cuba.scale_2_runs_8000_neurons_at_${threads}_threads PROPERTIES
+      LABELS apps
+      PASS_REGULAR_EXPRESSION "^spikes: 2782\n.*\nneurons: 8000\nsynapses: 640764\n.*\ncores: 2\nthreads: ${threads}\n")
+  endforeach()
+  add_test(NAME ganglion_cuba.core_size_sets_the_cores_at_scale_2
+           COMMAND ganglion_cuba --seconds 0.05 --threads 1 --scale 2 --core-size 800)
+  set_tests_properties(ganglion_cuba.core_size_sets_the_cores_at_scale_2 PROPERTIES
+    LABELS apps
+    PASS_REGULAR_EXPRESSION "^spikes: 2782\n.*\nneurons: 8000\n.*\ncores: 10\n")
   # Usage errors: exit 2, the one refusal form (apps/common/cli.h) on stderr; --help: exit 0 on stdout.
   ganglion_exit_test(ganglion_cuba.rejects_unknown_flag ganglion_cuba 2 stderr
     [[^ganglion-cuba: unexpected arguments '--second' '1' \(see ganglion-cuba --help\)]] --second 1)
@@ -25,6 +44,11 @@ if(GANGLION_BUILD_TESTS)
   ganglion_exit_test(ganglion_cuba.rejects_threads_past_the_bound ganglion_cuba 2 stderr
     [[^ganglion-cuba: --threads: expected auto or an integer in \[1, 256\], got '100000' \(see ganglion-cuba --help\)]]
     --threads 100000)
+  foreach(scale 0 65 x)
+    ganglion_exit_test(ganglion_cuba.rejects_scale_${scale} ganglion_cuba 2 stderr
+      "^ganglion-cuba: --scale: expected an integer in \\[1, 64\\], got '${scale}' \\(see ganglion-cuba --help\\)"
+      --scale ${scale})
+  endforeach()
   ganglion_exit_test(ganglion_cuba.rejects_a_seed_that_does_not_fit_64_bits ganglion_cuba 2 stderr
     [[^ganglion-cuba: --seed: expected an integer in \[0, 18446744073709551615\], got '99999999999999999999' \(see ganglion-cuba --help\)]]
     --seed 99999999999999999999)

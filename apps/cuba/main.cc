@@ -1,14 +1,23 @@
 // ganglion-cuba — runs the CUBA benchmark network (Brette et al. 2007, benchmark 2; Brian2's
 // examples/CUBA.py) and prints what it counted.
 //
-//   ganglion-cuba [--seconds S] [--threads T|auto] [--seed K] [--core-size C] [--spikes FILE] [--energy PROFILE]...
+//   ganglion-cuba [--seconds S] [--scale K] [--threads T|auto] [--seed N] [--core-size C] [--spikes FILE]
+//                 [--energy PROFILE]...
+//
+// --scale K (1..64) builds 4000·K neurons (3200·K excitatory) at p = 0.02/K, so each neuron keeps its 80
+// expected inputs and the weights and rates of the benchmark (kernels/cuba_network.h). Layout: at K = 1,
+// 800 neurons a core within Loihi's 4096 fan-in and fan-out (5 cores). At K > 1 no Loihi-sized layout is
+// worth running: a core of C neurons receives a row from about 4000·K·(1 − e^(−0.02·C/K)) sources, which
+// stays under 4096 only for C ≲ 52 at K = 16 (over 1200 cores, every row about one synapse). So at K > 1
+// the fan limits are off and the default is 4000 neurons a core (K cores, each the size of the benchmark).
+// --core-size C sets the neurons a core at any K (Loihi's fan limits at K = 1 only); 0 is one core.
 //
 // Output, one `key: value` a line: spikes, mean_rate_hz, synaptic_operations, simulation_seconds
 // (wall-clock of Simulator::run alone: no network build, no file writing), then
 // simulation_cpu_seconds (CPU time of the same span, all threads), model_seconds, ticks, neurons, synapses,
 // bytes_per_synapse, ticks, threads, seed, then the energy report for each --energy profile (loihi
 // when none is given). --spikes writes CSV, header "tick,neuron", one row a spike, neuron = global
-// id (0..3199 excitatory, 3200..3999 inhibitory), after the run.
+// id (0..3200·K−1 excitatory, 3200·K..4000·K−1 inhibitory), after the run.
 // Exit status: 0 done; 1 the run or a file failed; 2 bad flags or values (the message names the flag, in
 // apps/common/cli.h's form).
 #include <chrono>
@@ -41,12 +50,16 @@ namespace runtime = ganglion::runtime;
 
 constexpr double kTickSeconds = 1e-4;  // dt = 0.1 ms
 constexpr double kMaxSeconds = 1e8;    // 10^12 ticks
+constexpr std::uint32_t kMaxScale = 64;
+constexpr std::uint32_t kLoihiCoreSize = 800;    // the Loihi layout of scale 1
+constexpr std::uint32_t kScaledCoreSize = 4000;  // the default above scale 1
 
 struct Options {
   double seconds = 1.0;
   unsigned threads = 0;  // 0: auto (runtime::auto_thread_count)
+  std::uint32_t scale = 1;  // 4000·scale neurons, p = 0.02/scale
   std::uint64_t seed = 1;
-  std::uint32_t core_size = 800;  // neurons per core; 0 = one core without limits
+  std::uint32_t core_size = kLoihiCoreSize;  // neurons per core; 0 = one core without limits
   std::string spikes_file;
   std::vector<std::string> energy_profiles;
 };
@@ -56,18 +69,23 @@ void add_options(CLI::App& app, Options& options) {
   cli::add_number(app, "--seconds", options.seconds, 0.0, kMaxSeconds, true,
                   "model time to simulate, in seconds, in (0, 100000000] (default 1)")
       ->type_name("S");
+  cli::add_integer<std::uint32_t>(app, "--scale", options.scale, 1, kMaxScale,
+                                  "network size: 4000·K neurons at p = 0.02/K, the same 80 inputs a neuron, K in "
+                                  "[1, 64] (default 1)")
+      ->type_name("K");
   cli::add_threads(app, options.threads,
                    "worker threads (default auto: one per 50 000 neurons, at most one per core of the network and of "
                    "the machine); spikes are identical at any count");
   cli::add_integer<std::uint64_t>(app, "--seed", options.seed, 0, std::numeric_limits<std::uint64_t>::max(),
                                   "network seed: initial membrane potentials and connectivity (default 1)")
-      ->type_name("K");
+      ->type_name("N");
   cli::add_integer<std::uint32_t>(app, "--core-size", options.core_size, 0, std::numeric_limits<std::uint32_t>::max(),
-                                  "neurons per core (default 800: 5 cores within Loihi's 1024 compartments); 0 puts "
-                                  "the whole network on one core, without Loihi's limits")
+                                  "neurons per core (default 800 at scale 1: 5 cores within Loihi's 1024 compartments "
+                                  "and 4096 fan-in and fan-out; 4000 above scale 1, without fan limits); 0 puts the "
+                                  "whole network on one core")
       ->type_name("C");
   app.add_option("--spikes", options.spikes_file,
-                 "write spikes as CSV: header tick,neuron; neuron is the global id 0..3999")
+                 "write spikes as CSV: header tick,neuron; neuron is the global id 0..4000·K-1")
       ->check(cli::not_a_flag())
       ->check(cli::not_empty("a file name"))
       ->type_name("FILE");
@@ -111,10 +129,13 @@ int run(const Options& options, const std::vector<runtime::EnergyProfile>& profi
 
   kernels::CubaNetworkOptions network_options;
   network_options.seed = options.seed;
+  network_options.scale = static_cast<double>(options.scale);
   if (options.core_size == 0) {
     network_options.limits = runtime::CoreLimits::unlimited();
+  } else if (options.scale == 1) {
+    network_options.limits.compartments = options.core_size;  // Loihi's fan-in and fan-out stay
   } else {
-    network_options.limits.compartments = options.core_size;
+    network_options.limits = {options.core_size, 0, 0};
   }
   runtime::Network network = kernels::build_cuba_network(network_options);
   const unsigned threads = options.threads != 0 ? options.threads : runtime::auto_thread_count(network);
@@ -175,10 +196,12 @@ int cuba_main(int argc, char** argv, const ganglion::mpi::Session& mpi) {
   Options options;
   CLI::App app(
       "Runs the CUBA benchmark network (Brette et al. 2007, benchmark 2): 4000 current-based LIF neurons, 3200 "
-      "excitatory and 800 inhibitory, connection probability 0.02, dt 0.1 ms.",
+      "excitatory and 800 inhibitory, connection probability 0.02, dt 0.1 ms; --scale K makes it 4000·K neurons "
+      "at probability 0.02/K.",
       "ganglion-cuba");
   add_options(app, options);
   if (const auto exit = cli::parse_command_line(app, cli::arguments(argc, argv), std::cout, std::cerr)) return *exit;
+  if (app.count("--core-size") == 0 && options.scale > 1) options.core_size = kScaledCoreSize;
   if (options.energy_profiles.empty()) options.energy_profiles.emplace_back("loihi");
   // Profiles first: a bad name is a usage error and should not cost a run.
   std::vector<runtime::EnergyProfile> profiles;
