@@ -13,8 +13,8 @@ if(GANGLION_BUILD_TESTS)
   set_tests_properties(ganglion_cuba.runs_50_ms PROPERTIES
     LABELS apps
     PASS_REGULAR_EXPRESSION "spikes: [0-9]+\nmean_rate_hz: [0-9.]+\nsynaptic_operations: [0-9]+\nsimulation_seconds: ")
-  # Scale 1 keeps the Loihi layout and its spikes; scale 2 is 8000 neurons on 2 cores of 4000, the same spikes
-  # at 1 and 2 threads (seed 1, 50 ms).
+  # Scale 1 keeps the Loihi layout and its spikes; scale 2 is 8000 neurons on 2 cores of min(2000·K, 16000) = 4000,
+  # the same spikes at 1 and 2 threads (seed 1, 50 ms).
   add_test(NAME ganglion_cuba.scale_1_is_the_loihi_layout_of_4000_neurons
            COMMAND ganglion_cuba --seconds 0.05 --threads 1 --scale 1)
   set_tests_properties(ganglion_cuba.scale_1_is_the_loihi_layout_of_4000_neurons PROPERTIES

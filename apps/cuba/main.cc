@@ -9,7 +9,8 @@
 // 800 neurons a core within Loihi's 4096 fan-in and fan-out (5 cores). At K > 1 no Loihi-sized layout is
 // worth running: a core of C neurons receives a row from about 4000·K·(1 − e^(−0.02·C/K)) sources, which
 // stays under 4096 only for C ≲ 52 at K = 16 (over 1200 cores, every row about one synapse). So at K > 1
-// the fan limits are off and the default is 4000 neurons a core (K cores, each the size of the benchmark).
+// the fan limits are off and a core holds min(2000·K, 16000) neurons: at least 2 cores, for threads to
+// split, and no more neurons a core than make it faster (docs/benchmarks.md, "CUBA at scale").
 // --core-size C sets the neurons a core at any K (Loihi's fan limits at K = 1 only); 0 is one core.
 //
 // Output, one `key: value` a line: spikes, mean_rate_hz, synaptic_operations, simulation_seconds
@@ -20,6 +21,7 @@
 // id (0..3200·K−1 excitatory, 3200·K..4000·K−1 inhibitory), after the run.
 // Exit status: 0 done; 1 the run or a file failed; 2 bad flags or values (the message names the flag, in
 // apps/common/cli.h's form).
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -51,8 +53,8 @@ namespace runtime = ganglion::runtime;
 constexpr double kTickSeconds = 1e-4;  // dt = 0.1 ms
 constexpr double kMaxSeconds = 1e8;    // 10^12 ticks
 constexpr std::uint32_t kMaxScale = 64;
-constexpr std::uint32_t kLoihiCoreSize = 800;    // the Loihi layout of scale 1
-constexpr std::uint32_t kScaledCoreSize = 4000;  // the default above scale 1
+constexpr std::uint32_t kLoihiCoreSize = 800;        // the Loihi layout of scale 1
+constexpr std::uint32_t kScaledCoreSizeMax = 16000;  // above scale 1: min(2000·K, 16000) neurons a core
 
 struct Options {
   double seconds = 1.0;
@@ -81,8 +83,8 @@ void add_options(CLI::App& app, Options& options) {
       ->type_name("N");
   cli::add_integer<std::uint32_t>(app, "--core-size", options.core_size, 0, std::numeric_limits<std::uint32_t>::max(),
                                   "neurons per core (default 800 at scale 1: 5 cores within Loihi's 1024 compartments "
-                                  "and 4096 fan-in and fan-out; 4000 above scale 1, without fan limits); 0 puts the "
-                                  "whole network on one core")
+                                  "and 4096 fan-in and fan-out; min(2000·K, 16000) above scale 1, without fan limits); 0 "
+                                  "puts the whole network on one core")
       ->type_name("C");
   app.add_option("--spikes", options.spikes_file,
                  "write spikes as CSV: header tick,neuron; neuron is the global id 0..4000·K-1")
@@ -201,7 +203,9 @@ int cuba_main(int argc, char** argv, const ganglion::mpi::Session& mpi) {
       "ganglion-cuba");
   add_options(app, options);
   if (const auto exit = cli::parse_command_line(app, cli::arguments(argc, argv), std::cout, std::cerr)) return *exit;
-  if (app.count("--core-size") == 0 && options.scale > 1) options.core_size = kScaledCoreSize;
+  if (app.count("--core-size") == 0 && options.scale > 1) {
+    options.core_size = std::min(2000 * options.scale, kScaledCoreSizeMax);
+  }
   if (options.energy_profiles.empty()) options.energy_profiles.emplace_back("loihi");
   // Profiles first: a bad name is a usage error and should not cost a run.
   std::vector<runtime::EnergyProfile> profiles;
