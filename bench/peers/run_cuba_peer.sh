@@ -20,6 +20,7 @@
 # Prints `key: value` lines; time_ratio is ganglion/brian2 of the fastest runs (target <= 0.25),
 # time_ratio_paired_* the ratio within each pair, process_{wall,cpu}_ratio_paired_* the same for the
 # whole processes, rate_difference_percent is 100·(ganglion − brian2)/brian2 (target within ±5).
+# OMP_WAIT_POLICY, if set, reaches Brian2's OpenMP threads (it is printed as omp_wait_policy).
 # The two networks are statistically identical, not the same draw: each simulator draws its own
 # connectivity and initial potentials from the seed.
 set -euo pipefail
@@ -58,7 +59,9 @@ if [[ ! -x "$ganglion" ]]; then
 fi
 
 value() { awk -v key="$1" -F': ' '$1 == key { print $2; exit }'; }
-median() { printf '%s\n' "$@" | sort -g | awk '{ v[NR] = $1 } END { print (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2 }'; }
+median() {
+  printf '%s\n' "$@" | sort -g | awk '{ v[NR] = $1 } END { print (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2 }'
+}
 fastest() { printf '%s\n' "$@" | sort -g | head -1; }
 ratios() {  # ratios NAME_OF_GANGLION_ARRAY NAME_OF_BRIAN2_ARRAY: g[i] / b[i], one a pair
   local -n g=$1 b=$2
@@ -99,7 +102,8 @@ while IFS= read -r line; do
     *) block+="$line"$'\n' ;;
   esac
 done <<<"$brian"
-if [[ ${#ganglion_times[@]} -ne $repeat || ${#brian_times[@]} -ne $repeat || ${#brian_process_walls[@]} -ne $repeat ]]; then
+if [[ ${#ganglion_times[@]} -ne $repeat || ${#brian_times[@]} -ne $repeat ||
+      ${#brian_process_walls[@]} -ne $repeat ]]; then
   echo "run_cuba_peer.sh: expected $repeat timings of each, got ${#brian_times[@]} and ${#ganglion_times[@]}" >&2
   exit 1
 fi
@@ -139,6 +143,7 @@ echo "brian2_synapses: $(value brian2_synapses <<<"$brian")"
 echo "ganglion_synapses: $(value synapses <<<"$out")"
 echo "ganglion_cores: $(value cores <<<"$out")"
 echo "brian2_build_seconds: $(value brian2_build_seconds <<<"$brian")"
+echo "omp_wait_policy: ${OMP_WAIT_POLICY:-unset}"
 echo "load_average: $(cut -d' ' -f1-3 /proc/loadavg)"
 awk -v g="$ganglion_time" -v b="$brian_time" -v gr="$ganglion_rate" -v br="$brian_rate" 'BEGIN {
   printf "time_ratio: %.4f\n", g / b
