@@ -82,9 +82,9 @@ void add_options(CLI::App& app, Options& options) {
                                   "network seed: initial membrane potentials and connectivity (default 1)")
       ->type_name("N");
   cli::add_integer<std::uint32_t>(app, "--core-size", options.core_size, 0, std::numeric_limits<std::uint32_t>::max(),
-                                  "neurons per core (default 800 at scale 1: 5 cores within Loihi's 1024 compartments "
-                                  "and 4096 fan-in and fan-out; min(2000·K, 16000) above scale 1, without fan limits); 0 "
-                                  "puts the whole network on one core")
+                                  "neurons per core: at scale 1 within Loihi's 4096 fan-in and fan-out (default 800: 5 "
+                                  "cores within Loihi's 1024 compartments), above scale 1 without fan limits (default "
+                                  "min(2000·K, 16000)); 0 puts the whole network on one core")
       ->type_name("C");
   app.add_option("--spikes", options.spikes_file,
                  "write spikes as CSV: header tick,neuron; neuron is the global id 0..4000·K-1")
