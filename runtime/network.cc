@@ -141,19 +141,32 @@ std::vector<float> Network::weights(ProjectionId projection) const {
 
 namespace {
 
-// Why `w` cannot be a weight of `p`, or empty.
-std::string weight_problem(const Projection& p, float w) {
-  std::ostringstream out;
-  out.precision(9);
-  if (!std::isfinite(w)) {
-    out << "weight " << w << " is not finite";
-  } else if (const auto bounds = p.rule ? p.rule->weight_bounds() : std::nullopt;
-             bounds && (w < bounds->low || w > bounds->high)) {
-    out << "weight " << w << " is outside rule '" << p.rule->name() << "''s clip range [" << bounds->low << ", "
-        << bounds->high << "]";
+// The weights a projection may hold: finite, and inside its rule's clip range when the rule has one. The
+// range is read once per projection (a virtual call), and a weight that fits costs two compares: a network
+// build checks every synapse.
+class WeightCheck {
+ public:
+  explicit WeightCheck(const Projection& p)
+      : projection_(p), bounds_(p.rule ? p.rule->weight_bounds() : std::nullopt) {}
+  bool fits(float w) const { return std::isfinite(w) && (!bounds_ || (w >= bounds_->low && w <= bounds_->high)); }
+  // Why `w` does not fit; empty when it does.
+  std::string problem(float w) const {
+    if (fits(w)) return {};
+    std::ostringstream out;
+    out.precision(9);
+    if (!std::isfinite(w)) {
+      out << "weight " << w << " is not finite";
+    } else {
+      out << "weight " << w << " is outside rule '" << projection_.rule->name() << "''s clip range [" << bounds_->low
+          << ", " << bounds_->high << "]";
+    }
+    return out.str();
   }
-  return out.str();
-}
+
+ private:
+  const Projection& projection_;
+  std::optional<WeightBounds> bounds_;
+};
 
 }  // namespace
 
@@ -161,15 +174,15 @@ std::string Network::weight_violation(CoreId core_id) const {
   const Core& core = cores_.at(core_id);
   for (const Core::ProjectionRows& rows : core.projection_rows) {
     const Projection& p = projections_[rows.projection];
+    const WeightCheck check(p);
     for (std::uint32_t k = rows.first_synapse; k < rows.end_synapse; ++k) {
-      if (std::string problem = weight_problem(p, core.weight[k]); !problem.empty()) {
-        // Only a refusal needs the synapse's id: find the row that holds it.
-        std::uint32_t id = 0;
-        for_each_row(rows.projection, [&](const RowView& row) {
-          if (row.core == core_id && k >= row.begin && k < row.end) id = row.first_synapse + (k - row.begin);
-        });
-        return projection_where(p.spec.name) + " synapse " + std::to_string(id) + ": " + problem;
-      }
+      if (check.fits(core.weight[k])) continue;
+      // Only a refusal needs the synapse's id: find the row that holds it.
+      std::uint32_t id = 0;
+      for_each_row(rows.projection, [&](const RowView& row) {
+        if (row.core == core_id && k >= row.begin && k < row.end) id = row.first_synapse + (k - row.begin);
+      });
+      return projection_where(p.spec.name) + " synapse " + std::to_string(id) + ": " + check.problem(core.weight[k]);
     }
   }
   return {};
@@ -182,9 +195,11 @@ void Network::set_weights(ProjectionId projection, const std::vector<float>& wei
                       "expected " + std::to_string(p.synapse_count) + " weights, got " +
                           std::to_string(weights.size()));
   }
+  const WeightCheck check(p);
   for (std::size_t s = 0; s < weights.size(); ++s) {
-    if (std::string problem = weight_problem(p, weights[s]); !problem.empty()) {
-      throw ConfigError(projection_where(p.spec.name), "weights", "synapse " + std::to_string(s) + ": " + problem);
+    if (!check.fits(weights[s])) {
+      throw ConfigError(projection_where(p.spec.name), "weights",
+                        "synapse " + std::to_string(s) + ": " + check.problem(weights[s]));
     }
   }
   const std::vector<SynapseSlot> slots = synapse_slots(projection);
