@@ -1,5 +1,6 @@
 #include "kernels/cuba_network.h"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -47,6 +48,19 @@ runtime::Network build_cuba_network(const CubaNetworkOptions& options) {
                     WeightInit::constant(options.inhibitory_weight_mv), kDelay, kInhibitoryReceptor);
   }
   return std::move(builder).build();
+}
+
+std::uint32_t default_cuba_core_size(double scale) {
+  if (!(scale > 1.0)) return 800;
+  return static_cast<std::uint32_t>(std::min(std::round(2000.0 * scale), 16000.0));
+}
+
+runtime::CoreLimits cuba_core_limits(double scale, std::uint32_t core_size) {
+  if (core_size == 0) return runtime::CoreLimits::unlimited();
+  if (scale > 1.0) return {core_size, 0, 0};
+  runtime::CoreLimits limits;  // Loihi's fan-in and fan-out
+  limits.compartments = core_size;
+  return limits;
 }
 
 }  // namespace ganglion::kernels

@@ -44,6 +44,15 @@ struct CubaNetworkOptions {
   CubaLif::Params neuron{};
 };
 
+// The layout ganglion-cuba and the Python module give CUBA at `scale`. core_size 0 is one core without
+// limits. Otherwise a core holds core_size neurons, within Loihi's 4096 fan-in and fan-out at scale 1 and
+// without fan limits above it: a core of C neurons receives rows from about 4000·scale·(1 − e^(−0.02·C/scale))
+// sources, which stays under 4096 above scale 1 only for cores of a few dozen neurons. The default core size
+// is 800 at scale 1 (5 cores, the Loihi layout) and min(2000·scale, 16000) above: at least 2 cores, for
+// threads to split, and no more cores than make it fast (docs/benchmarks.md, "CUBA at scale").
+std::uint32_t default_cuba_core_size(double scale);
+runtime::CoreLimits cuba_core_limits(double scale, std::uint32_t core_size);
+
 // Throws ConfigError (naming the field) for a non-positive or non-finite scale, an empty group or a
 // probability that scaling takes outside [0, 1]; core limits that cannot hold the network throw
 // from NetworkBuilder::build, naming the core and the limit.

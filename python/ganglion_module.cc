@@ -219,16 +219,13 @@ class Network {
 
   // The CUBA benchmark network of ganglion-cuba (kernels/cuba_network.h), with no recorders: the same network
   // for the same seed and core size, for benchmarks that compare the two.
-  static std::unique_ptr<Network> cuba(std::uint64_t seed, std::uint32_t core_size, double scale, Options options) {
+  static std::unique_ptr<Network> cuba(std::uint64_t seed, std::optional<std::uint32_t> core_size, double scale,
+                                       Options options) {
     auto network = std::unique_ptr<Network>(new Network(options));
     kernels::CubaNetworkOptions cuba;
     cuba.seed = seed;
     cuba.scale = scale;
-    if (core_size == 0) {
-      cuba.limits = runtime::CoreLimits::unlimited();
-    } else {
-      cuba.limits.compartments = core_size;
-    }
+    cuba.limits = kernels::cuba_core_limits(scale, core_size.value_or(kernels::default_cuba_core_size(scale)));
     network->circuit_.name = "cuba";
     network->circuit_.network = std::make_unique<runtime::Network>(kernels::build_cuba_network(cuba));
     network->start(options);
@@ -681,11 +678,12 @@ PYBIND11_MODULE(_ganglion, m) {
           "Builds a circuit from a dict with the keys of a circuit file.")
       .def_static(
           "cuba",
-          [](std::uint64_t seed, std::uint32_t core_size, double scale, std::optional<unsigned> threads) {
+          [](std::uint64_t seed, std::optional<std::uint32_t> core_size, double scale, std::optional<unsigned> threads) {
             return Network::cuba(seed, core_size, scale, {{}, {}, {}, threads, true});
           },
-          py::arg("seed") = 1, py::arg("core_size") = 800, py::arg("scale") = 1.0, py::arg("threads") = py::none(),
-          "The CUBA benchmark network of ganglion-cuba (same seed and core size: the same network).")
+          py::arg("seed") = 1, py::arg("core_size") = py::none(), py::arg("scale") = 1.0, py::arg("threads") = py::none(),
+          "The CUBA benchmark network of ganglion-cuba (same seed, scale and core size: the same network); "
+          "core_size None is ganglion-cuba's default for the scale.")
       .def_property_readonly("tick", &Network::tick, "The next tick to run.")
       .def_property_readonly("threads", &Network::threads)
       .def_property_readonly("name", [](const Network& n) { return n.circuit().name; })

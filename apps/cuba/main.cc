@@ -53,15 +53,13 @@ namespace runtime = ganglion::runtime;
 constexpr double kTickSeconds = 1e-4;  // dt = 0.1 ms
 constexpr double kMaxSeconds = 1e8;    // 10^12 ticks
 constexpr std::uint32_t kMaxScale = 64;
-constexpr std::uint32_t kLoihiCoreSize = 800;        // the Loihi layout of scale 1
-constexpr std::uint32_t kScaledCoreSizeMax = 16000;  // above scale 1: min(2000·K, 16000) neurons a core
 
 struct Options {
   double seconds = 1.0;
   unsigned threads = 0;  // 0: auto (runtime::auto_thread_count)
   std::uint32_t scale = 1;  // 4000·scale neurons, p = 0.02/scale
   std::uint64_t seed = 1;
-  std::uint32_t core_size = kLoihiCoreSize;  // neurons per core; 0 = one core without limits
+  std::uint32_t core_size = 0;  // neurons per core, 0 = one core without limits; kernels::default_cuba_core_size unless given
   std::string spikes_file;
   std::vector<std::string> energy_profiles;
 };
@@ -132,13 +130,7 @@ int run(const Options& options, const std::vector<runtime::EnergyProfile>& profi
   kernels::CubaNetworkOptions network_options;
   network_options.seed = options.seed;
   network_options.scale = static_cast<double>(options.scale);
-  if (options.core_size == 0) {
-    network_options.limits = runtime::CoreLimits::unlimited();
-  } else if (options.scale == 1) {
-    network_options.limits.compartments = options.core_size;  // Loihi's fan-in and fan-out stay
-  } else {
-    network_options.limits = {options.core_size, 0, 0};
-  }
+  network_options.limits = kernels::cuba_core_limits(network_options.scale, options.core_size);
   runtime::Network network = kernels::build_cuba_network(network_options);
   const unsigned threads = options.threads != 0 ? options.threads : runtime::auto_thread_count(network);
   runtime::Simulator simulator(network, {.threads = threads, .ranks = mpi.exchange()});
@@ -203,9 +195,7 @@ int cuba_main(int argc, char** argv, const ganglion::mpi::Session& mpi) {
       "ganglion-cuba");
   add_options(app, options);
   if (const auto exit = cli::parse_command_line(app, cli::arguments(argc, argv), std::cout, std::cerr)) return *exit;
-  if (app.count("--core-size") == 0 && options.scale > 1) {
-    options.core_size = std::min(2000 * options.scale, kScaledCoreSizeMax);
-  }
+  if (app.count("--core-size") == 0) options.core_size = kernels::default_cuba_core_size(options.scale);
   if (options.energy_profiles.empty()) options.energy_profiles.emplace_back("loihi");
   // Profiles first: a bad name is a usage error and should not cost a run.
   std::vector<runtime::EnergyProfile> profiles;
