@@ -21,7 +21,9 @@
 // and runs on to the recorded --ticks: the files it writes are byte for byte those of an uninterrupted run,
 // config.json aside (its state, and resumed_at, the ticks it resumed at). The user section also carries
 // what energy.json's metrics count (SynapticOperationObserver::save). Every rank saves and loads the
-// checkpoint (collectives); rank 0 alone writes the other files.
+// checkpoint (collectives, with one part per rank beside a manifest: runtime/simulator.h); a checkpoint of
+// any rank count resumes at any; rank 0 alone writes the other files. A signal on any rank stopped every
+// rank, and rank 0 reports it.
 // Prints the energy report. Exit codes: 0 success; 1 the run failed (I/O, a runtime error);
 // 2 usage error (flags, printed as apps/common/cli.h does, a busy --out folder, or a --resume folder that
 // cannot go on); 3 the circuit, a plug-in, an energy profile or a checkpoint was rejected; after a

@@ -1,5 +1,5 @@
 # MPI across processes (docs/scaling.md): ganglion-cuba and a circuit through ganglion-run under mpirun give
-# what one process gives, byte for byte, and a failing rank ends the job; a ganglion-hexapod sweep spread
+# what one process gives, byte for byte, also after a stop and a resume, and a failing rank ends the job; a ganglion-hexapod sweep spread
 # over ranks writes the one-process sweep folder. Label mpi; the cuba and circuit ones under 60 s together,
 # the hexapod ones under 30 s.
 find_program(GANGLION_MPIRUN NAMES mpirun mpiexec)
@@ -44,6 +44,19 @@ add_test(NAME mpi.state_recorder_circuit_matches_one_process_at_2_ranks_x_1_thre
                  ${PROJECT_SOURCE_DIR}/examples/circuits/loihi_chain.yaml)
 set_tests_properties(mpi.state_recorder_circuit_matches_one_process_at_2_ranks_x_1_threads PROPERTIES LABELS mpi
   TIMEOUT 30)
+
+# Checkpoints: a circuit run under mpirun with --checkpoint-every, stopped by SIGTERM on rank 1, resumed at the
+# same ranks and in one process, writes the files of an uninterrupted one-process run (learning, weight and
+# spike recorders; a state recorder).
+foreach(case "plastic;${mpi_plastic_circuit}" "state;${PROJECT_SOURCE_DIR}/examples/circuits/loihi_chain.yaml")
+  list(GET case 0 kind)
+  list(GET case 1 circuit)
+  add_test(NAME mpi.${kind}_circuit_stopped_at_2_ranks_resumes_to_the_one_process_files
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/resume_matches_one_process.sh ${GANGLION_MPIRUN} 2
+                   ${CMAKE_CURRENT_BINARY_DIR}/resume_${kind} $<TARGET_FILE:ganglion_run> ${circuit})
+  set_tests_properties(mpi.${kind}_circuit_stopped_at_2_ranks_resumes_to_the_one_process_files PROPERTIES
+    LABELS mpi TIMEOUT 40 PASS_REGULAR_EXPRESSION "identical: [0-9]+ file\\(s\\) after a SIGTERM at 2 ranks")
+endforeach()
 
 # ganglion-hexapod: a sweep shares its runs among the ranks and rank 0 writes the one-process folder; a signal
 # on one rank ends the job with a partial summary; every other command is refused on every rank.
