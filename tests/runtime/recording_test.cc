@@ -5,6 +5,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -132,6 +133,94 @@ TEST_F(RecordingTest, WeightMonitorSnapshotsEveryNTicksTheWeightsEachTickDeliver
   std::memcpy(&stored_last, npy.data() + 10 + header_len + 7 * 4, 4);
   EXPECT_EQ(stored_last, potentiated);
   EXPECT_EQ(nlohmann::json::parse(slurp(dir_ / "w.npy.json"))["ticks"], nlohmann::json::array({0, 2, 4, 6, 8, 10, 12, 14}));
+}
+
+// The saved data, read back into a recorder of a second simulator of the same network, is the first's.
+// Two periodic inputs onto two paper-LIF neurons, all to all.
+runtime::Network input_pair_network() {
+  runtime::NetworkBuilder b;
+  b.add_group<kernels::PeriodicSource>("input", 2, {1, 0});
+  b.add_group<kernels::PaperLif>("lif", 2, {2.0, 10.0, 0.0, 1});
+  b.connect("in->lif", "input", "lif", runtime::Connectivity::all_to_all(), runtime::WeightInit::constant(1.0f));
+  return std::move(b).build();
+}
+
+TEST_F(RecordingTest, SavedRecordersRestoreTheSameSpikesSamplesAndSnapshots) {
+  auto net = input_pair_network();
+  runtime::Simulator sim(net);
+  auto& spikes = sim.add_spike_monitor(0, 1, 5);
+  auto& probe = sim.add_state_probe(1, "v", {1});
+  auto& weights = sim.add_weight_monitor(0, 3);
+  sim.run(7);
+  runtime::CheckpointWriter out;
+  spikes.save(out);
+  probe.save(out);
+  weights.save(out);
+  const std::vector<std::byte> image = out.finish();
+
+  auto copy = input_pair_network();
+  runtime::Simulator other(copy);
+  auto& spikes2 = other.add_spike_monitor(0, 1, 5);
+  auto& probe2 = other.add_state_probe(1, "v", {1});
+  auto& weights2 = other.add_weight_monitor(0, 3);
+  runtime::CheckpointReader in(image, "saved");
+  spikes2.restore(in, 7, "spikes");
+  probe2.restore(in, 7, "state");
+  weights2.restore(in, 7, "weights");
+  in.finish();
+  ASSERT_EQ(spikes2.spikes().size(), 8u);  // both inputs at ticks 1..4
+  for (std::size_t k = 0; k < 8; ++k) {
+    EXPECT_EQ(spikes2.spikes()[k].tick, spikes.spikes()[k].tick);
+    EXPECT_EQ(spikes2.spikes()[k].neuron, spikes.spikes()[k].neuron);
+  }
+  EXPECT_EQ(probe2.ticks(), probe.ticks());
+  EXPECT_EQ(probe2.values(), probe.values());
+  EXPECT_EQ(weights2.ticks(), (std::vector<Tick>{0, 3, 6}));
+  EXPECT_EQ(weights2.values(), weights.values());
+}
+
+// A restore checks what it reads against the recorder and the checkpoint's tick, naming the field.
+TEST_F(RecordingTest, RestoreRefusesTicksPastTheCheckpointAndCountsThatDoNotFit) {
+  auto net = input_pair_network();
+  runtime::Simulator sim(net);
+  auto& spikes = sim.add_spike_monitor(0);
+  auto& probe = sim.add_state_probe(1, "v", {0, 1});
+  auto& weights = sim.add_weight_monitor(0, 3);
+  const auto refusal = [](const std::function<void(runtime::CheckpointWriter&)>& write,
+                          const std::function<void(runtime::CheckpointReader&)>& read) -> std::string {
+    runtime::CheckpointWriter out;
+    write(out);
+    runtime::CheckpointReader in(out.finish(), "forged");
+    try {
+      read(in);
+    } catch (const ConfigError& e) {
+      return e.what();
+    }
+    return "accepted";
+  };
+  EXPECT_EQ(refusal([](auto& out) { out.u64(1); out.i64(5); out.u64(0); },
+                    [&](auto& in) { spikes.restore(in, 5, "spikes"); }),
+            "checkpoint forged: field 'spikes.spikes': spike 0 (tick 5, neuron 0) is out of order or outside the "
+            "group of 2 and the ticks [0, 5)");
+  EXPECT_EQ(refusal([](auto& out) { out.u64(1); out.i64(2); out.u64(2); },
+                    [&](auto& in) { spikes.restore(in, 5, "spikes"); }),
+            "checkpoint forged: field 'spikes.spikes': spike 0 (tick 2, neuron 2) is out of order or outside the "
+            "group of 2 and the ticks [0, 5)");
+  EXPECT_EQ(refusal([](auto& out) { out.u64(11); },
+                    [&](auto& in) { spikes.restore(in, 5, "spikes"); }),
+            "checkpoint forged: field 'spikes.spikes': 11 spikes, more than 2 neurons can fire in the 5 ticks recorded");
+  EXPECT_EQ(refusal([](auto& out) { out.vector(std::vector<Tick>{0, 1}); out.vector(std::vector<double>{0, 0, 0}); },
+                    [&](auto& in) { probe.restore(in, 5, "state"); }),
+            "checkpoint forged: field 'state.values': 3 values, 4 expected (2 samples of 2 neurons)");
+  EXPECT_EQ(refusal([](auto& out) { out.vector(std::vector<Tick>{1, 1}); out.vector(std::vector<double>{}); },
+                    [&](auto& in) { probe.restore(in, 5, "state"); }),
+            "checkpoint forged: field 'state.ticks': sample 1 is at tick 1, not after the one before and before tick 5");
+  EXPECT_EQ(refusal([](auto& out) { out.vector(std::vector<Tick>{0, 2}); out.vector(std::vector<float>{}); },
+                    [&](auto& in) { weights.restore(in, 5, "weights"); }),
+            "checkpoint forged: field 'weights.ticks': snapshot at tick 2, not a multiple of every 3");
+  EXPECT_EQ(refusal([](auto& out) { out.vector(std::vector<Tick>{0, 3}); out.vector(std::vector<float>{0.5f}); },
+                    [&](auto& in) { weights.restore(in, 5, "weights"); }),
+            "checkpoint forged: field 'weights.values': 1 weights, 8 expected (2 snapshots of 4 synapses)");
 }
 
 TEST_F(RecordingTest, WeightMonitorRejectsAPeriodOfZeroTicks) {
