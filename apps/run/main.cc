@@ -228,8 +228,8 @@ void write_json(const fs::path& path, const nlohmann::json& json) {
 }
 
 // A resume's refusal of its folder: exit 2, "ganglion-run: --resume DIR: WHAT".
-struct FolderCannotGoOn : std::runtime_error {
-  using std::runtime_error::runtime_error;
+struct FolderCannotGoOn : ConfigError {
+  using ConfigError::ConfigError;
 };
 
 // config.json's value at `pointer` ("/run/flags/ticks"), as T; a ConfigError naming the file and the field
@@ -263,6 +263,10 @@ nlohmann::json read_recorded_run(Options& o) {
   if (!fs::exists(file)) throw FolderCannotGoOn("no config.json: not a ganglion-run run folder, or its run never began");
   const nlohmann::json config = runtime::read_bounded_json(file, runtime::kRunConfigFileBound);
   const auto flags = recorded<nlohmann::json>(config, "/run/flags", file);
+  recorded<std::string>(config, "/run_id", file);
+  if (!recorded<nlohmann::json>(config, "/circuit", file).is_object()) {
+    throw ConfigError(file.string(), "circuit", "expected the resolved circuit, an object");
+  }
   o.out = dir;
   o.ticks = recorded<std::int64_t>(config, "/run/flags/ticks", file);
   if (o.ticks < 1 || o.ticks > runtime::kMaxTicks) throw ConfigError(file.string(), "run.flags.ticks", "out of range");
@@ -347,10 +351,7 @@ int run_main(int argc, char** argv, const mpi::Session& mpi) {
   if (!o.resume.empty()) {
     try {
       previous = read_recorded_run(o);
-    } catch (const FolderCannotGoOn& e) {
-      std::cerr << "ganglion-run: --resume " << o.resume.string() << ": " << e.what() << '\n';
-      return kExitUsage;
-    } catch (const ConfigError& e) {
+    } catch (const ConfigError& e) {  // FolderCannotGoOn too
       std::cerr << "ganglion-run: --resume " << o.resume.string() << ": " << e.what() << '\n';
       return kExitUsage;
     }
@@ -426,8 +427,10 @@ int run_main(int argc, char** argv, const mpi::Session& mpi) {
                                       : runtime::new_run_id(identity_json.dump());
     identity_json["run_id"] = run_id;
     const runtime::RunIdentity identity = runtime::run_identity(identity_json, o.out / "config.json", "ganglion-run");
-    nlohmann::json resumed_at = resume && previous.at("run").contains("resumed_at") ? previous["run"]["resumed_at"]
-                                                                                    : nlohmann::json::array();
+    nlohmann::json resumed_at = nlohmann::json::array();
+  if (resume && previous["run"].contains("resumed_at") && previous["run"]["resumed_at"].is_array()) {
+    resumed_at = previous["run"]["resumed_at"];
+  }
     const fs::path checkpoint = o.out / kCheckpointFile;
     if (resume) {
       runtime::CheckpointReader user(simulator.load_checkpoint(checkpoint, {identity, o.ticks}), checkpoint.string());
