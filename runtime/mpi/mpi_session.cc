@@ -3,6 +3,7 @@
 #include <mpi.h>
 
 #include <algorithm>
+#include <csignal>
 #include <cstddef>
 #include <cstdio>
 #include <cstdlib>
@@ -138,8 +139,11 @@ Session::~Session() {
 
 int Session::finish(int code) {
   // A stop by SIGINT or SIGTERM is agreed in the exchange: every rank stopped after the same tick and none
-  // waits for another, so the ranks finalise as after a full run and mpirun passes the status on.
-  if (code == 0 || ranks_ < 2 || runtime::stop_signal() != 0 || collectives_done_) return code;
+  // waits for another, so the ranks finalise as after a full run and mpirun passes the status on. A rank
+  // that reports a stop another rank received returns the signal's code without having received it.
+  const bool stopped = runtime::stop_signal() != 0 || code == runtime::signal_exit_code(SIGINT) ||
+                       code == runtime::signal_exit_code(SIGTERM);
+  if (code == 0 || ranks_ < 2 || stopped || collectives_done_) return code;
   std::fflush(stdout);
   std::cerr << program_ << ": rank " << rank_ << " of " << ranks_ << " failed (exit status " << code
             << ", the cause is above); ending the job\n";

@@ -13,7 +13,8 @@
 //   rank R: PROGRAM: rank R of P failed (exit status C, the cause is above); ending the job
 // and ends the whole job with MPI_Abort, so the other ranks do not wait forever in the next exchange. The
 // exception is a stop by SIGINT or SIGTERM (runtime/stop_signals.h): the ranks agree on it in the exchange
-// and stop after the same tick, so each returns its code and finalises.
+// and stop after the same tick, so each returns its code and finalises, also a rank that returns 130 or 143
+// for a signal another rank received (ganglion-run's rank 0 reports every stop).
 //
 // gather_to_root(bytes) is a collective for programs that share out independent work (ganglion-hexapod
 // sweep): every rank calls it once with a byte string of any length; rank 0 gets every rank's string in

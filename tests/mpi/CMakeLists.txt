@@ -37,9 +37,9 @@ add_test(NAME mpi.rank_failure_ends_the_job_naming_the_rank
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/rank_failure_ends_the_job.sh ${GANGLION_MPIRUN}
                  $<TARGET_FILE:ganglion_run> ${mpi_circuit} ${CMAKE_CURRENT_BINARY_DIR}/rank_failure)
 set_tests_properties(mpi.rank_failure_ends_the_job_naming_the_rank PROPERTIES LABELS mpi TIMEOUT 40)
-# A SIGTERM stop: to mpirun itself (it exits 1, whatever the ranks return), or to the ranks (mpirun passes
-# rank 0's 143 on).
-foreach(target mpirun ranks)
+# A SIGTERM stop: to mpirun itself (it exits 1, whatever the ranks return), or to the ranks, all or rank 1
+# (mpirun passes rank 0's 143 on).
+foreach(target mpirun ranks rank1)
   add_test(NAME mpi.signal_stop_to_${target}_gives_its_documented_exit_status
            COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/signal_stop_exit_status.sh ${GANGLION_MPIRUN}
                    $<TARGET_FILE:ganglion_run> ${mpi_circuit} ${CMAKE_CURRENT_BINARY_DIR}/signal_stop_${target} ${target})

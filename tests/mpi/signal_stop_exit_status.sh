@@ -7,7 +7,8 @@
 #           even when the ranks end sooner, so the test allows 5.
 #   ranks   SIGTERM pending on every rank at start, none on mpirun: mpirun returns the lowest rank's non-zero
 #           status, rank 0's 143.
-#   signal_stop_exit_status.sh MPIRUN PROGRAM CIRCUIT WORKDIR mpirun|ranks
+#   rank1   SIGTERM pending on rank 1 only: rank 0 reports the stop and returns 143 without MPI_Abort.
+#   signal_stop_exit_status.sh MPIRUN PROGRAM CIRCUIT WORKDIR mpirun|ranks|rank1
 set -u
 mpirun=$1 program=$2 circuit=$3 work=$4 target=$5
 here=$(dirname "$0")
@@ -29,7 +30,9 @@ if [ "$target" = mpirun ]; then
   status=$?
   expected=1
 else
-  timeout 30 $launch perl "$here/with_pending_signal.pl" all "$program" "$circuit" --ticks 100000 --seed 5 --threads 1 \
+  signalled=all
+  [ "$target" = rank1 ] && signalled=1
+  timeout 30 $launch perl "$here/with_pending_signal.pl" "$signalled" "$program" "$circuit" --ticks 100000 --seed 5 --threads 1 \
     --out "$work/out" > "$work/stdout" 2> "$work/stderr"
   status=$?
   if [ "$status" -eq 124 ]; then echo "HANG: the job did not end within 30 s"; exit 1; fi
