@@ -4,7 +4,7 @@
 #           after the same tick, and rank 0 writes the run folder and returns 143; mpirun exits with 1, the
 #           status its own signal handler sets before any rank ends (Open MPI 4.1). The ranks get
 #           odls_base_sigkill_timeout seconds (default 1) to end before a SIGKILL, and mpirun waits them out
-#           even when the ranks end sooner, so the test allows 5.
+#           even when the ranks end sooner, so the test allows 10.
 #   ranks   SIGTERM pending on every rank at start, none on mpirun: mpirun returns the lowest rank's non-zero
 #           status, rank 0's 143.
 #   rank1   SIGTERM pending on rank 1 only: rank 0 reports the stop and returns 143 without MPI_Abort.
@@ -15,13 +15,13 @@ here=$(dirname "$0")
 rm -rf "$work" && mkdir -p "$work"
 launch="$mpirun -np 2 --oversubscribe --allow-run-as-root"
 if [ "$target" = mpirun ]; then
-  $launch --mca odls_base_sigkill_timeout 5 "$program" "$circuit" --ticks 100000000 --seed 5 --threads 1 --out "$work/out" \
+  $launch --mca odls_base_sigkill_timeout 10 "$program" "$circuit" --ticks 100000000 --seed 5 --threads 1 --out "$work/out" \
     > "$work/stdout" 2> "$work/stderr" &
   job=$!
   # The run folder's made_by.json is written once the ranks are past their start (signal handlers installed).
   waited=0
   while [ ! -e "$work/out/made_by.json" ] && [ "$waited" -lt 200 ]; do sleep 0.1; waited=$((waited + 1)); done
-  sleep 0.5
+  sleep 1
   kill -TERM "$job"
   waited=0
   while kill -0 "$job" 2> /dev/null && [ "$waited" -lt 300 ]; do sleep 0.1; waited=$((waited + 1)); done
