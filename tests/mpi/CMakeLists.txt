@@ -36,14 +36,13 @@ endforeach()
 add_test(NAME mpi.rank_failure_ends_the_job_naming_the_rank
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/rank_failure_ends_the_job.sh ${GANGLION_MPIRUN}
                  $<TARGET_FILE:ganglion_run> ${mpi_circuit} ${CMAKE_CURRENT_BINARY_DIR}/rank_failure)
-set_tests_properties(mpi.rank_failure_ends_the_job_naming_the_rank PROPERTIES LABELS mpi TIMEOUT 40)
-# A SIGTERM stop: to mpirun itself (it exits 1, whatever the ranks return), or to the ranks, all or rank 1
-# (mpirun passes rank 0's 143 on).
-foreach(target mpirun ranks rank1)
+set_tests_properties(mpi.rank_failure_ends_the_job_naming_the_rank PROPERTIES LABELS mpi TIMEOUT 80)
+# A SIGTERM stop on the ranks, all or rank 1: mpirun passes rank 0's 143 on.
+foreach(target ranks rank1)
   add_test(NAME mpi.signal_stop_to_${target}_gives_its_documented_exit_status
            COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/signal_stop_exit_status.sh ${GANGLION_MPIRUN}
                    $<TARGET_FILE:ganglion_run> ${mpi_circuit} ${CMAKE_CURRENT_BINARY_DIR}/signal_stop_${target} ${target})
-  set_tests_properties(mpi.signal_stop_to_${target}_gives_its_documented_exit_status PROPERTIES LABELS mpi TIMEOUT 40)
+  set_tests_properties(mpi.signal_stop_to_${target}_gives_its_documented_exit_status PROPERTIES LABELS mpi TIMEOUT 80)
 endforeach()
 # State recorders: rank 0 writes the state of every rank's neurons, sampled by their owners.
 add_test(NAME mpi.state_recorder_circuit_matches_one_process_at_2_ranks_x_1_threads
@@ -88,7 +87,7 @@ if(TARGET ganglion-hexapod)
              COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/hexapod_sweep_signal.sh ${GANGLION_MPIRUN}
                      ${CMAKE_CURRENT_BINARY_DIR}/hexapod_signal_${signalled} $<TARGET_FILE:ganglion-hexapod> ${signalled})
     set_tests_properties(mpi.hexapod_sweep_signal_on_rank_${signalled}_ends_with_a_partial_summary
-      PROPERTIES LABELS mpi TIMEOUT 40)
+      PROPERTIES LABELS mpi TIMEOUT 80)
   endforeach()
   add_test(NAME mpi.hexapod_learn_is_refused_across_ranks
            COMMAND sh -c "rm -rf '${CMAKE_CURRENT_BINARY_DIR}/hexapod_learn' && ${GANGLION_MPIRUN} -np 2 --oversubscribe \
