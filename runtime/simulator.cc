@@ -138,6 +138,7 @@ Simulator::Simulator(Network& network, SimulatorOptions options)
       state.learn_rows.reserve(core.rows());
     }
   }
+  deliver_from_spikes_ = options.threads == 1 && ranks_ == nullptr;
   spikes_.reserve(network_.neuron_count());
   if (ranks_ != nullptr) plan_exchange();
   for (unsigned t = 1; t < options.threads; ++t) workers_.emplace_back([this, t] { worker_loop(t); });
@@ -286,6 +287,43 @@ void Simulator::learn(CoreId c) {
   }
 }
 
+// Slot of the emitting tick t−1; a delay d in [1, max_delay] lands in base + d, wrapped once, which
+// is (t−1+d) mod slots without a division per synapse.
+std::size_t Simulator::emitted_slot() const {
+  const Tick slot = (tick_ - 1) % static_cast<Tick>(slots_);
+  return static_cast<std::size_t>(slot < 0 ? slot + static_cast<Tick>(slots_) : slot);
+}
+
+// Adds row m's weights into the accumulators of the slots its delays reach from the emitting tick's
+// slot `base`.
+inline void Simulator::add_row(const Core& core, CoreState& state, const RowMessage& m, std::size_t base) {
+  const std::size_t stride = core.local_count * core.receptors;
+  const std::size_t receptors = core.receptors;
+  const std::size_t slots = slots_;
+  float* const acc_receptor = state.accumulators.data() + m.receptor;
+  const std::uint32_t* const targets = core.target.data();
+  const float* const weights = core.weight.data();
+  if (state.uniform_delay != 0) {
+    // Every synapse of this core has the same delay: one slot for the whole row, no delay loads.
+    std::size_t slot = base + state.uniform_delay;
+    if (slot >= slots) slot -= slots;
+    float* const acc_slot = acc_receptor + slot * stride;
+    for (std::uint32_t k = m.begin; k < m.end; ++k) {
+      GANGLION_DCHECK(targets[k] < core.local_count, "a synapse targets a neuron outside its core");
+      acc_slot[targets[k] * receptors] += weights[k];
+    }
+  } else {
+    const std::uint8_t* const delays = core.delay.data();
+    for (std::uint32_t k = m.begin; k < m.end; ++k) {
+      GANGLION_DCHECK(targets[k] < core.local_count, "a synapse targets a neuron outside its core");
+      GANGLION_DCHECK(delays[k] >= 1 && delays[k] < slots, "a synapse delay is outside [1, max_delay]");
+      std::size_t slot = base + delays[k];
+      if (slot >= slots) slot -= slots;
+      acc_receptor[slot * stride + targets[k] * receptors] += weights[k];
+    }
+  }
+}
+
 void Simulator::deliver(CoreId c) {
   const Core& core = network_.cores()[c];
   CoreState& state = core_state_[c];
@@ -294,11 +332,7 @@ void Simulator::deliver(CoreId c) {
   const std::size_t stride = core.local_count * core.receptors;
   const std::size_t receptors = core.receptors;
   const std::size_t slots = slots_;
-  // Slot of the emitting tick t−1; a delay d in [1, max_delay] lands in base + d, wrapped once, which
-  // is (t−1+d) mod slots without a division per synapse.
-  const Tick emitted_slot = (tick_ - 1) % static_cast<Tick>(slots_);
-  const auto base = static_cast<std::size_t>(emitted_slot < 0 ? emitted_slot + static_cast<Tick>(slots_) : emitted_slot);
-  float* const acc = state.accumulators.data();
+  const std::size_t base = emitted_slot();
   const std::uint32_t* const targets = core.target.data();
   const float* const weights = core.weight.data();
   const std::uint8_t* const delays = core.delay.data();
@@ -322,25 +356,7 @@ void Simulator::deliver(CoreId c) {
       GANGLION_DCHECK(m.core == c, "a message was delivered to a core it was not routed to");
       GANGLION_DCHECK(m.begin <= m.end && m.end <= core.synapses(), "a message's row is outside the core's synapses");
       GANGLION_DCHECK(m.receptor < receptors, "a message's receptor is outside the core's receptors");
-      float* const acc_receptor = acc + m.receptor;
-      if (state.uniform_delay != 0) {
-        // Every synapse of this core has the same delay: one slot for the whole row, no delay loads.
-        std::size_t slot = base + state.uniform_delay;
-        if (slot >= slots) slot -= slots;
-        float* const acc_slot = acc_receptor + slot * stride;
-        for (std::uint32_t k = m.begin; k < m.end; ++k) {
-          GANGLION_DCHECK(targets[k] < core.local_count, "a synapse targets a neuron outside its core");
-          acc_slot[targets[k] * receptors] += weights[k];
-        }
-      } else {
-        for (std::uint32_t k = m.begin; k < m.end; ++k) {
-          GANGLION_DCHECK(targets[k] < core.local_count, "a synapse targets a neuron outside its core");
-          GANGLION_DCHECK(delays[k] >= 1 && delays[k] < slots, "a synapse delay is outside [1, max_delay]");
-          std::size_t slot = base + delays[k];
-          if (slot >= slots) slot -= slots;
-          acc_receptor[slot * stride + targets[k] * receptors] += weights[k];
-        }
-      }
+      add_row(core, state, m, base);
       synaptic_operations += m.end - m.begin;
       if (m.plastic != 0) state.arrived_rows.push_back(m.row);
     }
@@ -392,10 +408,9 @@ void Simulator::prefetch_routes(CoreId c) const {
   }
 }
 
-void Simulator::route(CoreId c) {
+void Simulator::route(CoreId c, unsigned parity, bool into_outboxes) {
   const Core& core = network_.cores()[c];
   CoreState& state = core_state_[c];
-  const unsigned parity = static_cast<unsigned>(tick_ & 1);
   for (std::uint32_t local : state.spiked) {
     const Core::FanOut& fan = core.fan_out[local];
     state.counts.routed_messages += fan.routed_messages;
@@ -406,10 +421,12 @@ void Simulator::route(CoreId c) {
                     "a spiking neuron's routes are outside the core's route table");
     for (std::uint32_t k = fan.begin; k < end; ++k) {
       const RowMessage& route = core.routes[k];
-      std::vector<RowMessage>& box = outbox(parity, c, route.core);
-      // Outboxes are reserved to the routes between each pair of cores, so this never allocates.
-      GANGLION_DCHECK(box.size() < box.capacity(), "an outbox holds more messages than routes lead to its core");
-      box.push_back(route);
+      if (into_outboxes) {
+        std::vector<RowMessage>& box = outbox(parity, c, route.core);
+        // Outboxes are reserved to the routes between each pair of cores, so this never allocates.
+        GANGLION_DCHECK(box.size() < box.capacity(), "an outbox holds more messages than routes lead to its core");
+        box.push_back(route);
+      }
       // deliver() at t+1 reads this row: start fetching its first synapses now, so they arrive while
       // the other cores update (prefetches change no value).
       const Core& dest = network_.cores()[route.core];
@@ -425,13 +442,60 @@ void Simulator::section(unsigned thread) {
   if (learn_pending_) {
     for (CoreId c = first; c < end_core_; c += threads) learn(c);
   }
-  for (CoreId c = first; c < end_core_; c += threads) deliver(c);
+  if (in_outboxes_) {
+    for (CoreId c = first; c < end_core_; c += threads) deliver(c);
+  } else {
+    deliver_spikes();
+  }
   for (CoreId c = first; c < end_core_; c += threads) update(c);
   // Routing comes after all of this thread's updates, in two passes, so the cache misses on the
   // spiking neurons' routes overlap instead of following one another. A core's outboxes get the same
-  // messages in the same order as if it routed right after its update.
+  // messages in the same order as if it routed right after its update. One thread with every core
+  // needs no outboxes: routing then only counts and prefetches, and the next deliver walks the spikes.
+  const unsigned parity = static_cast<unsigned>(tick_ & 1);
   for (CoreId c = first; c < end_core_; c += threads) prefetch_routes(c);
-  for (CoreId c = first; c < end_core_; c += threads) route(c);
+  for (CoreId c = first; c < end_core_; c += threads) route(c, parity, !deliver_from_spikes_);
+  in_outboxes_ = !deliver_from_spikes_;
+}
+
+void Simulator::deliver_spikes() {
+  const std::size_t base = emitted_slot();
+  const auto& cores = network_.cores();
+  for (CoreId c = 0; c < cores_; ++c) core_state_[c].arrived_rows.clear();
+  // The rows of a tick, prefetched all before any is added, as deliver() does.
+  for (CoreId from = 0; from < cores_; ++from) {
+    const Core& source = cores[from];
+    for (std::uint32_t local : core_state_[from].spiked) {
+      const std::uint32_t end = source.fan_out[local + 1].begin;
+      for (std::uint32_t k = source.fan_out[local].begin; k < end; ++k) {
+        const RowMessage& m = source.routes[k];
+        if (m.end == m.begin) continue;
+        const Core& dest = cores[m.core];
+        __builtin_prefetch(dest.target.data() + m.end - 1);
+        __builtin_prefetch(dest.weight.data() + m.end - 1);
+        if (core_state_[m.core].uniform_delay == 0) __builtin_prefetch(dest.delay.data() + m.begin);
+      }
+    }
+  }
+  // Source core, then spike, then route: each destination core gets its rows in the order its outboxes
+  // would give them (source core, then routing order), so every accumulator adds the same weights in the
+  // same order as deliver().
+  for (CoreId from = 0; from < cores_; ++from) {
+    const Core& source = cores[from];
+    for (std::uint32_t local : core_state_[from].spiked) {
+      const std::uint32_t end = source.fan_out[local + 1].begin;
+      for (std::uint32_t k = source.fan_out[local].begin; k < end; ++k) {
+        const RowMessage& m = source.routes[k];
+        const Core& dest = cores[m.core];
+        CoreState& state = core_state_[m.core];
+        GANGLION_DCHECK(m.begin <= m.end && m.end <= dest.synapses(), "a message's row is outside the core's synapses");
+        GANGLION_DCHECK(m.receptor < dest.receptors, "a message's receptor is outside the core's receptors");
+        add_row(dest, state, m, base);
+        state.counts.synaptic_operations += m.end - m.begin;
+        if (m.plastic != 0) state.arrived_rows.push_back(m.row);
+      }
+    }
+  }
 }
 
 // ---- ranks ----------------------------------------------------------------------------------------
@@ -697,6 +761,7 @@ RunResult Simulator::run(Tick ticks, TickSource& source) {
   result_ = {};
   error_ = nullptr;
   done_ = false;
+  in_outboxes_ = true;  // between runs the outboxes hold the last tick's messages (checkpoints save them)
   if (workers_.empty()) {
     while (!done_) {
       section(0);
@@ -709,6 +774,12 @@ RunResult Simulator::run(Tick ticks, TickSource& source) {
       barrier_.arrive_and_wait();
     } while (!done_);
     finish_barrier_.arrive_and_wait();
+  }
+  if (!in_outboxes_) {
+    // The last tick was routed without outboxes: put its messages there now.
+    const unsigned parity = static_cast<unsigned>((tick_ - 1) & 1);
+    for (CoreId c = first_core_; c < end_core_; ++c) route(c, parity, true);
+    in_outboxes_ = true;
   }
   source_ = nullptr;
   running_ = false;

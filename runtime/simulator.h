@@ -259,9 +259,14 @@ class Simulator {
   void section(unsigned thread);
   void learn(CoreId core);
   void deliver(CoreId core);
+  void deliver_spikes();
+  std::size_t emitted_slot() const;
+  void add_row(const Core& core, CoreState& state, const RowMessage& m, std::size_t base);
   void update(CoreId core);
   void prefetch_routes(CoreId core) const;
-  void route(CoreId core);
+  // Counts core's spikes' messages and hops and prefetches the rows they feed; with into_outboxes, also
+  // writes the messages into the outboxes of `parity`.
+  void route(CoreId core, unsigned parity, bool into_outboxes);
   void io_phase() noexcept;
   bool local(CoreId core) const { return core >= first_core_ && core < end_core_; }
   void plan_exchange();
@@ -318,6 +323,11 @@ class Simulator {
   bool stop_requested_ = false;  // this rank asked to stop; the next exchange tells the others
   bool stop_agreed_ = false;     // some rank asked at the tick before
 
+  // One thread and one process: deliver walks the spikes of t−1 and their routes instead of outboxes.
+  bool deliver_from_spikes_ = false;
+  // The messages of t−1 are in the outboxes: always between runs and at a run's first tick, and at every
+  // tick unless deliver_from_spikes_.
+  bool in_outboxes_ = true;
   Tick tick_ = 0;
   bool learn_pending_ = false;
   bool running_ = false;  // inside run(): hooks may not start another run or change the hook lists
