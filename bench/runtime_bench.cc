@@ -4,6 +4,7 @@
 //   BM_SynapticEvents/N      synaptic events per second against network size N = 10^3 .. 10^6
 //   BM_IngressLatency        post from another thread -> input hook -> injected spike -> output hook
 //   BM_CubaThreads/scale/T   thread scaling, CUBA at 1×, 4× and 16× size, T = 1, 2 and 0 (auto_thread_count)
+//   BM_MemoryCopy/bytes      this machine's copy bandwidth, one thread: memcpy of a buffer of that size
 // Network construction is never timed. Counters are per run of the case unless named *_per_second.
 #include <benchmark/benchmark.h>
 
@@ -11,6 +12,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <thread>
 #include <vector>
 
@@ -189,5 +191,21 @@ BENCHMARK(BM_CubaThreads)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->MinTime(1.0);
+
+// The bandwidth the synaptic work is measured against (docs/benchmarks.md): one thread copies a buffer of
+// `bytes` into another, so the bytes moved are 2 × bytes a copy (read and written). 1 MiB stays in the
+// caches; 256 MiB goes to DRAM.
+void BM_MemoryCopy(benchmark::State& state) {
+  const auto bytes = static_cast<std::size_t>(state.range(0));
+  std::vector<char> from(bytes, 1);
+  std::vector<char> to(bytes, 0);
+  for (auto _ : state) {
+    std::memcpy(to.data(), from.data(), bytes);
+    benchmark::ClobberMemory();
+  }
+  state.counters["bytes_moved_per_second"] =
+      benchmark::Counter(2.0 * static_cast<double>(bytes) * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_MemoryCopy)->Arg(1 << 20)->Arg(1 << 28)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace

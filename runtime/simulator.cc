@@ -436,6 +436,19 @@ void Simulator::route(CoreId c, unsigned parity, bool into_outboxes) {
   }
 }
 
+void Simulator::fill_outboxes(CoreId c, unsigned parity) {
+  const Core& core = network_.cores()[c];
+  for (std::uint32_t local : core_state_[c].spiked) {
+    const std::uint32_t end = core.fan_out[local + 1].begin;
+    for (std::uint32_t k = core.fan_out[local].begin; k < end; ++k) {
+      const RowMessage& route = core.routes[k];
+      std::vector<RowMessage>& box = outbox(parity, c, route.core);
+      GANGLION_DCHECK(box.size() < box.capacity(), "an outbox holds more messages than routes lead to its core");
+      box.push_back(route);
+    }
+  }
+}
+
 void Simulator::section(unsigned thread) {
   const unsigned threads = this->threads();
   const CoreId first = first_core_ + thread;
@@ -778,7 +791,7 @@ RunResult Simulator::run(Tick ticks, TickSource& source) {
   if (!in_outboxes_) {
     // The last tick was routed without outboxes: put its messages there now.
     const unsigned parity = static_cast<unsigned>((tick_ - 1) & 1);
-    for (CoreId c = first_core_; c < end_core_; ++c) route(c, parity, true);
+    for (CoreId c = first_core_; c < end_core_; ++c) fill_outboxes(c, parity);
     in_outboxes_ = true;
   }
   source_ = nullptr;

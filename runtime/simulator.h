@@ -267,6 +267,8 @@ class Simulator {
   // Counts core's spikes' messages and hops and prefetches the rows they feed; with into_outboxes, also
   // writes the messages into the outboxes of `parity`.
   void route(CoreId core, unsigned parity, bool into_outboxes);
+  // The messages of core's spikes into the outboxes of `parity`, as route() writes them, counting nothing.
+  void fill_outboxes(CoreId core, unsigned parity);
   void io_phase() noexcept;
   bool local(CoreId core) const { return core >= first_core_ && core < end_core_; }
   void plan_exchange();
