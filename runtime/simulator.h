@@ -6,7 +6,9 @@
 //            per synapse). Handlers only deposit; nothing integrates here.
 //   update   each core runs its groups' update handlers over slot t, which emit spikes(t) and leave
 //            the slot zeroed; once a thread has updated all its cores, it writes one message per
-//            (spike, route) into per-destination outboxes (routing).
+//            (spike, route) into per-destination outboxes (routing). One thread running every core
+//            writes none during a run: its deliver walks the spikes' routes in the outboxes' order, and
+//            the end of a run fills the outboxes, so between runs they hold what is in flight.
 //   io       on one thread: output hooks see spikes(t); the tick source paces; the ingress drains
 //            the events that entered during t, in (tick, source, sequence) order; input hooks see
 //            them and may set modulators (reward) and inject input for t+1. This is where Lava's
