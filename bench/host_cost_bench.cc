@@ -15,7 +15,7 @@
 //                          synaptic work), at a fixed size
 // The update phase visits every neuron every tick (runtime/neuron_model.h), so that part grows with size;
 // the deliver phase touches only the rows of neurons that spiked, so it grows with activity × fan-out and
-// not with size. Networks are built outside the timed loop. Timing lives here, never in tests (STYLE.md 10).
+// not with size. Networks are built outside the timed loop. Timing lives here, never in tests.
 #include <benchmark/benchmark.h>
 
 #include <time.h>

@@ -12,7 +12,7 @@
 //   ConfigError (a missing device node, say).
 //   `message` is empty on success, so a successful transfer allocates nothing; on failure it says what
 //   went wrong in words (errno text, or which fault was injected).
-//   A bus is used from one strand at a time (STYLE.md 6); implementations say what more they allow.
+//   A bus is used from one strand at a time; implementations say what more they allow.
 //
 // Implementations: LinuxI2cBus (linux_i2c_bus.h, /dev/i2c-N through ioctl(I2C_RDWR)) and InProcessI2cBus
 // (in_process_i2c_bus.h, register models of the peripherals with fault injection).

@@ -1,7 +1,7 @@
 // ganglion/runtime/network.h — describing a network, and the built, partitioned form the scheduler runs.
 //
 // NetworkBuilder collects groups, projections, learning rules, modulators and placement, and build()
-// validates everything once, so wiring that cannot work fails here, not mid-run (STYLE.md 4). Every
+// validates everything once, so wiring that cannot work fails here, not mid-run. Every
 // error is a ConfigError naming the group or projection and the field, e.g.
 //   projection 'exc->all': field 'delay': 0 is out of range [1, 16]
 //

@@ -1081,6 +1081,8 @@ void Simulator::write_in_flight(CheckpointWriter& out, CoreId from, CoreId to) c
 void Simulator::save_checkpoint(const std::filesystem::path& path, std::span<const std::byte> user,
                                 const RunIdentity& identity) const {
   GANGLION_CHECK(!damaged_, "Simulator::save_checkpoint() after a refused checkpoint left the state partly overwritten");
+  // In a run the messages in flight may be only in the spike lists (one thread routes without outboxes).
+  GANGLION_CHECK(!running_, "Simulator::save_checkpoint() called during a run (from a hook)");
   if (ranks_ != nullptr) return save_part_and_manifest(path, user, identity);
   CheckpointWriter out;
   write_identity(out, structure_hash(network_), identity);

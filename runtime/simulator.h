@@ -90,8 +90,8 @@
 // alone. After a load every rank holds the owners' weights and ledgers, as after finish().
 //
 // Misuse aborts (runtime/check.h): a Simulator over a Network that NetworkBuilder::build() did not
-// make, and, from a hook during a run, run(), finish(), load_checkpoint() or adding a hook, monitor or
-// probe. Wrong values (an unknown modulator or neuron, a bad checkpoint file) are ConfigErrors.
+// make, and, from a hook during a run, run(), finish(), save_checkpoint(), load_checkpoint() or adding a
+// hook, monitor or probe. Wrong values (an unknown modulator or neuron, a bad checkpoint file) are ConfigErrors.
 #pragma once
 
 #include <barrier>

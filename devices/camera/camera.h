@@ -1,7 +1,7 @@
 // ganglion/devices/camera/camera.h — the camera device: a grab thread that keeps only the newest frame.
 //
 // Contract
-//   Lifecycle (STYLE.md 5)
+//   Lifecycle
 //     Camera(parameters, source)  validates the parameters (ConfigError("camera", field, ...)); owns the source.
 //     configure(ingress)  registers the ingress source `parameters.name` (configure time, before any post).
 //     activate()          starts the grab thread and its watchdog.

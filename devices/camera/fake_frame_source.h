@@ -1,4 +1,4 @@
-// ganglion/devices/camera/fake_frame_source.h — the camera's fake (STYLE.md 5), chosen by the spec "fake:...".
+// ganglion/devices/camera/fake_frame_source.h — the camera's fake, chosen by the spec "fake:...".
 //
 // Contract
 //   Sends     BGR frames (CV_8UC3) of width × height showing a seeded random texture (uniform noise blurred
