@@ -6,7 +6,7 @@
 #   nir_import_fuzz          the NIR importer (HDF5 bytes)
 #   run_folder_resume_fuzz   ganglion-hexapod learn --resume on a run folder made from the input
 #   tests/fuzz/run.sh [SECONDS] [extra libFuzzer flags...]     default 30 s each
-# CI: tests/fuzz/run.sh 30   (each runs with -max_total_time=30 -rss_limit_mb=2048 -timeout=10)
+# CI: tests/fuzz/run.sh 20   (each runs with -max_total_time=20 -rss_limit_mb=2048 -timeout=10)
 # Two targets run at a time (libFuzzer uses one core each), so four take 2 x SECONDS; each one's output is
 # printed when its pair ends, and the script fails when any target found something.
 # Needs: clang and libclang-rt-14-dev, the build dependencies of ./run.sh, and libhdf5-dev.
