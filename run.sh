@@ -17,6 +17,8 @@ export CTEST_PARALLEL_LEVEL="${CTEST_PARALLEL_LEVEL:-$(nproc)}"
 # else the CUBA energy benchmark priced with the Loihi profile.
 run_demo() {
   if [[ -x build/release/apps/ganglion-hexapod ]]; then
+    # Without ARGS every demo starts afresh in runs/demo, so the demo runs again and again.
+    if [[ $# -eq 0 ]]; then set -- --out runs/demo --force; fi
     run build/release/apps/ganglion-hexapod learn --body paper "$@"
   elif [[ -x build/release/apps/ganglion-cuba ]]; then
     run build/release/apps/ganglion-cuba --seconds 1 --energy loihi "$@"
