@@ -468,7 +468,9 @@ void Simulator::section(unsigned thread) {
   const unsigned parity = static_cast<unsigned>(tick_ & 1);
   for (CoreId c = first; c < end_core_; c += threads) prefetch_routes(c);
   for (CoreId c = first; c < end_core_; c += threads) route(c, parity, !deliver_from_spikes_);
-  in_outboxes_ = !deliver_from_spikes_;
+  // Only a run on one thread delivers from the spikes, so only that thread ever writes the flag; with more
+  // threads it stays true from run() on, and the workers only read it.
+  if (deliver_from_spikes_) in_outboxes_ = false;
 }
 
 void Simulator::deliver_spikes() {
