@@ -397,7 +397,7 @@ class Network {
   }
 
   void save_checkpoint(const fs::path& path) const {
-    check_readable();
+    check_idle("save_checkpoint");  // not from the io callback either: a run holds messages in flight apart
     simulator_->save_checkpoint(path);
   }
   void load_checkpoint(const fs::path& path) {

@@ -114,6 +114,22 @@ def test_exception_in_io_callback_ends_the_run_and_is_raised():
     assert net.tick == 8
 
 
+def test_checkpoint_from_the_io_callback_is_refused_and_ends_the_run(tmp_path):
+    net = small_circuit().build()
+
+    def io(tick, spikes):
+        if tick == 5:
+            net.save_checkpoint(tmp_path / "mid_run.bin")
+
+    net.on_io(io)
+    with pytest.raises(RuntimeError, match="^save_checkpoint: not while this Network runs$"):
+        net.run(50)
+    assert net.tick == 6
+    assert not (tmp_path / "mid_run.bin").exists()
+    net.save_checkpoint(tmp_path / "between_runs.bin")
+    assert (tmp_path / "between_runs.bin").stat().st_size > 0
+
+
 def test_state_is_a_read_only_view_of_the_group():
     net = small_circuit().build()
     v = net.state("out", "v")
