@@ -827,44 +827,6 @@ void Simulator::finish() {
 
 namespace {
 
-class StateWriter final : public ConstFieldVisitor {
- public:
-  explicit StateWriter(CheckpointWriter& out) : out_(out) {}
-  void field(std::string_view name, const std::vector<float>& v) override { put(name, v); }
-  void field(std::string_view name, const std::vector<double>& v) override { put(name, v); }
-  void field(std::string_view name, const std::vector<std::int32_t>& v) override { put(name, v); }
-  void field(std::string_view name, const std::vector<std::uint8_t>& v) override { put(name, v); }
-
- private:
-  template <class T>
-  void put(std::string_view name, const std::vector<T>& v) {
-    out_.string(name);
-    out_.vector(v);
-  }
-  CheckpointWriter& out_;
-};
-
-class StateReader final : public FieldVisitor {
- public:
-  StateReader(CheckpointReader& in, const std::string& group) : in_(in), group_(group) {}
-  void field(std::string_view name, std::vector<float>& v) override { get(name, v); }
-  void field(std::string_view name, std::vector<double>& v) override { get(name, v); }
-  void field(std::string_view name, std::vector<std::int32_t>& v) override { get(name, v); }
-  void field(std::string_view name, std::vector<std::uint8_t>& v) override { get(name, v); }
-
- private:
-  template <class T>
-  void get(std::string_view name, std::vector<T>& v) {
-    const std::string stored = in_.string();
-    if (stored != name) {
-      in_.fail("group '" + group_ + "' field '" + std::string(name) + "' expected, found '" + stored + "'");
-    }
-    in_.vector_exact(v, "group '" + group_ + "' field '" + std::string(name) + "'");
-  }
-  CheckpointReader& in_;
-  const std::string& group_;
-};
-
 // Identifies the network structure, so a checkpoint is only ever loaded into the same network.
 std::uint64_t structure_hash(const Network& net) {
   std::uint64_t h = 0xcbf29ce484222325ULL;
@@ -886,8 +848,9 @@ std::uint64_t structure_hash(const Network& net) {
 }
 
 
-// One group's per-neuron fields, neurons [begin, end) of the group only (a rank's part holds the neurons
-// of its cores). Every field of a model's state has one value per neuron (runtime/neuron_model.h).
+// One group's per-neuron fields, neurons [begin, end) of the group: all of them in a one-process image, the
+// neurons of its cores in a rank's part. Every field of a model's state has one value per neuron
+// (runtime/neuron_model.h), and a slice has the bytes of a whole field of its length.
 class StateSliceWriter final : public ConstFieldVisitor {
  public:
   StateSliceWriter(CheckpointWriter& out, std::size_t size, std::size_t begin, std::size_t end)
@@ -908,7 +871,8 @@ class StateSliceWriter final : public ConstFieldVisitor {
   std::size_t size_, begin_, end_;
 };
 
-// Reads what StateSliceWriter wrote for neurons [begin, end) and keeps neurons [keep_begin, keep_end) of them.
+// Reads what StateSliceWriter wrote for neurons [begin, end) and keeps neurons [keep_begin, keep_end) of them;
+// a whole field (a one-process image) is read in place.
 class StateSliceReader final : public FieldVisitor {
  public:
   StateSliceReader(CheckpointReader& in, const std::string& group, std::size_t begin, std::size_t end,
@@ -925,6 +889,7 @@ class StateSliceReader final : public FieldVisitor {
     const std::string stored = in_.string();
     const std::string what = "group '" + group_ + "' field '" + std::string(name) + "'";
     if (stored != name) in_.fail(what + " expected, found '" + stored + "'");
+    if (begin_ == 0 && end_ == v.size() && keep_begin_ == 0 && keep_end_ == v.size()) return in_.vector_exact(v, what);
     std::vector<T> values(end_ - begin_);
     in_.vector_exact(values, what + " (neurons " + std::to_string(begin_) + " to " + std::to_string(end_) + ")");
     std::copy(values.begin() + static_cast<std::ptrdiff_t>(keep_begin_ - begin_),
@@ -1093,8 +1058,9 @@ void Simulator::save_checkpoint(const std::filesystem::path& path, std::span<con
   out.u64(barriers_);
   out.vector(modulators_);
   for (std::size_t g = 0; g < network_.group_count(); ++g) {
-    StateWriter writer(out);
-    std::as_const(network_).group(static_cast<GroupId>(g)).visit_state(writer);
+    const GroupBase& group = std::as_const(network_).group(static_cast<GroupId>(g));
+    StateSliceWriter writer(out, group.size(), 0, group.size());
+    group.visit_state(writer);
   }
   for (CoreId c = 0; c < cores_; ++c) {
     write_core(out, c);
@@ -1346,7 +1312,7 @@ std::vector<std::byte> Simulator::load_image(std::vector<std::byte> image, const
   if (std::string bad = first_non_finite(modulators_, "modulator"); !bad.empty()) in.fail("modulators", bad);
   for (std::size_t g = 0; g < network_.group_count(); ++g) {
     auto& group = network_.group(static_cast<GroupId>(g));
-    StateReader reader(in, group.name());
+    StateSliceReader reader(in, group.name(), 0, group.size(), 0, group.size());
     group.visit_state(reader);
   }
   // Across ranks every rank reads the whole image and keeps its cores and the rows in flight to them.
