@@ -1,6 +1,7 @@
 #include "runtime/simulator.h"
 
 #include <algorithm>
+#include <charconv>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -1008,9 +1009,10 @@ std::optional<std::uint64_t> part_generation(const std::string& name, const std:
   };
   const auto number = [&]() -> std::optional<std::uint64_t> {
     std::uint64_t value = 0;
-    const std::size_t start = at;
-    while (at < name.size() && at - start < 19 && name[at] >= '0' && name[at] <= '9') value = value * 10 + (name[at++] - '0');
-    if (at == start) return std::nullopt;
+    const char* const begin = name.data() + at;
+    const auto [end, error] = std::from_chars(begin, name.data() + name.size(), value);
+    if (error != std::errc() || end == begin) return std::nullopt;
+    at += static_cast<std::size_t>(end - begin);
     return value;
   };
   if (!literal(checkpoint) || !literal(".g")) return std::nullopt;
