@@ -3,6 +3,8 @@
 // their FILE:LINE:COL.
 #include "kernels/nir/circuit_graph.h"
 
+#include <unistd.h>
+
 #include <fstream>
 #include <map>
 #include <set>
@@ -52,9 +54,14 @@ runtime::Registry nir_registry() {
 }
 
 // The circuit file, written next to the generated NIR files so that `graph: controller.nir` resolves.
+// ctest runs these cases as processes side by side, and several write controller_loop.yaml: each
+// writes its own temporary file and renames it into place, so that no case reads another's half-written
+// file.
 std::filesystem::path write_circuit(const std::string& name, const std::string& text) {
   const auto path = testing::test_files() / name;
-  std::ofstream(path) << text;
+  const auto temporary = testing::test_files() / (name + ".tmp" + std::to_string(getpid()));
+  std::ofstream(temporary) << text;
+  std::filesystem::rename(temporary, path);
   return path;
 }
 
