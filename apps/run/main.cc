@@ -333,13 +333,9 @@ int run_main(int argc, char** argv, const mpi::Session& mpi) {
   const bool nir = std::any_of(args.begin(), args.end(), [](const std::string& a) {
     return a.size() > 4 && a[0] != '-' && a.compare(a.size() - 4, 4, ".nir") == 0;
   });
-  if (nir && mpi.ranks() > 1) {
-    std::cerr << "ganglion-run: NIR graphs are not distributed across MPI ranks yet; run them in one process\n";
-    return kExitUsage;
-  }
   if (nir) {
 #if GANGLION_HAVE_NIR
-    return apps::run::run_nir_command(args, std::cout, std::cerr);
+    return apps::run::run_nir_command(args, std::cout, std::cerr, mpi.exchange());
 #else
     std::cerr << "ganglion-run: this build has no NIR support (it needs the HDF5 C library, libhdf5-dev)\n";
     return kExitUsage;

@@ -31,8 +31,10 @@ CLI::Validator input_spec() {
 
 }  // namespace
 
-int run_nir_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+int run_nir_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err,
+                    runtime::RankExchange* ranks) {
   nir::NirRunOptions o;
+  o.ranks = ranks;
   std::string reset = "value", current = "previous", integration = "euler";
   std::vector<std::string> inputs;
   CLI::App app("Runs a NIR graph file (HDF5, NIR 0.2 to 1.0.7 and later; see docs/nir.md).", "ganglion-run");

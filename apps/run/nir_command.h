@@ -1,8 +1,8 @@
 // ganglion/apps/run/nir_command.h — the flags of `ganglion-run MODEL.nir ...` (docs/nir.md).
 //
 // Contract
-//   run_nir_command(args, out, err) reads the arguments after the program name into nir::NirRunOptions
-//   (kernels/nir/run_nir.h) and runs them:
+//   run_nir_command(args, out, err, ranks) reads the arguments after the program name into nir::NirRunOptions
+//   (kernels/nir/run_nir.h) and runs them, across the job's MPI ranks when `ranks` is not null:
 //     ganglion-run MODEL.nir --dt SECONDS --ticks N --out DIR [--input FILE.npy | --input NAME=FILE.npy]...
 //                  [--threads T|auto] [--seed S] [--reset value|subtract] [--current previous|updated]
 //                  [--integration euler|exact] [--energy PROFILE]... [--force] [--quiet]
@@ -16,8 +16,11 @@
 #include <string>
 #include <vector>
 
+#include "runtime/rank_exchange.h"
+
 namespace ganglion::apps::run {
 
-int run_nir_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+int run_nir_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err,
+                    runtime::RankExchange* ranks);
 
 }  // namespace ganglion::apps::run

@@ -837,17 +837,26 @@ NirSession::NirSession(const ImportedGraph& graph, runtime::Simulator& simulator
   std::uint64_t recorded = 0;
   for (const auto& port : graph_.outputs) {
     for (const auto& s : port.sources) {
-      if (std::find(recorded_.begin(), recorded_.end(), s.group) != recorded_.end()) continue;
-      recorded_.push_back(s.group);
-      recorded_spikes_.push_back(s.spikes);
-      recorded += static_cast<std::uint64_t>(ticks()) * graph_.network->group(s.group).size();
+      const auto same = [&](const Recorded& r) { return r.group == s.group; };
+      if (std::any_of(recorded_.begin(), recorded_.end(), same)) continue;
+      const std::uint32_t size = static_cast<std::uint32_t>(graph_.network->group(s.group).size());
+      recorded += static_cast<std::uint64_t>(ticks()) * size;
       if (recorded > limits.max_recorded_values) {
         throw ConfigError("nir session", "steps",
                           "recording the outputs would hold more than " + std::to_string(limits.max_recorded_values) + " values");
       }
+      Recorded r;
+      r.group = s.group;
+      if (s.spikes) {
+        r.spikes.assign(static_cast<std::size_t>(ticks()) * size, 0.0);
+      } else {
+        std::vector<std::uint32_t> every(size);
+        std::iota(every.begin(), every.end(), 0u);
+        r.probe = &simulator.add_state_probe(s.group, "v", std::move(every));
+      }
+      recorded_.push_back(std::move(r));
     }
   }
-  for (GroupId g : recorded_) history_.emplace_back(static_cast<std::size_t>(ticks()) * graph_.network->group(g).size(), 0.0);
   inject_tick(simulator, 0);
   simulator.add_input_hook([this](runtime::IoPhase& phase) { inject_tick(phase.simulator(), phase.tick() + 1); });
   simulator.add_output_hook([this](runtime::IoPhase& phase) { record(phase); });
@@ -878,20 +887,23 @@ void NirSession::record(runtime::IoPhase& phase) {
   const std::int64_t t = phase.tick();
   if (t >= ticks()) return;
   const runtime::Network& network = phase.simulator().network();
-  for (std::size_t r = 0; r < recorded_.size(); ++r) {
-    const runtime::GroupBase& group = network.group(recorded_[r]);
-    double* row = history_[r].data() + static_cast<std::size_t>(t) * group.size();
-    if (recorded_spikes_[r]) {
-      const NeuronId first = group.first_id(), last = first + static_cast<NeuronId>(group.size());
-      const auto spikes = phase.spikes();
-      for (auto it = std::lower_bound(spikes.begin(), spikes.end(), first); it != spikes.end() && *it < last; ++it) {
-        row[*it - first] = 1.0;
-      }
-    } else {
-      const auto& v = dynamic_cast<const runtime::NeuronGroup<kernels::NirNeuron>&>(group).state().v;
-      std::copy(v.begin(), v.end(), row);
+  const auto spikes = phase.spikes();  // the whole network's, on every rank
+  for (Recorded& r : recorded_) {
+    if (r.probe != nullptr) continue;  // sampled by the simulator
+    const runtime::GroupBase& group = network.group(r.group);
+    double* row = r.spikes.data() + static_cast<std::size_t>(t) * group.size();
+    const NeuronId first = group.first_id(), last = first + static_cast<NeuronId>(group.size());
+    for (auto it = std::lower_bound(spikes.begin(), spikes.end(), first); it != spikes.end() && *it < last; ++it) {
+      row[*it - first] = 1.0;
     }
   }
+}
+
+double NirSession::recorded_value(const Recorded& r, std::int64_t tick, std::uint32_t in) const {
+  const std::size_t size = graph_.network->group(r.group).size();
+  const std::size_t at = static_cast<std::size_t>(tick) * size + in;
+  if (r.probe == nullptr) return r.spikes[at];
+  return at < r.probe->values().size() ? r.probe->values()[at] : 0.0;
 }
 
 std::vector<double> NirSession::output(std::size_t port_index) const {
@@ -901,12 +913,12 @@ std::vector<double> NirSession::output(std::size_t port_index) const {
     double* row = out.data() + static_cast<std::size_t>(k) * port.size;
     std::copy(port.bias.begin(), port.bias.end(), row);
     for (const auto& source : port.sources) {
-      const std::size_t r = static_cast<std::size_t>(std::find(recorded_.begin(), recorded_.end(), source.group) - recorded_.begin());
-      const std::size_t size = graph_.network->group(source.group).size();
+      const Recorded& r = *std::find_if(recorded_.begin(), recorded_.end(),
+                                        [&](const Recorded& one) { return one.group == source.group; });
       for (const auto& e : source.map) {
         const std::int64_t tick = k + source.depth - static_cast<std::int64_t>(e.delay);
         if (tick < source.depth) continue;
-        row[e.out] += e.weight * history_[r][static_cast<std::size_t>(tick) * size + e.in];
+        row[e.out] += e.weight * recorded_value(r, tick, e.in);
       }
     }
   }

@@ -148,15 +148,22 @@ class NirSession {
   std::vector<double> output(std::size_t port) const;
 
  private:
+  // A group whose spikes or state v an Output reads: spikes kept here, tick × neuron; v sampled by a state
+  // probe of the simulator's, which across MPI ranks takes each neuron's value from the rank that owns it.
+  struct Recorded {
+    GroupId group = 0;
+    std::vector<double> spikes;                // ticks × size, for a spiking group
+    runtime::StateProbe* probe = nullptr;      // every neuron's v each tick, for a state group
+  };
   void inject_tick(runtime::Simulator& simulator, std::int64_t tick);
   void record(runtime::IoPhase& phase);
+  // Group r's value for neuron `in` at `tick`, 0 for a tick the run did not reach (a stop).
+  double recorded_value(const Recorded& r, std::int64_t tick, std::uint32_t in) const;
 
   const ImportedGraph& graph_;
   std::vector<std::vector<float>> inputs_;
   std::int64_t steps_;
-  std::vector<GroupId> recorded_;                 // groups whose outputs are recorded
-  std::vector<std::vector<double>> history_;      // per recorded group: ticks × size
-  std::vector<bool> recorded_spikes_;
+  std::vector<Recorded> recorded_;
 };
 
 }  // namespace ganglion::nir

@@ -111,27 +111,27 @@ Graph read_graph(const YamlNode& node, const std::string& path, const std::strin
   g.path = hdf5_path;
   for (std::size_t i = 0; i < nodes.items.size(); ++i) {
     ConfigMap entry(nodes.items[i], path + ".nodes[" + std::to_string(i) + "]", "a NIR node {name, type, ...}");
-    nir::Node node;
-    node.name = entry.text("name");
-    node.type = entry.text("type");
-    node.path = hdf5_path + "/nodes/" + node.name;
-    if (node.type == "NIRGraph") {
+    nir::Node parsed;
+    parsed.name = entry.text("name");
+    parsed.type = entry.text("type");
+    parsed.path = hdf5_path + "/nodes/" + parsed.name;
+    if (parsed.type == "NIRGraph") {
       const YamlNode& nested = entry.require("graph", "a NIR graph {nodes, edges}");
       entry.reject_unknown();
-      node.graph = std::make_shared<Graph>(read_graph(nested, entry.field("graph"), node.path, depth + 1));
+      parsed.graph = std::make_shared<Graph>(read_graph(nested, entry.field("graph"), parsed.path, depth + 1));
     } else {
       const YamlNode& fields = entry.require("fields", "a map of field: {dtype, shape, values}");
-      if (entry.get("padding_mode") != nullptr) node.padding_mode = entry.text("padding_mode");
+      if (entry.get("padding_mode") != nullptr) parsed.padding_mode = entry.text("padding_mode");
       entry.reject_unknown();
       if (fields.kind != YamlNode::Kind::kMap) {
         config_fail(fields.location, entry.field("fields"),
                     std::string("expected a map of field: {dtype, shape, values}, found ") + YamlNode::kind_name(fields.kind));
       }
       for (const auto& [key, value] : fields.entries) {
-        node.fields.emplace(key, read_tensor(value, entry.field("fields") + "." + key, node.path + "/" + key));
+        parsed.fields.emplace(key, read_tensor(value, entry.field("fields") + "." + key, parsed.path + "/" + key));
       }
     }
-    g.nodes.push_back(std::move(node));
+    g.nodes.push_back(std::move(parsed));
   }
   for (std::size_t e = 0; e < edges.items.size(); ++e) {
     const YamlNode& pair = edges.items[e];

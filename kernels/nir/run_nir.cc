@@ -1,5 +1,7 @@
 #include "kernels/nir/run_nir.h"
 
+#include <array>
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <ostream>
@@ -91,22 +93,32 @@ int run_nir(const NirRunOptions& o, std::ostream& out, std::ostream& err) {
     err << "ganglion-run: " << e.what() << '\n';
     return kExitRejected;
   }
+  const bool root = o.ranks == nullptr || o.ranks->rank() == 0;
   try {
-    runtime::open_run_folder(o.out, o.force ? runtime::ExistingFolder::kReplace : runtime::ExistingFolder::kRefuse,
-                             false, {"ganglion-run", "nir"});
+    if (root) {
+      runtime::open_run_folder(o.out, o.force ? runtime::ExistingFolder::kReplace : runtime::ExistingFolder::kRefuse,
+                               false, {"ganglion-run", "nir"});
+    }
   } catch (const runtime::RunFolderInUse& e) {
     err << "ganglion-run: " << e.what() << '\n';
     return kExitUsage;
   }
   try {
     const unsigned threads = o.threads != 0 ? o.threads : runtime::auto_thread_count(*graph.network);
-    runtime::Simulator simulator(*graph.network, runtime::SimulatorOptions{threads});
+    runtime::Simulator simulator(*graph.network, runtime::SimulatorOptions{.threads = threads, .ranks = o.ranks});
     NirSession session(graph, simulator, std::move(inputs), o.ticks);
-    const runtime::SynapticOperationObserver observer(simulator);
+    runtime::SynapticOperationObserver observer(simulator);
     // SIGINT/SIGTERM: the steps not run stay zero in the outputs, and config.json says where it stopped.
     runtime::stop_at_tick_boundary(simulator);
     const runtime::RunResult result = simulator.run(session.ticks());
     simulator.finish();
+    observer.combine_ranks();
+    // A signal on any rank stopped every rank after the same tick: rank 0 reports it (SIGTERM when both came).
+    std::array<std::uint64_t, 2> signals{runtime::stop_signal() == SIGINT ? 1u : 0u,
+                                         runtime::stop_signal() == SIGTERM ? 1u : 0u};
+    simulator.sum_over_ranks(signals);
+    const int stop = signals[1] != 0 ? SIGTERM : signals[0] != 0 ? SIGINT : runtime::stop_signal();
+    if (!root) return kExitOk;  // rank 0 writes what the run made
     std::vector<std::string> files;
     for (std::size_t p = 0; p < graph.outputs.size(); ++p) {
       const OutputPort& port = graph.outputs[p];
@@ -149,7 +161,6 @@ int run_nir(const NirRunOptions& o, std::ostream& out, std::ostream& err) {
                  {"threads_requested", o.threads != 0 ? nlohmann::json(o.threads) : nlohmann::json("auto")}}},
         {"energy_profiles", profile_names},
         {"files", files}};
-    const int stop = runtime::stop_signal();
     if (stop != 0) config["run"]["stopped_by"] = runtime::signal_name(stop);
     write_json(o.out / "config.json", config);
     if (stop != 0) {

@@ -14,6 +14,11 @@
 //   "ganglion-run: MESSAGE".
 //   Returns ganglion-run's exit codes: 0 ok, 1 run failed, 2 the --out folder is another run's or busy,
 //   3 model, input or profile rejected.
+//   Across MPI ranks (options.ranks, from mpirun or srun): every rank reads the graph and the inputs and
+//   builds the whole network, and simulates its block of cores (runtime/simulator.h, "Ranks"); inputs
+//   and biases reach the neurons' owners, Output nodes read the whole network's spikes and each neuron's v
+//   from its owner, and the counts are summed. Rank 0 alone opens the folder and writes the files, which
+//   are those of one process, byte for byte; the other ranks return 0 once the run is over.
 #pragma once
 
 #include <cstdint>
@@ -24,6 +29,7 @@
 #include <vector>
 
 #include "kernels/nir_neuron.h"
+#include "runtime/rank_exchange.h"
 
 namespace ganglion::nir {
 
@@ -41,6 +47,7 @@ struct NirRunOptions {
   std::vector<std::string> energy;                                 // profile names or files; empty: loihi
   bool quiet = false;                                              // no energy report on `out`
   bool force = false;                                              // empty an existing out folder first
+  runtime::RankExchange* ranks = nullptr;                          // the job's ranks, or null: one process
 };
 
 int run_nir(const NirRunOptions& options, std::ostream& out, std::ostream& err);

@@ -1,4 +1,4 @@
-# MPI across processes (docs/scaling.md): ganglion-cuba and a circuit through ganglion-run under mpirun give
+# MPI across processes (docs/scaling.md): ganglion-cuba, a circuit and a NIR graph through ganglion-run under mpirun give
 # what one process gives, byte for byte, also after a stop and a resume, and a failing rank ends the job; a ganglion-hexapod sweep spread
 # over ranks writes the one-process sweep folder. Label mpi; the cuba and circuit ones under 60 s together,
 # the hexapod ones under 30 s.
@@ -51,6 +51,23 @@ add_test(NAME mpi.state_recorder_circuit_matches_one_process_at_2_ranks_x_1_thre
                  ${PROJECT_SOURCE_DIR}/examples/circuits/loihi_chain.yaml)
 set_tests_properties(mpi.state_recorder_circuit_matches_one_process_at_2_ranks_x_1_threads PROPERTIES LABELS mpi
   TIMEOUT 30)
+
+# NIR graphs: ganglion-run MODEL.nir under mpirun writes the one-process run folder byte for byte, with every rank
+# simulating cores of its own, and its outputs are those of tests/nir/nir_h5.py's numpy simulation.
+if(TARGET ganglion::nir AND TARGET ganglion_run)
+  find_program(GANGLION_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+  find_program(GANGLION_PYTHON3 python3)
+  foreach(shape "2;1" "3;2")
+    list(GET shape 0 ranks)
+    list(GET shape 1 threads)
+    set(name ${ranks}_ranks_x_${threads}_threads)
+    add_test(NAME mpi.nir_graph_matches_one_process_at_${name}
+             COMMAND ${GANGLION_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/nir_matches_one_process.py ${GANGLION_MPIRUN} ${ranks}
+                     ${threads} $<TARGET_FILE:ganglion_run> ${CMAKE_CURRENT_BINARY_DIR}/nir_${name})
+    set_tests_properties(mpi.nir_graph_matches_one_process_at_${name} PROPERTIES LABELS mpi TIMEOUT 60
+      PASS_REGULAR_EXPRESSION "identical: printed results and 5 file\\(s\\) at ${ranks} ranks")
+  endforeach()
+endif()
 
 # Checkpoints: a circuit run under mpirun with --checkpoint-every, stopped by SIGTERM on rank 1, resumed at the
 # same ranks and in one process, writes the files of an uninterrupted one-process run (learning, weight and
