@@ -4,6 +4,7 @@
 //   BM_SynapticEvents/N      synaptic events per second against network size N = 10^3 .. 10^6
 //   BM_IngressLatency        post from another thread -> input hook -> injected spike -> output hook
 //   BM_CubaThreads/scale/T   thread scaling, CUBA at 1×, 4× and 16× size, T = 1, 2 and 0 (auto_thread_count)
+//   BM_CubaUpdate            the CUBA neuron update alone, a tick of the 4000 neurons an iteration
 //   BM_MemoryCopy/bytes      this machine's copy bandwidth, one thread: memcpy of a buffer of that size
 // Network construction is never timed. Counters are per run of the case unless named *_per_second.
 #include <benchmark/benchmark.h>
@@ -16,6 +17,7 @@
 #include <thread>
 #include <vector>
 
+#include "kernels/cuba_lif.h"
 #include "kernels/cuba_network.h"
 #include "kernels/sources.h"
 #include "runtime/ingress.h"
@@ -195,6 +197,37 @@ BENCHMARK(BM_CubaThreads)
 // The bandwidth the synaptic work is measured against (docs/benchmarks.md): one thread copies a buffer of
 // `bytes` into another, so the bytes moved are 2 × bytes a copy (read and written). 1 MiB stays in the
 // caches; 256 MiB goes to DRAM.
+// The CUBA network's neuron update alone, one tick an iteration: CubaLif::update_batch over 4000 neurons in
+// the five 800-neuron cores of the Loihi layout, with the inputs of a tick of the network (184 of the 8000
+// input slots non-zero, as 18.4 M synaptic operations in 100 000 ticks give). Per neuron it reads and writes
+// v, ge, gi, refractory and the two input slots: 48 B, counted in bytes_moved_per_second to set beside
+// BM_MemoryCopy/96000, which reads and writes the same 192 000 B a tick.
+void BM_CubaUpdate(benchmark::State& state) {
+  constexpr std::uint32_t kNeurons = 4000, kCore = 800;
+  const kernels::CubaLif::Params params;
+  kernels::CubaLif::State s;
+  s.resize(kNeurons, params, runtime::StateInit{1, 0});
+  std::vector<float> input(2 * kNeurons, 0.0f);
+  std::vector<std::uint8_t> spiked(runtime::kUpdateBatch);
+  std::uint64_t spikes = 0;
+  std::uint32_t slot = 0;
+  Tick tick = 0;
+  for (auto _ : state) {
+    for (int k = 0; k < 184; ++k, slot = (slot + 7919) % (2 * kNeurons)) input[slot] += 0.5f;
+    const runtime::UpdateContext context{tick++, 1, 0};
+    for (std::uint32_t first = 0; first < kNeurons; first += kCore) {
+      spikes += kernels::CubaLif::update_batch(params, s, first, first + kCore, input.data() + 2 * first, 2, context,
+                                               spiked.data())
+                    .spikes;
+    }
+    benchmark::DoNotOptimize(spikes);
+  }
+  state.counters["spikes_per_tick"] = static_cast<double>(spikes) / static_cast<double>(state.iterations());
+  state.counters["bytes_moved_per_second"] = benchmark::Counter(
+      48.0 * kNeurons * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_CubaUpdate)->Unit(benchmark::kMicrosecond);
+
 void BM_MemoryCopy(benchmark::State& state) {
   const auto bytes = static_cast<std::size_t>(state.range(0));
   std::vector<char> from(bytes, 1);
@@ -206,6 +239,6 @@ void BM_MemoryCopy(benchmark::State& state) {
   state.counters["bytes_moved_per_second"] =
       benchmark::Counter(2.0 * static_cast<double>(bytes) * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_MemoryCopy)->Arg(1 << 20)->Arg(1 << 28)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_MemoryCopy)->Arg(96000)->Arg(1 << 20)->Arg(1 << 28)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
