@@ -14,6 +14,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <random>
 #include <thread>
 #include <vector>
 
@@ -198,8 +199,8 @@ BENCHMARK(BM_CubaThreads)
 // `bytes` into another, so the bytes moved are 2 × bytes a copy (read and written). 1 MiB stays in the
 // caches; 256 MiB goes to DRAM.
 // The CUBA network's neuron update alone, one tick an iteration: CubaLif::update_batch over 4000 neurons in
-// the five 800-neuron cores of the Loihi layout, with the inputs of a tick of the network (184 of the 8000
-// input slots non-zero, as 18.4 M synaptic operations in 100 000 ticks give). Per neuron it reads and writes
+// the five 800-neuron cores of the Loihi layout, with the inputs of a tick of the network: 184 weights (18.4 M
+// synaptic operations in 100 000 ticks), four excitatory to one inhibitory. Per neuron it reads and writes
 // v, ge, gi, refractory and the two input slots: 48 B, counted in bytes_moved_per_second to set beside
 // BM_MemoryCopy/96000, which reads and writes the same 192 000 B a tick.
 void BM_CubaUpdate(benchmark::State& state) {
@@ -209,11 +210,21 @@ void BM_CubaUpdate(benchmark::State& state) {
   s.resize(kNeurons, params, runtime::StateInit{1, 0});
   std::vector<float> input(2 * kNeurons, 0.0f);
   std::vector<std::uint8_t> spiked(runtime::kUpdateBatch);
+  // Random targets drawn before timing, 64 ticks' worth replayed in turn: an input slot, 2·neuron for ge and
+  // 2·neuron + 1 for gi.
+  constexpr std::uint32_t kEventsPerTick = 184, kPatterns = 64;
+  std::vector<std::uint32_t> inputs(kEventsPerTick * kPatterns);
+  std::minstd_rand draw(1);
+  for (auto& slot : inputs) {
+    const auto target = static_cast<std::uint32_t>(draw() % kNeurons);
+    slot = 2 * target + (draw() % 5 == 0 ? 1 : 0);
+  }
   std::uint64_t spikes = 0;
-  std::uint32_t slot = 0;
   Tick tick = 0;
   for (auto _ : state) {
-    for (int k = 0; k < 184; ++k, slot = (slot + 7919) % (2 * kNeurons)) input[slot] += 0.5f;
+    // The network's weights, four excitatory (ge, +1.62 mV) to one inhibitory (gi, −9 mV).
+    const std::uint32_t* events = inputs.data() + (tick % kPatterns) * kEventsPerTick;
+    for (std::uint32_t k = 0; k < kEventsPerTick; ++k) input[events[k]] += (events[k] & 1) != 0 ? -9.0f : 1.62f;
     const runtime::UpdateContext context{tick++, 1, 0};
     for (std::uint32_t first = 0; first < kNeurons; first += kCore) {
       spikes += kernels::CubaLif::update_batch(params, s, first, first + kCore, input.data() + 2 * first, 2, context,
