@@ -578,13 +578,16 @@ TEST(RobotCalibration, PutsTheThresholdHalfwayBetweenTheFakeRobotsTripodAndItsLi
   session.fake()->bus().set_record_transfers(true);
   session.bring_up();
   const devices::BodyCalibration c = session.calibrate(devices::CalibrationParameters{});
-  // The fake runs on wall-clock threads, so a loaded machine can cut a tip short or stretch a sag: the
-  // bounds hold at any load, the threshold's rule is exact.
+  // The fake runs on wall-clock threads, so a loaded machine can cut a tip short or stretch a sag. The
+  // fake turns the torso and sets the gyro's rate on one thread, the sampler reads it on another, and the
+  // estimator integrates each sample over the nominal 5 ms: when the turning thread runs late, the sampler
+  // reads its 200 °/s more often than 20 times, 1° each, so the 20° tip can read more (21.1° under ASan).
+  // The bounds allow half and twice the tip; the threshold's rule is exact.
   const double tripod = largest_gait_step(c);
   EXPECT_GT(tripod, 1.0);
   EXPECT_LT(tripod, 5.0);
   EXPECT_GT(c.lift_excursion_deg, 10.0);
-  EXPECT_LT(c.lift_excursion_deg, 21.0);
+  EXPECT_LT(c.lift_excursion_deg, 40.0);
   EXPECT_LT(c.rest_excursion_deg, 0.5);
   EXPECT_DOUBLE_EQ(c.threshold_deg, tripod + 0.5 * (c.lift_excursion_deg - tripod));
   EXPECT_DOUBLE_EQ(c.gyro_threshold_report, c.threshold_deg * 0.05);
