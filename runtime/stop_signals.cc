@@ -2,7 +2,9 @@
 
 #include <signal.h>
 
+#include <array>
 #include <atomic>
+#include <cstdint>
 
 #include "runtime/simulator.h"
 
@@ -45,6 +47,12 @@ void stop_at_tick_boundary(Simulator& simulator) {
   simulator.add_input_hook([](IoPhase& phase) {
     if (stop_signal() != 0) phase.request_stop();
   });
+}
+
+int stop_signal_of_the_job(Simulator& simulator) {
+  std::array<std::uint64_t, 2> received_here{stop_signal() == SIGINT ? 1u : 0u, stop_signal() == SIGTERM ? 1u : 0u};
+  simulator.sum_over_ranks(received_here);
+  return received_here[1] != 0 ? SIGTERM : received_here[0] != 0 ? SIGINT : stop_signal();
 }
 
 std::string signal_name(int signal) {

@@ -29,8 +29,6 @@
 // cannot go on); 3 the circuit, a plug-in, an energy profile or a checkpoint was rejected; after a
 // SIGINT/SIGTERM stop, 130/143 (runtime/stop_signals.h).
 #include <algorithm>
-#include <array>
-#include <csignal>
 #include <charconv>
 #include <chrono>
 #include <cstdlib>
@@ -508,11 +506,7 @@ int run_main(int argc, char** argv, const mpi::Session& mpi) {
     }
     simulator.finish();
     observer.combine_ranks();
-    // A signal on any rank stopped every rank: rank 0 reports it (SIGTERM when both kinds came).
-    std::array<std::uint64_t, 2> signals{runtime::stop_signal() == SIGINT ? 1u : 0u,
-                                         runtime::stop_signal() == SIGTERM ? 1u : 0u};
-    simulator.sum_over_ranks(signals);
-    const int stop = signals[1] != 0 ? SIGTERM : signals[0] != 0 ? SIGINT : runtime::stop_signal();
+    const int stop = runtime::stop_signal_of_the_job(simulator);  // rank 0 reports a stop any rank received
     if (!mpi.is_root()) return kExitOk;  // rank 0 writes what the run made
     if (dashboard) dashboard->flush(simulator, stop != 0 ? "stopped" : "finished");
     const runtime::Counts counts = simulator.counts();

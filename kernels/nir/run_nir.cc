@@ -1,7 +1,5 @@
 #include "kernels/nir/run_nir.h"
 
-#include <array>
-#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <ostream>
@@ -113,11 +111,7 @@ int run_nir(const NirRunOptions& o, std::ostream& out, std::ostream& err) {
     const runtime::RunResult result = simulator.run(session.ticks());
     simulator.finish();
     observer.combine_ranks();
-    // A signal on any rank stopped every rank after the same tick: rank 0 reports it (SIGTERM when both came).
-    std::array<std::uint64_t, 2> signals{runtime::stop_signal() == SIGINT ? 1u : 0u,
-                                         runtime::stop_signal() == SIGTERM ? 1u : 0u};
-    simulator.sum_over_ranks(signals);
-    const int stop = signals[1] != 0 ? SIGTERM : signals[0] != 0 ? SIGINT : runtime::stop_signal();
+    const int stop = runtime::stop_signal_of_the_job(simulator);  // rank 0 reports a stop any rank received
     if (!root) return kExitOk;  // rank 0 writes what the run made
     std::vector<std::string> files;
     for (std::size_t p = 0; p < graph.outputs.size(); ++p) {
