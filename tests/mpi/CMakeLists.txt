@@ -1,7 +1,7 @@
-# MPI across processes (docs/scaling.md): ganglion-cuba, a circuit and a NIR graph through ganglion-run under mpirun give
-# what one process gives, byte for byte, also after a stop and a resume, and a failing rank ends the job; a ganglion-hexapod sweep spread
-# over ranks writes the one-process sweep folder. Label mpi; the cuba and circuit ones under 60 s together,
-# the hexapod ones under 30 s.
+# MPI across processes (docs/scaling.md): ganglion-cuba, and a circuit or a NIR graph through ganglion-run, under
+# mpirun give what one process gives, byte for byte, also after a stop and a resume, and a failing rank ends the
+# job; a ganglion-hexapod sweep spread over ranks writes the one-process sweep folder. Label mpi; the cuba and
+# circuit ones under 60 s together, the NIR ones under 20 s, the hexapod ones under 30 s.
 find_program(GANGLION_MPIRUN NAMES mpirun mpiexec)
 if(NOT GANGLION_MPIRUN)
   return()
