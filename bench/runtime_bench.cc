@@ -195,9 +195,6 @@ BENCHMARK(BM_CubaThreads)
     ->UseRealTime()
     ->MinTime(1.0);
 
-// The bandwidth the synaptic work is measured against (docs/benchmarks.md): one thread copies a buffer of
-// `bytes` into another, so the bytes moved are 2 × bytes a copy (read and written). 1 MiB stays in the
-// caches; 256 MiB goes to DRAM.
 // The CUBA network's neuron update alone, one tick an iteration: CubaLif::update_batch over 4000 neurons in
 // the five 800-neuron cores of the Loihi layout, with the inputs of a tick of the network: 184 weights (18.4 M
 // synaptic operations in 100 000 ticks), four excitatory to one inhibitory. Per neuron it reads and writes
@@ -239,6 +236,9 @@ void BM_CubaUpdate(benchmark::State& state) {
 }
 BENCHMARK(BM_CubaUpdate)->Unit(benchmark::kMicrosecond);
 
+// The bandwidth the synaptic work is measured against (docs/benchmarks.md): one thread copies a buffer of
+// `bytes` into another, so the bytes moved are 2 × bytes a copy (read and written). 96 000 B is what a CUBA
+// tick's update reads (BM_CubaUpdate); 1 MiB stays in the caches; 256 MiB goes to DRAM.
 void BM_MemoryCopy(benchmark::State& state) {
   const auto bytes = static_cast<std::size_t>(state.range(0));
   std::vector<char> from(bytes, 1);

@@ -3,9 +3,6 @@
 // their FILE:LINE:COL.
 #include "kernels/nir/circuit_graph.h"
 
-#include <unistd.h>
-
-#include <fstream>
 #include <map>
 #include <set>
 
@@ -15,6 +12,7 @@
 #include "kernels/builtin_registry.h"
 #include "kernels/circuit/circuit.h"
 #include "kernels/nir/importer.h"
+#include "runtime/atomic_file.h"
 #include "nir_test_support.h"
 
 namespace ganglion::nir {
@@ -54,14 +52,11 @@ runtime::Registry nir_registry() {
 }
 
 // The circuit file, written next to the generated NIR files so that `graph: controller.nir` resolves.
-// ctest runs these cases as processes side by side, and several write controller_loop.yaml: each
-// writes its own temporary file and renames it into place, so that no case reads another's half-written
-// file.
+// ctest runs these cases as processes side by side, and several write controller_loop.yaml: written
+// atomically, no case reads another's half-written file.
 std::filesystem::path write_circuit(const std::string& name, const std::string& text) {
   const auto path = testing::test_files() / name;
-  const auto temporary = testing::test_files() / (name + ".tmp" + std::to_string(getpid()));
-  std::ofstream(temporary) << text;
-  std::filesystem::rename(temporary, path);
+  runtime::write_file_atomically(path, text);
   return path;
 }
 
